@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+
+add_executable(mearm_kinematics_bench kinematics_bench.cc)
+target_include_directories(mearm_kinematics_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(mearm_kinematics_bench PRIVATE mearm::kinematics benchmark::benchmark
+                      ${orocos_kdl_LIBRARIES} mearm::warnings)
+set_target_properties(mearm_kinematics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

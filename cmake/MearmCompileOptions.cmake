@@ -1,0 +1,25 @@
+# mearm::warnings — an INTERFACE target every project target links: warnings,
+# and the sanitizer flags when MEARM_SANITIZE is on.
+add_library(mearm_warnings INTERFACE)
+add_library(mearm::warnings ALIAS mearm_warnings)
+target_compile_options(mearm_warnings INTERFACE
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+
+if(MEARM_SANITIZE)
+  set(_mearm_san -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_compile_options(mearm_warnings INTERFACE ${_mearm_san})
+  target_link_options(mearm_warnings INTERFACE ${_mearm_san})
+endif()
+
+# mearm_add_library(NAME SOURCES... DEPS ...): one library target per
+# capability, alias mearm::NAME, headers included as "NAME/file.h" from src/.
+function(mearm_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(mearm_${name} STATIC ${ARG_SOURCES})
+  add_library(mearm::${name} ALIAS mearm_${name})
+  target_include_directories(mearm_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(mearm_${name} PUBLIC ${ARG_DEPS} PRIVATE mearm::warnings ${ARG_PRIVATE_DEPS})
+  if(MEARM_SANITIZE)
+    target_link_libraries(mearm_${name} PUBLIC mearm::warnings)
+  endif()
+endfunction()

@@ -1,0 +1,52 @@
+#include "app/cli_common.h"
+
+#include <iostream>
+
+namespace mearm::app {
+
+config::ArmConfig GlobalOptions::LoadConfig() const {
+  return config_path.empty() ? config::ArmConfig{} : config::LoadArmConfig(config_path);
+}
+
+int RunCli(int argc, const char* const* argv) {
+  CLI::App app{
+      "mearm: a digital twin of a MeArm-class colour-sorting robot arm.\n"
+      "Units: cm and degrees. Exit codes: 0 ok, 1 task failed, 2 bad input.",
+      "mearm"};
+  app.require_subcommand(1);
+  GlobalOptions global;
+  app.add_option("--config", global.config_path,
+                 "Arm configuration (YAML); default: built-in, equal to models/mearm/arm.yaml")
+      ->check(CLI::ExistingFile);
+  CommandBody selected;
+  RegisterKinematicsCommands(app, global, &selected);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string sub;
+    for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
+    std::cerr << "mearm" << sub << ": " << e.what() << " (see mearm" << sub << " --help)\n";
+    return kExitUsage;
+  }
+  try {
+    return selected ? selected() : kExitUsage;
+  } catch (const UsageError& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const config::ConfigError& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "mearm: error: " << e.what() << "\n";
+    return kExitFailed;
+  }
+}
+
+}  // namespace mearm::app

@@ -1,0 +1,42 @@
+#pragma once
+/// @file
+/// What every `mearm` subcommand shares: global options, error reporting and
+/// the exit-code convention.
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "config/arm_config.h"
+
+namespace mearm::app {
+
+/// Exit codes: 0 success; 1 the task ran but failed (e.g. a target could not
+/// be reached); 2 bad usage or bad input (arguments, files, configuration).
+enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitUsage = 2 };
+
+/// Bad input from the user: printed as one line, exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Options shared by all subcommands.
+struct GlobalOptions {
+  std::string config_path;  ///< empty: built-in defaults (= models/mearm/arm.yaml)
+  /// The arm configuration, from config_path when given.
+  config::ArmConfig LoadConfig() const;
+};
+
+/// A subcommand's body: returns an ExitCode. Exceptions are turned into one
+/// line on stderr by RunCli.
+using CommandBody = std::function<int()>;
+
+/// Registers the kinematics commands `fk` and `ik`.
+void RegisterKinematicsCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
+/// Parses argv and runs the chosen subcommand; returns the exit code.
+int RunCli(int argc, const char* const* argv);
+
+}  // namespace mearm::app

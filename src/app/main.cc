@@ -1,0 +1,3 @@
+#include "app/cli_common.h"
+
+int main(int argc, char** argv) { return mearm::app::RunCli(argc, argv); }

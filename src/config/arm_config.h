@@ -1,0 +1,35 @@
+#pragma once
+/// @file
+/// Loads the arm's kinematics and IK settings from YAML (models/mearm/arm.yaml).
+
+#include <stdexcept>
+#include <string>
+
+#include "kinematics/arm_model.h"
+#include "kinematics/ik_types.h"
+
+namespace mearm::config {
+
+/// A configuration problem: the message names the file, the field and the fix.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ArmConfig {
+  kinematics::ArmModel model = kinematics::PaperArm();
+  kinematics::IkOptions ik{};
+};
+
+/// Parses YAML text; keys left out keep their defaults, unknown keys are
+/// errors (a typo never passes silently). `source` names the file in errors.
+/// Throws ConfigError.
+ArmConfig ParseArmConfig(const std::string& yaml_text, const std::string& source);
+
+/// Reads and parses a file. Throws ConfigError (also for a missing file).
+ArmConfig LoadArmConfig(const std::string& path);
+
+/// The shipped configuration file in the source tree.
+std::string ShippedArmConfigPath();
+
+}  // namespace mearm::config

@@ -1,0 +1,81 @@
+#include "kinematics/forward_kinematics.h"
+
+#include <cmath>
+
+namespace mearm::kinematics {
+
+namespace {
+
+// Joint angle of DH row i (rad), the passive θ4 included.
+double RowTheta(const ArmModel& model, const JointVector& q_rad, int i) {
+  const double joint = i < 3 ? q_rad[i] : model.Theta4(q_rad);
+  return joint + model.dh[i].theta_offset_rad;
+}
+
+// Local transform of DH row i: rotation columns and translation.
+void RowTransform(const DhRow& row, double theta_rad, Eigen::Matrix3d* R, Eigen::Vector3d* t) {
+  const double ct = std::cos(theta_rad), st = std::sin(theta_rad);
+  const double ca = std::cos(row.alpha_rad), sa = std::sin(row.alpha_rad);
+  *R << ct, -st * ca, st * sa,  //
+      st, ct * ca, -ct * sa,    //
+      0.0, sa, ca;
+  *t << row.a_cm * ct, row.a_cm * st, row.d_cm;
+}
+
+}  // namespace
+
+void ComputeChain(const ArmModel& model, const JointVector& q_rad, ChainGeometry* out) {
+  Eigen::Matrix3d R_BF = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_BF_B = Eigen::Vector3d::Zero();
+  out->p_BF_B_cm[0] = p_BF_B;
+  out->z_F_B[0] = R_BF.col(2);
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Matrix3d R_local;
+    Eigen::Vector3d t_local;
+    RowTransform(model.dh[i], RowTheta(model, q_rad, i), &R_local, &t_local);
+    p_BF_B += R_BF * t_local;
+    R_BF = R_BF * R_local;
+    out->p_BF_B_cm[i + 1] = p_BF_B;
+    out->z_F_B[i + 1] = R_BF.col(2);
+  }
+}
+
+Eigen::Vector3d EndEffectorPosition(const ArmModel& model, const JointVector& q_rad) {
+  ChainGeometry chain;
+  ComputeChain(model, q_rad, &chain);
+  return chain.p_BF_B_cm[4];
+}
+
+std::array<Eigen::Isometry3d, 5> FramePoses(const ArmModel& model, const JointVector& q_rad) {
+  std::array<Eigen::Isometry3d, 5> poses;
+  poses[0].setIdentity();
+  for (int i = 0; i < 4; ++i) {
+    Eigen::Matrix3d R_local;
+    Eigen::Vector3d t_local;
+    RowTransform(model.dh[i], RowTheta(model, q_rad, i), &R_local, &t_local);
+    Eigen::Isometry3d X_local = Eigen::Isometry3d::Identity();
+    X_local.linear() = R_local;
+    X_local.translation() = t_local;
+    poses[i + 1] = poses[i] * X_local;
+  }
+  return poses;
+}
+
+Eigen::Matrix3d PositionJacobian(const ChainGeometry& chain) {
+  const Eigen::Vector3d& p_E = chain.p_BF_B_cm[4];
+  Eigen::Vector3d col[4];
+  for (int i = 0; i < 4; ++i) col[i] = chain.z_F_B[i].cross(p_E - chain.p_BF_B_cm[i]);
+  Eigen::Matrix3d J;
+  J.col(0) = col[0];
+  J.col(1) = col[1] - col[3];
+  J.col(2) = col[2] - col[3];
+  return J;
+}
+
+Eigen::Matrix3d PositionJacobian(const ArmModel& model, const JointVector& q_rad) {
+  ChainGeometry chain;
+  ComputeChain(model, q_rad, &chain);
+  return PositionJacobian(chain);
+}
+
+}  // namespace mearm::kinematics

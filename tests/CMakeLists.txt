@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# mearm_add_test(NAME SOURCES... DEPS ...): one GoogleTest binary, its cases
+# registered with CTest one by one.
+function(mearm_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main mearm::warnings)
+  target_compile_definitions(${name} PRIVATE MEARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             MEARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
+endfunction()
+
+add_subdirectory(kinematics)
+add_subdirectory(config)
+add_subdirectory(app)
