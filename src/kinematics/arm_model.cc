@@ -30,13 +30,6 @@ bool Near(double a, double b) { return std::abs(a - b) < 1e-12; }
 
 }  // namespace
 
-bool ArmModel::WithinLimits(const JointVector& q_rad) const {
-  for (int i = 0; i < 3; ++i) {
-    if (!joint_limits_rad[i].Contains(q_rad[i])) return false;
-  }
-  return true;
-}
-
 JointVector ArmModel::Clamp(const JointVector& q_rad) const {
   JointVector out;
   for (int i = 0; i < 3; ++i) {

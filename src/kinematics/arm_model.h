@@ -66,7 +66,10 @@ struct ArmModel {
     return theta4_offset_rad - (q_rad[1] + q_rad[2]);
   }
   /// True when every angle is inside its limit (false for NaN).
-  bool WithinLimits(const JointVector& q_rad) const;
+  bool WithinLimits(const JointVector& q_rad) const {
+    return joint_limits_rad[0].Contains(q_rad[0]) && joint_limits_rad[1].Contains(q_rad[1]) &&
+           joint_limits_rad[2].Contains(q_rad[2]);
+  }
   /// q clamped into the joint limits.
   JointVector Clamp(const JointVector& q_rad) const;
   /// True when the closed-form solver applies: α1 = 90°, α2..α4 = 0,

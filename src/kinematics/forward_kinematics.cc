@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+
 namespace mearm::kinematics {
 
 namespace {
@@ -76,6 +77,51 @@ Eigen::Matrix3d PositionJacobian(const ArmModel& model, const JointVector& q_rad
   ChainGeometry chain;
   ComputeChain(model, q_rad, &chain);
   return PositionJacobian(chain);
+}
+
+PointJacobianEvaluator::PointJacobianEvaluator(const ArmModel& model)
+    : model_(model), planar_(model.HasClosedForm()) {
+  for (int i = 0; i < 4; ++i) {
+    cos_alpha_[i] = std::cos(model.dh[i].alpha_rad);
+    sin_alpha_[i] = std::sin(model.dh[i].alpha_rad);
+  }
+  const double psi4 = model.dh[1].theta_offset_rad + model.dh[2].theta_offset_rad +
+                      model.dh[3].theta_offset_rad + model.theta4_offset_rad;
+  wrist_r_cm_ = model.dh[3].a_cm * std::cos(psi4);
+  wrist_z_cm_ = model.dh[3].a_cm * std::sin(psi4);
+  for (int i = 0; i < 3; ++i) theta_offset_rad_[i] = model.dh[i].theta_offset_rad;
+  a1_cm_ = model.dh[0].a_cm;
+  a2_cm_ = model.dh[1].a_cm;
+  a3_cm_ = model.dh[2].a_cm;
+  d1_cm_ = model.dh[0].d_cm;
+}
+
+void PointJacobianEvaluator::EvaluateGeneral(const JointVector& q, Eigen::Vector3d* p,
+                                             Eigen::Matrix3d* J) const {
+  const auto& dh = model_.dh;
+  // General DH chain with the α trigonometry precomputed.
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d o = Eigen::Vector3d::Zero();
+  Eigen::Vector3d origins[4], axes[4];
+  for (int i = 0; i < 4; ++i) {
+    origins[i] = o;
+    axes[i] = R.col(2);
+    double st, ct;
+    SinCos(RowTheta(model_, q, i), &st, &ct);
+    const double ca = cos_alpha_[i], sa = sin_alpha_[i];
+    Eigen::Matrix3d R_local;
+    R_local << ct, -st * ca, st * sa, st, ct * ca, -ct * sa, 0.0, sa, ca;
+    o += R * Eigen::Vector3d(dh[i].a_cm * ct, dh[i].a_cm * st, dh[i].d_cm);
+    R = R * R_local;
+  }
+  *p = o;
+  if (J) {
+    Eigen::Vector3d col[4];
+    for (int i = 0; i < 4; ++i) col[i] = axes[i].cross(o - origins[i]);
+    J->col(0) = col[0];
+    J->col(1) = col[1] - col[3];
+    J->col(2) = col[2] - col[3];
+  }
 }
 
 }  // namespace mearm::kinematics

@@ -61,9 +61,11 @@ void SolveIterative(const ArmModel& model, const Eigen::Vector3d& p_target, cons
   out->iterations = 0;
   if (o.record_path) out->path_rad.push_back(q0);
 
-  ChainGeometry chain;
-  ComputeChain(model, q0, &chain);
-  Eigen::Vector3d e = p_target - chain.p_BF_B_cm[4];
+  const PointJacobianEvaluator fk(model);
+  Eigen::Vector3d s;
+  Eigen::Matrix3d J;
+  fk.Evaluate(q0, &s, &J);
+  Eigen::Vector3d e = p_target - s;
   double err = e.norm();
   out->initial_error_cm = out->final_error_cm = std::isfinite(err) ? err : 0.0;
 
@@ -74,49 +76,63 @@ void SolveIterative(const ArmModel& model, const Eigen::Vector3d& p_target, cons
     return;
   }
 
+  // Squared norms in the loop: no square root on the iteration's critical path.
+  const bool dls = o.solver == IkSolverKind::kDls;
+  const bool clamp_step = std::isfinite(o.max_step_cm);
+  const double tol2 = o.tolerance_cm * o.tolerance_cm;
+  constexpr double kProgress2 = (1.0 - 1e-3) * (1.0 - 1e-3);  // 0.1% per stall window
   JointVector q = q0;
   Eigen::Vector3d e_prev = e;
-  double best_err = err;
+  double err2 = e.squaredNorm();
+  double best_err2 = err2;
   int best_iter = 0;
   bool limited_since_best = false;
   out->status = IkStatus::kIterationCap;
-  for (int it = 1; err >= o.tolerance_cm; ++it) {
+  for (int it = 1; err2 >= tol2; ++it) {
     if (it > o.max_iterations) {
       out->status = IkStatus::kIterationCap;
       char buf[128];
       std::snprintf(buf, sizeof buf, "no convergence in %d iterations (|e| = %.4f cm)",
-                    o.max_iterations, err);
+                    o.max_iterations, std::sqrt(err2));
       out->message = buf;
       break;
     }
     Eigen::Vector3d ds = o.kp * e + o.kd * (e - e_prev);
-    const double ds_norm = ds.norm();
-    if (ds_norm > o.max_step_cm) ds *= o.max_step_cm / ds_norm;
-    bool limited = false;
-    q = LimitedStep(model, o, PositionJacobian(chain), q, ds, &limited);
-    limited_since_best |= limited;
-    ComputeChain(model, q, &chain);
+    if (clamp_step) {
+      const double ds_norm = ds.norm();
+      if (ds_norm > o.max_step_cm) ds *= o.max_step_cm / ds_norm;
+    }
+    const JointVector dq = dls ? SolveDamped3(J, ds, o.dls_damping) : SolvePseudoInverse3(J, ds, o.sv_cutoff);
+    const JointVector q_next = q + dq;
+    if (model.WithinLimits(q_next)) {
+      q = q_next;
+    } else {
+      bool limited = false;
+      q = LimitedStep(model, o, J, q, ds, &limited);
+      limited_since_best |= limited;
+    }
+    fk.Evaluate(q, &s, &J);
     e_prev = e;
-    e = p_target - chain.p_BF_B_cm[4];
-    err = e.norm();
+    e = p_target - s;
+    err2 = e.squaredNorm();
     out->iterations = it;
     if (o.record_path) out->path_rad.push_back(q);
-    if (err < best_err * (1.0 - 1e-3)) {
-      best_err = err;
+    if (err2 < best_err2 * kProgress2) {
+      best_err2 = err2;
       best_iter = it;
       limited_since_best = false;
     } else if (it - best_iter >= o.stall_iterations) {
       out->status = limited_since_best ? IkStatus::kJointLimit : IkStatus::kUnreachable;
       char buf[160];
-      std::snprintf(buf, sizeof buf, "stalled at |e| = %.3f cm after %d iterations%s", err, it,
+      std::snprintf(buf, sizeof buf, "stalled at |e| = %.3f cm after %d iterations%s", std::sqrt(err2), it,
                     limited_since_best ? ", held by a joint limit" : ", no joint motion reduces it");
       out->message = buf;
       break;
     }
   }
-  if (err < o.tolerance_cm) out->status = IkStatus::kConverged;
+  if (err2 < tol2) out->status = IkStatus::kConverged;
   out->q_rad = q;
-  out->final_error_cm = err;
+  out->final_error_cm = std::sqrt(err2);
 }
 
 IkResult SolvePdPij(const ArmModel& model, const Eigen::Vector3d& p_target,

@@ -79,21 +79,7 @@ Eigen::Matrix3d PseudoInverse3(const Eigen::Matrix3d& A, double cutoff) {
   return pinv;
 }
 
-Eigen::Vector3d SolvePseudoInverse3(const Eigen::Matrix3d& A, const Eigen::Vector3d& b,
-                                    double cutoff) {
-  // M = AᵀA − c²I; positive definite ⇔ σ_min(A) > c ⇔ A⁺ = A⁻¹.
-  const Eigen::Vector3d c0 = A.col(0), c1 = A.col(1), c2 = A.col(2);
-  const double c2sq = cutoff * cutoff;
-  const double m00 = c0.dot(c0) - c2sq, m11 = c1.dot(c1) - c2sq, m22 = c2.dot(c2) - c2sq;
-  const double m01 = c0.dot(c1), m02 = c0.dot(c2), m12 = c1.dot(c2);
-  const double minor2 = m00 * m11 - m01 * m01;
-  const double minor3 = m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02) +
-                        m02 * (m01 * m12 - m11 * m02);
-  if (m00 > 0.0 && minor2 > 0.0 && minor3 > 0.0) {
-    const Eigen::Vector3d r0 = c1.cross(c2), r1 = c2.cross(c0), r2 = c0.cross(c1);
-    const double det = c0.dot(r0);
-    return Eigen::Vector3d(r0.dot(b), r1.dot(b), r2.dot(b)) / det;
-  }
+Eigen::Vector3d SolveTruncatedSvd3(const Eigen::Matrix3d& A, const Eigen::Vector3d& b, double cutoff) {
   const Svd3 svd = ComputeSvd3(A);
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   for (int k = 0; k < 3; ++k) {

@@ -1,5 +1,6 @@
 mearm_add_test(kinematics_test
   SOURCES
+    fast_trig_test.cc
     forward_kinematics_test.cc
     pseudo_inverse_test.cc
     analytic_ik_test.cc

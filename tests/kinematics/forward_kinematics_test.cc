@@ -84,3 +84,42 @@ TEST(Jacobian, MatchesFiniteDifferencesOnGeneralDhTable) {
 
 }  // namespace
 }  // namespace mearm::kinematics
+
+namespace mearm::kinematics {
+namespace {
+
+void ExpectEvaluatorMatchesChain(const ArmModel& m, std::uint64_t seed) {
+  const PointJacobianEvaluator eval(m);
+  std::mt19937_64 rng(seed);
+  for (int k = 0; k < 2000; ++k) {
+    JointVector q;
+    for (int i = 0; i < 3; ++i) q[i] = std::uniform_real_distribution<double>(-3.5, 3.5)(rng);
+    Eigen::Vector3d p;
+    Eigen::Matrix3d J;
+    eval.Evaluate(q, &p, &J);
+    ASSERT_LT((p - EndEffectorPosition(m, q)).norm(), 1e-12);
+    ASSERT_LT((J - PositionJacobian(m, q)).norm(), 1e-12);
+  }
+}
+
+TEST(PointJacobianEvaluator, PlanarFormMatchesTheDhChain) {
+  ArmModel m = PaperArm();
+  ExpectEvaluatorMatchesChain(m, 31);
+  m.dh[0].theta_offset_rad = 0.2;
+  m.dh[1].theta_offset_rad = -0.1;
+  m.dh[2].theta_offset_rad = 0.3;
+  m.theta4_offset_rad = 0.15;
+  ASSERT_TRUE(m.HasClosedForm());
+  ExpectEvaluatorMatchesChain(m, 32);
+}
+
+TEST(PointJacobianEvaluator, GeneralChainMatchesTheDhChain) {
+  ArmModel m = PaperArm();
+  m.dh[1] = {20.0, 0.2, 1.5, -0.3};
+  m.dh[3] = {12.0, 0.3, -0.4, 0.05};
+  ASSERT_FALSE(m.HasClosedForm());
+  ExpectEvaluatorMatchesChain(m, 33);
+}
+
+}  // namespace
+}  // namespace mearm::kinematics
