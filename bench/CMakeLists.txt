@@ -6,3 +6,10 @@ target_include_directories(mearm_kinematics_bench PRIVATE ${orocos_kdl_INCLUDE_D
 target_link_libraries(mearm_kinematics_bench PRIVATE mearm::kinematics benchmark::benchmark
                       ${orocos_kdl_LIBRARIES} mearm::warnings)
 set_target_properties(mearm_kinematics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Smoke run in CTest: every benchmark executes (and every solve succeeds);
+# the timings themselves are read from a Release build, never asserted.
+if(MEARM_BUILD_TESTS)
+  add_test(NAME bench_smoke.kinematics
+           COMMAND mearm_kinematics_bench --benchmark_min_time=0.001)
+endif()

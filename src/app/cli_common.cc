@@ -27,6 +27,25 @@ int RunCli(int argc, const char* const* argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty()) {
+      // The first bare word names the command: say so when it is not one.
+      for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--config") {
+          ++i;
+        } else if (!arg.empty() && arg[0] != '-') {
+          try {
+            app.get_subcommand(arg);
+          } catch (const CLI::OptionNotFound&) {
+            std::string names;
+            for (const CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
+            std::cerr << "mearm: unknown command '" << arg << "' (commands: " << names << ")\n";
+            return kExitUsage;
+          }
+          break;
+        }
+      }
+    }
     std::string sub;
     for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
     std::cerr << "mearm" << sub << ": " << e.what() << " (see mearm" << sub << " --help)\n";

@@ -29,12 +29,17 @@ PlaneGeometry Plane(const ArmModel& m) {
           m.dh[3].a_cm * std::cos(psi4), m.dh[3].a_cm * std::sin(psi4)};
 }
 
-// Wraps angle by multiples of 2π into [lo, hi] when possible, else to (−π, π].
+// Wraps an angle in (−3π, 3π) by a multiple of 2π into [lo, hi] when
+// possible, else into (−π, π].
 double WrapInto(double angle, const Interval& limit) {
-  double a = std::remainder(angle, 2.0 * kPi);
-  for (double shift : {0.0, 2.0 * kPi, -2.0 * kPi}) {
-    if (limit.Contains(a + shift)) return a + shift;
-  }
+  double a = angle;
+  if (a > kPi) a -= 2.0 * kPi;
+  if (a > kPi) a -= 2.0 * kPi;
+  if (a <= -kPi) a += 2.0 * kPi;
+  if (a <= -kPi) a += 2.0 * kPi;
+  if (limit.Contains(a)) return a;
+  if (limit.Contains(a + 2.0 * kPi)) return a + 2.0 * kPi;
+  if (limit.Contains(a - 2.0 * kPi)) return a - 2.0 * kPi;
   return a;
 }
 
@@ -61,10 +66,9 @@ double ReachExcess(const ArmModel& model, const Eigen::Vector3d& p_BE_B_cm) {
   return best;
 }
 
-std::vector<JointVector> ClosedFormSolutions(const ArmModel& model,
-                                             const Eigen::Vector3d& p_BE_B_cm) {
+SolutionSet ClosedFormSolutions(const ArmModel& model, const Eigen::Vector3d& p_BE_B_cm) {
   const PlaneGeometry g = Plane(model);
-  std::vector<JointVector> out;
+  SolutionSet out;
   if (!p_BE_B_cm.allFinite()) return out;
   const double base = std::atan2(p_BE_B_cm.y(), p_BE_B_cm.x());
   for (double sign : {1.0, -1.0}) {
@@ -74,10 +78,11 @@ std::vector<JointVector> ClosedFormSolutions(const ArmModel& model,
     if (std::abs(c3) > 1.0 + 1e-12) continue;
     c3 = std::clamp(c3, -1.0, 1.0);
     const double phi1 = sign > 0 ? base : base + kPi;
+    const double acos_c3 = std::acos(c3), s3 = std::sqrt(std::max(0.0, 1.0 - c3 * c3));
+    const double to_wrist = std::atan2(z_w, r_w);
     for (double elbow : {-1.0, 1.0}) {
-      const double phi3 = elbow * std::acos(c3);
-      const double phi2 =
-          std::atan2(z_w, r_w) - std::atan2(g.a3 * std::sin(phi3), g.a2 + g.a3 * std::cos(phi3));
+      const double phi3 = elbow * acos_c3;
+      const double phi2 = to_wrist - std::atan2(g.a3 * elbow * s3, g.a2 + g.a3 * c3);
       JointVector q(phi1 - model.dh[0].theta_offset_rad, phi2 - model.dh[1].theta_offset_rad,
                     phi3 - model.dh[2].theta_offset_rad);
       for (int i = 0; i < 3; ++i) q[i] = WrapInto(q[i], model.joint_limits_rad[i]);
@@ -92,7 +97,10 @@ IkResult SolveAnalytic(const ArmModel& model, const Eigen::Vector3d& p_BE_B_cm,
                        const JointVector& q_start_rad, const IkOptions& options) {
   IkResult result;
   result.q_rad = q_start_rad;
-  result.initial_error_cm = (p_BE_B_cm - EndEffectorPosition(model, q_start_rad)).norm();
+  const PointJacobianEvaluator fk(model);
+  Eigen::Vector3d s;
+  fk.Evaluate(q_start_rad, &s, nullptr);
+  result.initial_error_cm = (p_BE_B_cm - s).norm();
   if (options.record_path) result.path_rad.push_back(q_start_rad);
   const TargetCheck check = CheckTarget(model, p_BE_B_cm);
   if (!check.ok()) {
@@ -102,7 +110,7 @@ IkResult SolveAnalytic(const ArmModel& model, const Eigen::Vector3d& p_BE_B_cm,
     return result;
   }
   double best = std::numeric_limits<double>::infinity();
-  for (const JointVector& q : ClosedFormSolutions(model, p_BE_B_cm)) {
+  for (const JointVector& q : check.solutions) {
     if (!model.WithinLimits(q)) continue;
     const double d = (q - q_start_rad).squaredNorm();
     if (d < best) {
@@ -112,7 +120,8 @@ IkResult SolveAnalytic(const ArmModel& model, const Eigen::Vector3d& p_BE_B_cm,
   }
   result.iterations = 1;
   if (options.record_path) result.path_rad.push_back(result.q_rad);
-  result.final_error_cm = (p_BE_B_cm - EndEffectorPosition(model, result.q_rad)).norm();
+  fk.Evaluate(result.q_rad, &s, nullptr);
+  result.final_error_cm = (p_BE_B_cm - s).norm();
   result.status = IkStatus::kConverged;
   return result;
 }

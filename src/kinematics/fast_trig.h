@@ -57,4 +57,25 @@ inline void SinCos(double x, double* sin_out, double* cos_out) {
   *cos_out = ca * cr - sa * sr;
 }
 
+/// Largest |x| SinCosSmall accepts.
+constexpr double kSmallAngleMaxRad = 0.0625;
+
+/// sin and cos of |x| ≤ kSmallAngleMaxRad: Taylor terms to x⁷ and x⁸
+/// (truncation below 4e-17 and 3e-19), in Estrin's scheme for a short chain.
+inline void SinCosSmall(double x, double* sin_out, double* cos_out) {
+  const double z = x * x, z2 = z * z;
+  *sin_out = x + (x * z) * ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040));
+  *cos_out = (1.0 - 0.5 * z) + z2 * ((1.0 / 24 - z * (1.0 / 720)) + z2 * (1.0 / 40320));
+}
+
+/// Two doubles in one SSE2 register (GCC/Clang vector extension).
+using Double2 = double __attribute__((vector_size(16)));
+
+/// SinCosSmall on both lanes at once.
+inline void SinCosSmall2(Double2 x, Double2* sin_out, Double2* cos_out) {
+  const Double2 z = x * x, z2 = z * z;
+  *sin_out = x + (x * z) * ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040));
+  *cos_out = (1.0 - 0.5 * z) + z2 * ((1.0 / 24 - z * (1.0 / 720)) + z2 * (1.0 / 40320));
+}
+
 }  // namespace mearm::kinematics

@@ -3,6 +3,7 @@
 /// Forward kinematics of the DH chain and the geometric position Jacobian.
 
 #include <array>
+#include <cmath>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -52,6 +53,16 @@ class PointJacobianEvaluator {
       EvaluateGeneral(q_rad, p_BE_B_cm, J);
     }
   }
+
+  /// True for the closed-form (planar) class.
+  bool planar() const { return planar_; }
+
+  /// Planar models: the constants of r = a1 + a2·cos φ2 + a3·cos(φ2+φ3) + wrist_r
+  /// and z = d1 + a2·sin φ2 + a3·sin(φ2+φ3) + wrist_z (cm).
+  struct Planar {
+    double a1_cm, a2_cm, a3_cm, d1_cm, wrist_r_cm, wrist_z_cm;
+  };
+  Planar planar_geometry() const { return {a1_cm_, a2_cm_, a3_cm_, d1_cm_, wrist_r_cm_, wrist_z_cm_}; }
 
  private:
   void EvaluatePlanar(const JointVector& q, Eigen::Vector3d* p, Eigen::Matrix3d* J) const {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kinematics/fast_trig.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/pseudo_inverse.h"
 #include "kinematics/target_check.h"
@@ -50,6 +51,193 @@ JointVector LimitedStep(const ArmModel& model, const IkOptions& o, const Eigen::
   return model.Clamp(q + dq);
 }
 
+// The stop rule shared by both loops, on squared errors (no square root on
+// the iteration's path): converged below the tolerance; iteration cap; or a
+// stall, |e| not 0.1% lower within stall_iterations, reported as a joint
+// limit when a limit was active since the last progress, else unreachable.
+class StopRule {
+ public:
+  StopRule(const IkOptions& o, double err2)
+      : o_(o), tol2_(o.tolerance_cm * o.tolerance_cm), best_err2_(err2) {}
+
+  bool Converged(double err2) const { return err2 < tol2_; }
+
+  // Before step `it`: true (and status set) when the cap is reached.
+  bool CapReached(int it, double err2, IkResult* out) const {
+    if (it <= o_.max_iterations) return false;
+    out->status = IkStatus::kIterationCap;
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "no convergence in %d iterations (|e| = %.4f cm)", o_.max_iterations,
+                  std::sqrt(err2));
+    out->message = buf;
+    return true;
+  }
+
+  // After step `it` reached err2: true (and status set) when stalled.
+  bool Stalled(int it, double err2, bool limited, IkResult* out) {
+    constexpr double kProgress2 = (1.0 - 1e-3) * (1.0 - 1e-3);
+    limited_since_best_ |= limited;
+    if (err2 < best_err2_ * kProgress2) {
+      best_err2_ = err2;
+      best_iter_ = it;
+      limited_since_best_ = false;
+      return false;
+    }
+    if (it - best_iter_ < o_.stall_iterations) return false;
+    out->status = limited_since_best_ ? IkStatus::kJointLimit : IkStatus::kUnreachable;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "stalled at |e| = %.3f cm after %d iterations%s", std::sqrt(err2), it,
+                  limited_since_best_ ? ", held by a joint limit" : ", no joint motion reduces it");
+    out->message = buf;
+    return true;
+  }
+
+ private:
+  const IkOptions& o_;
+  double tol2_;
+  double best_err2_;
+  int best_iter_ = 0;
+  bool limited_since_best_ = false;
+};
+
+// Any model, PD-PIJ or DLS, in Eigen fixed-size types.
+double GenericLoop(const ArmModel& model, const PointJacobianEvaluator& fk, const Eigen::Vector3d& p_target,
+                   const IkOptions& o, IkResult* out) {
+  JointVector q = out->q_rad;
+  Eigen::Vector3d s;
+  Eigen::Matrix3d J;
+  fk.Evaluate(q, &s, &J);
+  Eigen::Vector3d e = p_target - s, e_prev = e;
+  double err2 = e.squaredNorm();
+  StopRule rule(o, err2);
+  const bool clamp_step = std::isfinite(o.max_step_cm);
+  for (int it = 1; !rule.Converged(err2); ++it) {
+    if (rule.CapReached(it, err2, out)) break;
+    Eigen::Vector3d ds = o.kp * e + o.kd * (e - e_prev);
+    if (clamp_step && ds.norm() > o.max_step_cm) ds *= o.max_step_cm / ds.norm();
+    JointVector q_next = q + Invert(o, J, ds);
+    bool limited = false;
+    if (!model.WithinLimits(q_next)) q_next = LimitedStep(model, o, J, q, ds, &limited);
+    q = q_next;
+    fk.Evaluate(q, &s, &J);
+    e_prev = e;
+    e = p_target - s;
+    err2 = e.squaredNorm();
+    out->iterations = it;
+    if (o.record_path) out->path_rad.push_back(q);
+    if (rule.Stalled(it, err2, limited, out)) break;
+  }
+  out->q_rad = q;
+  return err2;
+}
+
+// Moves (sin, cos) of an angle by d by angle addition; a step beyond the
+// small-angle range is recomputed from the new angle.
+inline void RotateTrig(double d, double new_angle_rad, double* s, double* c) {
+  if (std::abs(d) <= kSmallAngleMaxRad) [[likely]] {
+    double sd, cd;
+    SinCosSmall(d, &sd, &cd);
+    const double s0 = *s, c0 = *c;
+    *s = s0 * cd + c0 * sd;
+    *c = c0 * cd - s0 * sd;
+  } else {
+    SinCos(new_angle_rad, s, c);
+  }
+}
+
+// PD-PIJ on the closed-form (planar) class, in scalars. J is block-diagonal
+// in the arm frame (tangential, radial, up): J = R_z(φ1) · diag(r, B) with B
+// the 2×2 planar Jacobian, so its singular values are |r| and those of B,
+// and J⁺Δs = (Δs_tan / r, B⁻¹ (Δs_rad, Δs_z)) exactly whenever every singular
+// value exceeds the cutoff (checked by Sylvester's criterion on BᵀB − c²I);
+// otherwise the step goes through the general SVD. The sin/cos of φ1, φ2 and
+// φ2 + φ3 are carried from one iterate to the next by angle addition.
+double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
+                       const Eigen::Vector3d& p_target, const IkOptions& o, IkResult* out) {
+  const PointJacobianEvaluator::Planar g = fk.planar_geometry();
+  const double kp = o.kp, kd = o.kd, cut2 = o.sv_cutoff * o.sv_cutoff;
+  const double off1 = model.dh[0].theta_offset_rad, off2 = model.dh[1].theta_offset_rad;
+  const double off23 = off2 + model.dh[2].theta_offset_rad;
+  const double tx = p_target.x(), ty = p_target.y(), tz = p_target.z();
+  const bool clamp_step = std::isfinite(o.max_step_cm);
+  JointVector q = out->q_rad;
+  double s1, c1, s2, c2, s23, c23;
+  SinCos(q[0] + off1, &s1, &c1);
+  SinCos(q[1] + off2, &s2, &c2);
+  SinCos(q[1] + q[2] + off23, &s23, &c23);
+
+  double r, ex, ey, ez;
+  const auto evaluate = [&] {
+    r = g.a1_cm + g.a2_cm * c2 + g.a3_cm * c23 + g.wrist_r_cm;
+    ex = tx - r * c1;
+    ey = ty - r * s1;
+    ez = tz - (g.d1_cm + g.a2_cm * s2 + g.a3_cm * s23 + g.wrist_z_cm);
+    return ex * ex + ey * ey + ez * ez;
+  };
+  double err2 = evaluate();
+  double px = ex, py = ey, pz = ez;  // e of the previous iterate
+  StopRule rule(o, err2);
+  for (int it = 1; !rule.Converged(err2); ++it) {
+    if (rule.CapReached(it, err2, out)) break;
+    double dsx = kp * ex + kd * (ex - px), dsy = kp * ey + kd * (ey - py), dsz = kp * ez + kd * (ez - pz);
+    if (clamp_step) {
+      const double n = std::sqrt(dsx * dsx + dsy * dsy + dsz * dsz);
+      if (n > o.max_step_cm) {
+        const double k = o.max_step_cm / n;
+        dsx *= k, dsy *= k, dsz *= k;
+      }
+    }
+    const double dr3 = -g.a3_cm * s23, dr2 = -g.a2_cm * s2 + dr3;
+    const double dz3 = g.a3_cm * c23, dz2 = g.a2_cm * c2 + dz3;
+    const double g11 = dr2 * dr2 + dz2 * dz2 - cut2, g22 = dr3 * dr3 + dz3 * dz3 - cut2;
+    const double g12 = dr2 * dr3 + dz2 * dz3;
+    const auto full_jacobian = [&] {
+      Eigen::Matrix3d J;
+      J << -r * s1, dr2 * c1, dr3 * c1, r * c1, dr2 * s1, dr3 * s1, 0.0, dz2, dz3;
+      return J;
+    };
+    JointVector q_next;
+    if (r * r > cut2 && g11 > 0.0 && g11 * g22 - g12 * g12 > 0.0) [[likely]] {
+      const double ds_tan = c1 * dsy - s1 * dsx, ds_rad = c1 * dsx + s1 * dsy;
+      const double inv_det = 1.0 / (dr2 * dz3 - dr3 * dz2);
+      q_next << q[0] + ds_tan / r, q[1] + (dz3 * ds_rad - dr3 * dsz) * inv_det,
+          q[2] + (dr2 * dsz - dz2 * ds_rad) * inv_det;
+    } else {
+      q_next = q + SolveTruncatedSvd3(full_jacobian(), Eigen::Vector3d(dsx, dsy, dsz), o.sv_cutoff);
+    }
+    bool limited = false;
+    if (!model.WithinLimits(q_next)) [[unlikely]] {
+      q_next = LimitedStep(model, o, full_jacobian(), q, Eigen::Vector3d(dsx, dsy, dsz), &limited);
+    }
+    const double d1 = q_next[0] - q[0], d2 = q_next[1] - q[1], d23 = d2 + q_next[2] - q[2];
+    if (std::abs(d1) <= kSmallAngleMaxRad && std::abs(d2) <= kSmallAngleMaxRad &&
+        std::abs(d23) <= kSmallAngleMaxRad) [[likely]] {
+      // (φ1, φ2) in one register pair, φ2 + φ3 in the other.
+      Double2 sd, cd, sd23, cd23;
+      SinCosSmall2(Double2{d1, d2}, &sd, &cd);
+      SinCosSmall2(Double2{d23, d23}, &sd23, &cd23);
+      const Double2 s0{s1, s2}, c0{c1, c2};
+      const Double2 sn = s0 * cd + c0 * sd, cn = c0 * cd - s0 * sd;
+      s1 = sn[0], s2 = sn[1], c1 = cn[0], c2 = cn[1];
+      const double s23_0 = s23;
+      s23 = s23_0 * cd23[0] + c23 * sd23[0];
+      c23 = c23 * cd23[0] - s23_0 * sd23[0];
+    } else {
+      RotateTrig(d1, q_next[0] + off1, &s1, &c1);
+      RotateTrig(d2, q_next[1] + off2, &s2, &c2);
+      RotateTrig(d23, q_next[1] + q_next[2] + off23, &s23, &c23);
+    }
+    q = q_next;
+    px = ex, py = ey, pz = ez;
+    err2 = evaluate();
+    out->iterations = it;
+    if (o.record_path) out->path_rad.push_back(q);
+    if (rule.Stalled(it, err2, limited, out)) break;
+  }
+  out->q_rad = q;
+  return err2;
+}
+
 }  // namespace
 
 void SolveIterative(const ArmModel& model, const Eigen::Vector3d& p_target, const JointVector& q0,
@@ -59,15 +247,14 @@ void SolveIterative(const ArmModel& model, const Eigen::Vector3d& p_target, cons
   out->message.clear();
   out->q_rad = q0;
   out->iterations = 0;
+  out->status = IkStatus::kIterationCap;
   if (o.record_path) out->path_rad.push_back(q0);
 
   const PointJacobianEvaluator fk(model);
   Eigen::Vector3d s;
-  Eigen::Matrix3d J;
-  fk.Evaluate(q0, &s, &J);
-  Eigen::Vector3d e = p_target - s;
-  double err = e.norm();
-  out->initial_error_cm = out->final_error_cm = std::isfinite(err) ? err : 0.0;
+  fk.Evaluate(q0, &s, nullptr);
+  const double err0 = (p_target - s).norm();
+  out->initial_error_cm = out->final_error_cm = std::isfinite(err0) ? err0 : 0.0;
 
   const TargetCheck check = CheckTarget(model, p_target);
   if (!check.ok()) {
@@ -75,63 +262,13 @@ void SolveIterative(const ArmModel& model, const Eigen::Vector3d& p_target, cons
     out->message = check.message;
     return;
   }
-
-  // Squared norms in the loop: no square root on the iteration's critical path.
-  const bool dls = o.solver == IkSolverKind::kDls;
-  const bool clamp_step = std::isfinite(o.max_step_cm);
-  const double tol2 = o.tolerance_cm * o.tolerance_cm;
-  constexpr double kProgress2 = (1.0 - 1e-3) * (1.0 - 1e-3);  // 0.1% per stall window
-  JointVector q = q0;
-  Eigen::Vector3d e_prev = e;
-  double err2 = e.squaredNorm();
-  double best_err2 = err2;
-  int best_iter = 0;
-  bool limited_since_best = false;
-  out->status = IkStatus::kIterationCap;
-  for (int it = 1; err2 >= tol2; ++it) {
-    if (it > o.max_iterations) {
-      out->status = IkStatus::kIterationCap;
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "no convergence in %d iterations (|e| = %.4f cm)",
-                    o.max_iterations, std::sqrt(err2));
-      out->message = buf;
-      break;
-    }
-    Eigen::Vector3d ds = o.kp * e + o.kd * (e - e_prev);
-    if (clamp_step) {
-      const double ds_norm = ds.norm();
-      if (ds_norm > o.max_step_cm) ds *= o.max_step_cm / ds_norm;
-    }
-    const JointVector dq = dls ? SolveDamped3(J, ds, o.dls_damping) : SolvePseudoInverse3(J, ds, o.sv_cutoff);
-    const JointVector q_next = q + dq;
-    if (model.WithinLimits(q_next)) {
-      q = q_next;
-    } else {
-      bool limited = false;
-      q = LimitedStep(model, o, J, q, ds, &limited);
-      limited_since_best |= limited;
-    }
-    fk.Evaluate(q, &s, &J);
-    e_prev = e;
-    e = p_target - s;
-    err2 = e.squaredNorm();
-    out->iterations = it;
-    if (o.record_path) out->path_rad.push_back(q);
-    if (err2 < best_err2 * kProgress2) {
-      best_err2 = err2;
-      best_iter = it;
-      limited_since_best = false;
-    } else if (it - best_iter >= o.stall_iterations) {
-      out->status = limited_since_best ? IkStatus::kJointLimit : IkStatus::kUnreachable;
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "stalled at |e| = %.3f cm after %d iterations%s", std::sqrt(err2), it,
-                    limited_since_best ? ", held by a joint limit" : ", no joint motion reduces it");
-      out->message = buf;
-      break;
-    }
+  const double err2 = fk.planar() && o.solver == IkSolverKind::kPdPij
+                          ? PlanarPdPijLoop(model, fk, p_target, o, out)
+                          : GenericLoop(model, fk, p_target, o, out);
+  if (err2 < o.tolerance_cm * o.tolerance_cm) {
+    out->status = IkStatus::kConverged;
+    out->message.clear();
   }
-  if (err2 < tol2) out->status = IkStatus::kConverged;
-  out->q_rad = q;
   out->final_error_cm = std::sqrt(err2);
 }
 

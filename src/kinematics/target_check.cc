@@ -53,7 +53,8 @@ TargetCheck CheckTarget(const ArmModel& model, const Eigen::Vector3d& p_BE_B_cm)
     return check;
   }
   if (!model.HasClosedForm()) return check;
-  const std::vector<JointVector> solutions = ClosedFormSolutions(model, p_BE_B_cm);
+  check.solutions = ClosedFormSolutions(model, p_BE_B_cm);
+  const SolutionSet& solutions = check.solutions;
   if (solutions.empty()) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.2f cm", ReachExcess(model, p_BE_B_cm));

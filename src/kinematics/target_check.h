@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include "kinematics/analytic_ik.h"
 #include "kinematics/arm_model.h"
 #include "kinematics/ik_types.h"
 
@@ -16,6 +17,8 @@ struct TargetCheck {
   /// kConverged means "solvable"; otherwise kOutsideBox, kUnreachable or kJointLimit.
   IkStatus status = IkStatus::kConverged;
   std::string message;
+  /// The closed-form solutions (limits not applied), when the model has them.
+  SolutionSet solutions;
   bool ok() const { return status == IkStatus::kConverged; }
 };
 

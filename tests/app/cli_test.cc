@@ -1,1 +1,125 @@
+// End-to-end tests of the `mearm` executable: output, JSON, files and exit codes.
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
+
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+using Json = nlohmann::json;
+
+const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
+const std::string kSource = MEARM_SOURCE_DIR;
+
+CommandResult Mearm(const std::string& args) { return RunCommand(kMearm + " " + args); }
+
+void ExpectOneLineError(const CommandResult& r, int code, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_EQ(r.ErrLines(), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+TEST(Cli, HelpListsCommands) {
+  const CommandResult r = Mearm("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("fk"), std::string::npos);
+  EXPECT_NE(r.out.find("ik"), std::string::npos);
+  EXPECT_EQ(Mearm("ik --help").exit_code, 0);
+  EXPECT_NE(Mearm("ik --help").out.find("--solver"), std::string::npos);
+}
+
+TEST(Cli, FkJsonOfTheInitialPose) {
+  const CommandResult r = Mearm("fk 120 93 -132 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_NEAR(j["x_cm"].get<double>(), -20.157, 1e-3);
+  EXPECT_NEAR(j["y_cm"].get<double>(), 34.912, 1e-3);
+  EXPECT_NEAR(j["z_cm"].get<double>(), 19.946, 1e-3);
+  EXPECT_EQ(Json::parse(Mearm("fk 120 93 -132 --json --frames").out)["frames"].size(), 5u);
+}
+
+TEST(Cli, IkJsonConvergesAndRoundTripsThroughFk) {
+  const CommandResult r = Mearm("ik -10.99 49.70 12.73 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["status"], "converged");
+  ASSERT_EQ(j["q_deg"].size(), 3u);
+  EXPECT_GE(j["iterations"].get<int>(), 55);
+  EXPECT_LT(j["final_error_cm"].get<double>(), 0.032);
+  const CommandResult fk = Mearm("fk " + j["q_deg"][0].dump() + " " + j["q_deg"][1].dump() + " " +
+                                 j["q_deg"][2].dump() + " --json");
+  const Json p = Json::parse(fk.out);
+  EXPECT_NEAR(p["x_cm"].get<double>(), -10.99, 0.032);
+  EXPECT_NEAR(p["y_cm"].get<double>(), 49.70, 0.032);
+  EXPECT_NEAR(p["z_cm"].get<double>(), 12.73, 0.032);
+}
+
+TEST(Cli, IkSolversAgree) {
+  for (const char* solver : {"pdpij", "dls", "analytic"}) {
+    const CommandResult r = Mearm(std::string("ik 2.03 48.57 12.73 --json --solver ") + solver);
+    ASSERT_EQ(r.exit_code, 0) << solver << ": " << r.err;
+    const Json j = Json::parse(r.out);
+    EXPECT_NEAR(j["q_deg"][0].get<double>(), 87.6, 0.2) << solver;
+    EXPECT_NEAR(j["q_deg"][1].get<double>(), 59.8, 0.2) << solver;
+    EXPECT_NEAR(j["q_deg"][2].get<double>(), -109.5, 0.2) << solver;
+  }
+}
+
+TEST(Cli, IkPathWritesEveryIteration) {
+  const std::string path = ::testing::TempDir() + "/ik_path.csv";
+  const CommandResult r = Mearm("ik 8.08 46.71 12.73 --from 120 93 -132 --json --path " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int iterations = Json::parse(r.out)["iterations"];
+  const std::string csv = ReadFile(path);
+  int lines = 0;
+  for (char c : csv) lines += c == '\n';
+  EXPECT_EQ(lines, iterations + 2);  // header + iteration 0..N
+  EXPECT_EQ(csv.rfind("target,iteration,theta1_deg", 0), 0u);
+  EXPECT_NE(csv.find("\n0,0,120.000000,93.000000,-132.000000,39.000000,"), std::string::npos);
+}
+
+TEST(Cli, IkBatchOnThePaperTargets) {
+  const CommandResult r = Mearm("ik --batch " + kSource + "/scenes/paper12_targets.csv --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  ASSERT_EQ(j["results"].size(), 15u);
+  for (const Json& row : j["results"]) EXPECT_EQ(row["status"], "converged") << row.dump();
+  EXPECT_EQ(j["results"][0]["name"], "M1");
+}
+
+TEST(Cli, UnreachableTargetIsOneLineAndExitOne) {
+  const CommandResult far = Mearm("ik 40 60 10 --json");
+  ExpectOneLineError(far, 1, "unreachable");
+  EXPECT_EQ(Json::parse(far.out)["status"], "unreachable");
+  ExpectOneLineError(Mearm("ik 50 40 20"), 1, "outside the workspace box");
+  ExpectOneLineError(Mearm("ik 0 25 10"), 1, "theta3");
+}
+
+TEST(Cli, BadArgumentsAreOneLineAndExitTwo) {
+  ExpectOneLineError(Mearm("ik 1 2"), 2, "mearm ik:");
+  ExpectOneLineError(Mearm("fk a b c"), 2, "mearm fk:");
+  ExpectOneLineError(Mearm("ik 0 40 20 --solver newton"), 2, "newton");
+  ExpectOneLineError(Mearm("ik 0 40 20 --from 170 93 -132"), 2, "start pose");
+  ExpectOneLineError(Mearm("--config /nonexistent.yaml fk 1 2 3"), 2, "/nonexistent.yaml");
+  ExpectOneLineError(Mearm("ik --batch /nonexistent.csv"), 2, "/nonexistent.csv");
+  ExpectOneLineError(Mearm("ik 0 40 20 --path /nonexistent/dir/p.csv"), 2, "/nonexistent/dir/p.csv");
+  ExpectOneLineError(Mearm("frobnicate"), 2, "frobnicate");
+  ExpectOneLineError(Mearm(""), 2, "mearm");
+}
+
+TEST(Cli, BadConfigFileNamesTheField) {
+  const std::string path = ::testing::TempDir() + "/bad_arm.yaml";
+  std::ofstream(path) << "ik:\n  kp: fast\n";
+  ExpectOneLineError(Mearm("--config " + path + " ik 0 40 20"), 2, "ik.kp");
+}
+
+TEST(Cli, BadBatchRowNamesTheLine) {
+  const std::string path = ::testing::TempDir() + "/bad_targets.csv";
+  std::ofstream(path) << "name,x_cm,y_cm,z_cm\nA,0,40,20\nB,0,forty,20\n";
+  ExpectOneLineError(Mearm("ik --batch " + path), 2, "bad_targets.csv:3");
+}
+
+}  // namespace
+}  // namespace mearm::testing

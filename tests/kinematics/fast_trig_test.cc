@@ -30,3 +30,41 @@ TEST(SinCos, ExactAtZero) {
 
 }  // namespace
 }  // namespace mearm::kinematics
+
+namespace mearm::kinematics {
+namespace {
+
+TEST(SinCosSmall, MatchesTheLibraryOnItsRange) {
+  double worst = 0;
+  for (int k = -100000; k <= 100000; ++k) {
+    const double x = kSmallAngleMaxRad * k / 100000.0;
+    double s, c;
+    SinCosSmall(x, &s, &c);
+    worst = std::max({worst, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+  }
+  EXPECT_LE(worst, 2.3e-16);
+}
+
+}  // namespace
+}  // namespace mearm::kinematics
+
+namespace mearm::kinematics {
+namespace {
+
+TEST(SinCosSmall2, EqualsTheScalarFormLaneByLane) {
+  for (int k = -1000; k <= 1000; ++k) {
+    const double a = kSmallAngleMaxRad * k / 1000.0, b = -0.5 * a;
+    Double2 s, c;
+    SinCosSmall2(Double2{a, b}, &s, &c);
+    double sa, ca, sb, cb;
+    SinCosSmall(a, &sa, &ca);
+    SinCosSmall(b, &sb, &cb);
+    ASSERT_EQ(s[0], sa);
+    ASSERT_EQ(c[0], ca);
+    ASSERT_EQ(s[1], sb);
+    ASSERT_EQ(c[1], cb);
+  }
+}
+
+}  // namespace
+}  // namespace mearm::kinematics

@@ -1,6 +1,7 @@
 #include "kinematics/iterative_ik.h"
 
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -228,6 +229,42 @@ TEST(IkOptions, RejectsUnusableValues) {
   o = {};
   o.max_iterations = 0;
   EXPECT_THROW(SolveIk(PaperArm(), {0, 40, 20}, PaperArm().initial_q_rad, o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mearm::kinematics
+
+namespace mearm::kinematics {
+namespace {
+
+// The planar fast loop and the general loop run the same iteration: on a
+// model nudged out of the closed-form class by 2e-12 cm they give the same
+// iterates.
+TEST(PdPij, PlanarAndGeneralLoopsAgree) {
+  const ArmModel planar = PaperArm();
+  ArmModel general = PaperArm();
+  general.dh[1].d_cm = 2e-12;
+  ASSERT_TRUE(planar.HasClosedForm());
+  ASSERT_FALSE(general.HasClosedForm());
+  std::mt19937_64 rng(51);
+  int compared = 0;
+  while (compared < 500) {
+    JointVector q;
+    for (int i = 0; i < 3; ++i) {
+      q[i] = std::uniform_real_distribution<double>(planar.joint_limits_rad[i].lo, planar.joint_limits_rad[i].hi)(rng);
+    }
+    const Eigen::Vector3d p = EndEffectorPosition(planar, q);
+    if (!planar.workspace.Contains(p)) continue;
+    const IkResult a = SolvePdPij(planar, p, planar.initial_q_rad, {});
+    const IkResult b = SolvePdPij(general, p, planar.initial_q_rad, {});
+    ASSERT_EQ(a.status, b.status);
+    ASSERT_EQ(a.iterations, b.iterations);
+    ASSERT_EQ(a.path_rad.size(), b.path_rad.size());
+    for (std::size_t k = 0; k < a.path_rad.size(); ++k) {
+      ASSERT_LT((a.path_rad[k] - b.path_rad[k]).cwiseAbs().maxCoeff(), 1e-9) << "iterate " << k;
+    }
+    ++compared;
+  }
 }
 
 }  // namespace

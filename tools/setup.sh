@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# mearm-twin setup: installs the Debian 12 packages the project needs, builds,
+# and runs the main job or the test suite.
+#
+#   bash tools/setup.sh run    # install, build (Release), run the main job
+#   bash tools/setup.sh test   # install, build with ASan+UBSan, run every test
+#   bash tools/setup.sh build  # install and build only
+#   bash tools/setup.sh deps   # install packages only
+#
+# Run as root (or with sudo available). Build folders: build/ and build-asan/.
+set -euo pipefail
+
+mode=${1:-run}
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+jobs=${MEARM_JOBS:-2}
+
+# One line per capability, so each later issue adds its own.
+packages=(
+  build-essential cmake pkg-config                 # toolchain
+  libeigen3-dev                                    # kinematics
+  libyaml-cpp-dev                                  # config
+  libcli11-dev nlohmann-json3-dev                  # app
+  libgtest-dev libgmock-dev                        # tests
+  libbenchmark-dev liborocos-kdl-dev               # bench (KDL is the IK peer)
+)
+
+install_packages() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]} == 0)); then
+    echo "setup: all ${#packages[@]} packages present"
+    return
+  fi
+  local sudo=""
+  if [[ $(id -u) -ne 0 ]]; then
+    command -v sudo >/dev/null || { echo "setup: run as root to install: ${missing[*]}" >&2; exit 1; }
+    sudo=sudo
+  fi
+  echo "setup: installing ${missing[*]}"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+configure_and_build() {  # $1 = build dir, then extra cmake arguments
+  local dir=$1
+  shift
+  cmake -S . -B "$dir" "$@"
+  cmake --build "$dir" -j "$jobs"
+}
+
+case "$mode" in
+  deps)
+    install_packages
+    ;;
+  build)
+    install_packages
+    configure_and_build build -DCMAKE_BUILD_TYPE=Release
+    ;;
+  run)
+    install_packages
+    configure_and_build build -DCMAKE_BUILD_TYPE=Release
+    echo
+    echo "== mearm ik: the paper's 12 targets (Table 5, z = 12.73 cm) and 3 bins, from the initial pose =="
+    ./build/bin/mearm ik --batch scenes/paper12_targets.csv
+    ;;
+  test)
+    install_packages
+    configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEARM_SANITIZE=ON
+    ctest --test-dir build-asan --output-on-failure -j "$jobs"
+    ;;
+  *)
+    echo "usage: bash tools/setup.sh [run|test|build|deps]" >&2
+    exit 2
+    ;;
+esac
