@@ -15,8 +15,9 @@ double RowTheta(const ArmModel& model, const JointVector& q_rad, int i) {
 
 // Local transform of DH row i: rotation columns and translation.
 void RowTransform(const DhRow& row, double theta_rad, Eigen::Matrix3d* R, Eigen::Vector3d* t) {
-  const double ct = std::cos(theta_rad), st = std::sin(theta_rad);
-  const double ca = std::cos(row.alpha_rad), sa = std::sin(row.alpha_rad);
+  double ct, st, ca, sa;
+  SinCos(theta_rad, &st, &ct);
+  SinCos(row.alpha_rad, &sa, &ca);
   *R << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,    //
       0.0, sa, ca;
@@ -42,9 +43,9 @@ void ComputeChain(const ArmModel& model, const JointVector& q_rad, ChainGeometry
 }
 
 Eigen::Vector3d EndEffectorPosition(const ArmModel& model, const JointVector& q_rad) {
-  ChainGeometry chain;
-  ComputeChain(model, q_rad, &chain);
-  return chain.p_BF_B_cm[4];
+  Eigen::Vector3d p;
+  PointJacobianEvaluator(model).Evaluate(q_rad, &p, nullptr);
+  return p;
 }
 
 std::array<Eigen::Isometry3d, 5> FramePoses(const ArmModel& model, const JointVector& q_rad) {
@@ -74,21 +75,21 @@ Eigen::Matrix3d PositionJacobian(const ChainGeometry& chain) {
 }
 
 Eigen::Matrix3d PositionJacobian(const ArmModel& model, const JointVector& q_rad) {
-  ChainGeometry chain;
-  ComputeChain(model, q_rad, &chain);
-  return PositionJacobian(chain);
+  Eigen::Vector3d p;
+  Eigen::Matrix3d J;
+  PointJacobianEvaluator(model).Evaluate(q_rad, &p, &J);
+  return J;
 }
 
 PointJacobianEvaluator::PointJacobianEvaluator(const ArmModel& model)
     : model_(model), planar_(model.HasClosedForm()) {
-  for (int i = 0; i < 4; ++i) {
-    cos_alpha_[i] = std::cos(model.dh[i].alpha_rad);
-    sin_alpha_[i] = std::sin(model.dh[i].alpha_rad);
-  }
+  for (int i = 0; i < 4; ++i) SinCos(model.dh[i].alpha_rad, &sin_alpha_[i], &cos_alpha_[i]);
   const double psi4 = model.dh[1].theta_offset_rad + model.dh[2].theta_offset_rad +
                       model.dh[3].theta_offset_rad + model.theta4_offset_rad;
-  wrist_r_cm_ = model.dh[3].a_cm * std::cos(psi4);
-  wrist_z_cm_ = model.dh[3].a_cm * std::sin(psi4);
+  double s4, c4;
+  SinCos(psi4, &s4, &c4);
+  wrist_r_cm_ = model.dh[3].a_cm * c4;
+  wrist_z_cm_ = model.dh[3].a_cm * s4;
   for (int i = 0; i < 3; ++i) theta_offset_rad_[i] = model.dh[i].theta_offset_rad;
   a1_cm_ = model.dh[0].a_cm;
   a2_cm_ = model.dh[1].a_cm;

@@ -160,11 +160,12 @@ double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
   const double off23 = off2 + model.dh[2].theta_offset_rad;
   const double tx = p_target.x(), ty = p_target.y(), tz = p_target.z();
   const bool clamp_step = std::isfinite(o.max_step_cm);
-  JointVector q = out->q_rad;
+  const auto& lim = model.joint_limits_rad;
+  double q0 = out->q_rad[0], q1 = out->q_rad[1], q2 = out->q_rad[2];
   double s1, c1, s2, c2, s23, c23;
-  SinCos(q[0] + off1, &s1, &c1);
-  SinCos(q[1] + off2, &s2, &c2);
-  SinCos(q[1] + q[2] + off23, &s23, &c23);
+  SinCos(q0 + off1, &s1, &c1);
+  SinCos(q1 + off2, &s2, &c2);
+  SinCos(q1 + q2 + off23, &s23, &c23);
 
   double r, ex, ey, ez;
   const auto evaluate = [&] {
@@ -196,20 +197,26 @@ double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
       J << -r * s1, dr2 * c1, dr3 * c1, r * c1, dr2 * s1, dr3 * s1, 0.0, dz2, dz3;
       return J;
     };
-    JointVector q_next;
+    // Joint angles live in scalars: no store/reload on the iteration's chain.
+    double n0, n1, n2;
     if (r * r > cut2 && g11 > 0.0 && g11 * g22 - g12 * g12 > 0.0) [[likely]] {
       const double ds_tan = c1 * dsy - s1 * dsx, ds_rad = c1 * dsx + s1 * dsy;
       const double inv_det = 1.0 / (dr2 * dz3 - dr3 * dz2);
-      q_next << q[0] + ds_tan / r, q[1] + (dz3 * ds_rad - dr3 * dsz) * inv_det,
-          q[2] + (dr2 * dsz - dz2 * ds_rad) * inv_det;
+      n0 = q0 + ds_tan / r;
+      n1 = q1 + (dz3 * ds_rad - dr3 * dsz) * inv_det;
+      n2 = q2 + (dr2 * dsz - dz2 * ds_rad) * inv_det;
     } else {
-      q_next = q + SolveTruncatedSvd3(full_jacobian(), Eigen::Vector3d(dsx, dsy, dsz), o.sv_cutoff);
+      const JointVector dq = SolveTruncatedSvd3(full_jacobian(), Eigen::Vector3d(dsx, dsy, dsz), o.sv_cutoff);
+      n0 = q0 + dq[0], n1 = q1 + dq[1], n2 = q2 + dq[2];
     }
     bool limited = false;
-    if (!model.WithinLimits(q_next)) [[unlikely]] {
-      q_next = LimitedStep(model, o, full_jacobian(), q, Eigen::Vector3d(dsx, dsy, dsz), &limited);
+    if (!(lim[0].Contains(n0) && lim[1].Contains(n1) && lim[2].Contains(n2))) [[unlikely]] {
+      const JointVector qn = LimitedStep(model, o, full_jacobian(), JointVector(q0, q1, q2),
+                                         Eigen::Vector3d(dsx, dsy, dsz), &limited);
+      n0 = qn[0], n1 = qn[1], n2 = qn[2];
     }
-    const double d1 = q_next[0] - q[0], d2 = q_next[1] - q[1], d23 = d2 + q_next[2] - q[2];
+    const double d1 = n0 - q0, d2 = n1 - q1, d23 = d2 + (n2 - q2);
+    q0 = n0, q1 = n1, q2 = n2;
     if (std::abs(d1) <= kSmallAngleMaxRad && std::abs(d2) <= kSmallAngleMaxRad &&
         std::abs(d23) <= kSmallAngleMaxRad) [[likely]] {
       // (φ1, φ2) in one register pair, φ2 + φ3 in the other.
@@ -223,18 +230,17 @@ double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
       s23 = s23_0 * cd23[0] + c23 * sd23[0];
       c23 = c23 * cd23[0] - s23_0 * sd23[0];
     } else {
-      RotateTrig(d1, q_next[0] + off1, &s1, &c1);
-      RotateTrig(d2, q_next[1] + off2, &s2, &c2);
-      RotateTrig(d23, q_next[1] + q_next[2] + off23, &s23, &c23);
+      RotateTrig(d1, q0 + off1, &s1, &c1);
+      RotateTrig(d2, q1 + off2, &s2, &c2);
+      RotateTrig(d23, q1 + q2 + off23, &s23, &c23);
     }
-    q = q_next;
     px = ex, py = ey, pz = ez;
     err2 = evaluate();
     out->iterations = it;
-    if (o.record_path) out->path_rad.push_back(q);
+    if (o.record_path) out->path_rad.emplace_back(q0, q1, q2);
     if (rule.Stalled(it, err2, limited, out)) break;
   }
-  out->q_rad = q;
+  out->q_rad = JointVector(q0, q1, q2);
   return err2;
 }
 

@@ -16,12 +16,22 @@ JointVector RandomWithinLimits(const ArmModel& m, std::mt19937_64& rng) {
   return q;
 }
 
+// The reference: the DH chain as 4×4 products, and the geometric Jacobian
+// z_{i−1} × (p_E − p_{i−1}) from it (the paper's formula).
+Eigen::Vector3d ChainFk(const ArmModel& m, const JointVector& q) { return FramePoses(m, q)[4].translation(); }
+Eigen::Matrix3d ChainJacobian(const ArmModel& m, const JointVector& q) {
+  ChainGeometry chain;
+  ComputeChain(m, q, &chain);
+  return PositionJacobian(chain);
+}
+
 TEST(ForwardKinematics, InitialPoseMatchesPaper) {
   const ArmModel m = PaperArm();
-  const Eigen::Vector3d s = EndEffectorPosition(m, m.initial_q_rad);
-  EXPECT_NEAR(s.x(), -20.157, 1e-3);
-  EXPECT_NEAR(s.y(), 34.912, 1e-3);
-  EXPECT_NEAR(s.z(), 19.946, 1e-3);
+  for (const Eigen::Vector3d& s : {EndEffectorPosition(m, m.initial_q_rad), ChainFk(m, m.initial_q_rad)}) {
+    EXPECT_NEAR(s.x(), -20.157, 1e-3);
+    EXPECT_NEAR(s.y(), 34.912, 1e-3);
+    EXPECT_NEAR(s.z(), 19.946, 1e-3);
+  }
   EXPECT_NEAR(RadToDeg(m.Theta4(m.initial_q_rad)), 39.0, 1e-12);
 }
 
@@ -58,12 +68,12 @@ void ExpectJacobianMatchesFiniteDifferences(const ArmModel& m, std::uint64_t see
   const double h = 1e-6;
   for (int k = 0; k < 1000; ++k) {
     const JointVector q = RandomWithinLimits(m, rng);
-    const Eigen::Matrix3d J = PositionJacobian(m, q);
+    const Eigen::Matrix3d J = ChainJacobian(m, q);
     for (int i = 0; i < 3; ++i) {
       JointVector qp = q, qm = q;
       qp[i] += h;
       qm[i] -= h;
-      const Eigen::Vector3d fd = (EndEffectorPosition(m, qp) - EndEffectorPosition(m, qm)) / (2 * h);
+      const Eigen::Vector3d fd = (ChainFk(m, qp) - ChainFk(m, qm)) / (2 * h);
       ASSERT_LT((J.col(i) - fd).norm(), 1e-6 * (1.0 + fd.norm())) << "joint " << i << " sample " << k;
     }
   }
@@ -97,8 +107,10 @@ void ExpectEvaluatorMatchesChain(const ArmModel& m, std::uint64_t seed) {
     Eigen::Vector3d p;
     Eigen::Matrix3d J;
     eval.Evaluate(q, &p, &J);
-    ASSERT_LT((p - EndEffectorPosition(m, q)).norm(), 1e-12);
-    ASSERT_LT((J - PositionJacobian(m, q)).norm(), 1e-12);
+    ASSERT_LT((p - ChainFk(m, q)).norm(), 1e-12);
+    ASSERT_LT((J - ChainJacobian(m, q)).norm(), 1e-12);
+    ASSERT_EQ(EndEffectorPosition(m, q), p);
+    ASSERT_EQ(PositionJacobian(m, q), J);
   }
 }
 
