@@ -68,6 +68,7 @@ TEST(PdPij, ReproducesTable6RouteSequence) {
   JointVector q = m.initial_q_rad;
   Eigen::Vector3d previous_target = EndEffectorPosition(m, q);
   double sum_ideal_initial = 0, sum_initial = 0, sum_final = 0, sum_iterations = 0;
+  int min_it = 1 << 30, max_it = 0;
   for (int k = 0; k < 24; ++k) {
     const Eigen::Vector3d target =
         k % 2 == 0 ? PaperObjects()[k / 2].p() : PaperBins()[k / 8].p();  // 4 objects per colour
@@ -80,13 +81,15 @@ TEST(PdPij, ReproducesTable6RouteSequence) {
     sum_initial += r.initial_error_cm;
     sum_final += r.final_error_cm;
     sum_iterations += r.iterations;
+    min_it = std::min(min_it, r.iterations);
+    max_it = std::max(max_it, r.iterations);
     q = r.q_rad;
   }
   EXPECT_NEAR(sum_ideal_initial / 24, 24.99, 0.01);  // Table 6: 24.99 cm, with z = 12.73
   EXPECT_NEAR(sum_initial / 24, 24.99, 0.04);
   EXPECT_NEAR(sum_final / 24, 0.0305, 0.0305 * 0.05);  // Table 6: 0.0305 cm
-  std::printf("  24 routes: mean initial %.3f cm, mean final %.4f cm, mean %.1f iterations\n",
-              sum_initial / 24, sum_final / 24, sum_iterations / 24);
+  std::printf("  24 routes: mean initial %.3f cm, mean final %.4f cm, %d..%d iterations (mean %.1f)\n",
+              sum_initial / 24, sum_final / 24, min_it, max_it, sum_iterations / 24);
   RecordProperty("table6_mean_iterations", std::to_string(sum_iterations / 24));
 }
 
