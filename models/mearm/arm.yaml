@@ -34,4 +34,5 @@ ik:
   sv_cutoff: 0.001       # cm/rad; singular values at or below are dropped from J+
   dls_damping: 2.0       # cm/rad; lambda of damped least squares
   max_step_cm: .inf      # clamp of |ds| per iteration; .inf = the paper's step
+  max_joint_step_deg: 10  # longest joint motion per iteration; the paper's targets never reach it
   stall_iterations: 25   # stop as blocked after this many iterations without 0.1% progress

@@ -116,7 +116,7 @@ void ReadModel(const Reader& r, const YAML::Node& root, kinematics::ArmModel* m)
 void ReadIk(const Reader& r, const YAML::Node& ik, kinematics::IkOptions* o) {
   r.RequireMap(ik, "ik",
                {"solver", "kp", "kd", "tolerance_cm", "max_iterations", "sv_cutoff", "dls_damping",
-                "max_step_cm", "stall_iterations"});
+                "max_step_cm", "max_joint_step_deg", "stall_iterations"});
   if (ik["solver"]) {
     const std::string name = ik["solver"].as<std::string>();
     const auto kind = kinematics::ParseSolverKind(name);
@@ -129,6 +129,7 @@ void ReadIk(const Reader& r, const YAML::Node& ik, kinematics::IkOptions* o) {
   r.MaybeNumber(ik, "sv_cutoff", "ik.", &o->sv_cutoff);
   r.MaybeNumber(ik, "dls_damping", "ik.", &o->dls_damping);
   r.MaybeNumber(ik, "max_step_cm", "ik.", &o->max_step_cm);
+  r.MaybeNumber(ik, "max_joint_step_deg", "ik.", &o->max_joint_step_deg);
   if (ik["max_iterations"]) o->max_iterations = r.Integer(ik["max_iterations"], "ik.max_iterations");
   if (ik["stall_iterations"]) o->stall_iterations = r.Integer(ik["stall_iterations"], "ik.stall_iterations");
 }

@@ -48,6 +48,8 @@ void IkOptions::Validate() const {
   if (!(std::isfinite(dls_damping) && dls_damping > 0.0))
     fail("dls_damping must be > 0, got " + std::to_string(dls_damping));
   if (!(max_step_cm > 0.0)) fail("max_step_cm must be > 0, got " + std::to_string(max_step_cm));
+  if (!(max_joint_step_deg > 0.0))
+    fail("max_joint_step_deg must be > 0, got " + std::to_string(max_joint_step_deg));
   if (stall_iterations < 1) fail("stall_iterations must be >= 1, got " + std::to_string(stall_iterations));
 }
 

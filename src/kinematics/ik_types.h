@@ -45,6 +45,10 @@ struct IkOptions {
   double dls_damping = 2.0;      ///< λ of damped least squares (cm/rad)
   /// Clamp |Δs| per iteration (cm); infinity = the paper's unclamped step.
   double max_step_cm = std::numeric_limits<double>::infinity();
+  /// Largest joint motion per iteration (deg): a longer step is shortened,
+  /// direction kept, so the servo path never jumps (near a singularity J⁺
+  /// can ask for radians). The paper's targets never reach it.
+  double max_joint_step_deg = 10.0;
   /// Stop as blocked when |e| has not dropped by 0.1% in this many iterations.
   int stall_iterations = 25;
   /// Record every iteration's joint angles in IkResult::path_rad.

@@ -1,5 +1,6 @@
 #include "kinematics/iterative_ik.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -17,13 +18,19 @@ Eigen::Vector3d Invert(const IkOptions& o, const Eigen::Matrix3d& J, const Eigen
                                         : SolvePseudoInverse3(J, ds, o.sv_cutoff);
 }
 
+// Shortens dq so that no joint moves more than max_rad, direction kept.
+JointVector ShortenStep(const JointVector& dq, double max_rad) {
+  const double largest = dq.cwiseAbs().maxCoeff();
+  return largest > max_rad ? JointVector(dq * (max_rad / largest)) : dq;
+}
+
 // One limited step: joints that would leave their interval are pinned to the
 // bound and the remaining ones re-solved for what is left of Δs.
 JointVector LimitedStep(const ArmModel& model, const IkOptions& o, const Eigen::Matrix3d& J,
                         const JointVector& q, const Eigen::Vector3d& ds, bool* limited) {
   Eigen::Matrix3d J_free = J;
   Eigen::Vector3d ds_left = ds;
-  JointVector dq = Invert(o, J_free, ds_left);
+  JointVector dq = ShortenStep(Invert(o, J_free, ds_left), DegToRad(o.max_joint_step_deg));
   bool pinned[3] = {false, false, false};
   *limited = false;
   for (int pass = 0; pass < 3; ++pass) {
@@ -48,7 +55,7 @@ JointVector LimitedStep(const ArmModel& model, const IkOptions& o, const Eigen::
       if (!pinned[i]) dq[i] = dq_free[i];
     }
   }
-  return model.Clamp(q + dq);
+  return model.Clamp(q + ShortenStep(dq, DegToRad(o.max_joint_step_deg)));
 }
 
 // The stop rule shared by both loops, on squared errors (no square root on
@@ -111,11 +118,12 @@ double GenericLoop(const ArmModel& model, const PointJacobianEvaluator& fk, cons
   double err2 = e.squaredNorm();
   StopRule rule(o, err2);
   const bool clamp_step = std::isfinite(o.max_step_cm);
+  const double max_step_rad = DegToRad(o.max_joint_step_deg);
   for (int it = 1; !rule.Converged(err2); ++it) {
     if (rule.CapReached(it, err2, out)) break;
     Eigen::Vector3d ds = o.kp * e + o.kd * (e - e_prev);
     if (clamp_step && ds.norm() > o.max_step_cm) ds *= o.max_step_cm / ds.norm();
-    JointVector q_next = q + Invert(o, J, ds);
+    JointVector q_next = q + ShortenStep(Invert(o, J, ds), max_step_rad);
     bool limited = false;
     if (!model.WithinLimits(q_next)) q_next = LimitedStep(model, o, J, q, ds, &limited);
     q = q_next;
@@ -160,6 +168,7 @@ double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
   const double off23 = off2 + model.dh[2].theta_offset_rad;
   const double tx = p_target.x(), ty = p_target.y(), tz = p_target.z();
   const bool clamp_step = std::isfinite(o.max_step_cm);
+  const double max_step_rad = DegToRad(o.max_joint_step_deg);
   const auto& lim = model.joint_limits_rad;
   double q0 = out->q_rad[0], q1 = out->q_rad[1], q2 = out->q_rad[2];
   double s1, c1, s2, c2, s23, c23;
@@ -198,17 +207,23 @@ double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
       return J;
     };
     // Joint angles live in scalars: no store/reload on the iteration's chain.
-    double n0, n1, n2;
+    double dq0, dq1, dq2;
     if (r * r > cut2 && g11 > 0.0 && g11 * g22 - g12 * g12 > 0.0) [[likely]] {
       const double ds_tan = c1 * dsy - s1 * dsx, ds_rad = c1 * dsx + s1 * dsy;
       const double inv_det = 1.0 / (dr2 * dz3 - dr3 * dz2);
-      n0 = q0 + ds_tan / r;
-      n1 = q1 + (dz3 * ds_rad - dr3 * dsz) * inv_det;
-      n2 = q2 + (dr2 * dsz - dz2 * ds_rad) * inv_det;
+      dq0 = ds_tan / r;
+      dq1 = (dz3 * ds_rad - dr3 * dsz) * inv_det;
+      dq2 = (dr2 * dsz - dz2 * ds_rad) * inv_det;
     } else {
       const JointVector dq = SolveTruncatedSvd3(full_jacobian(), Eigen::Vector3d(dsx, dsy, dsz), o.sv_cutoff);
-      n0 = q0 + dq[0], n1 = q1 + dq[1], n2 = q2 + dq[2];
+      dq0 = dq[0], dq1 = dq[1], dq2 = dq[2];
     }
+    const double largest = std::max({std::abs(dq0), std::abs(dq1), std::abs(dq2)});
+    if (largest > max_step_rad) [[unlikely]] {
+      const double k = max_step_rad / largest;
+      dq0 *= k, dq1 *= k, dq2 *= k;
+    }
+    double n0 = q0 + dq0, n1 = q1 + dq1, n2 = q2 + dq2;
     bool limited = false;
     if (!(lim[0].Contains(n0) && lim[1].Contains(n1) && lim[2].Contains(n2))) [[unlikely]] {
       const JointVector qn = LimitedStep(model, o, full_jacobian(), JointVector(q0, q1, q2),

@@ -39,6 +39,7 @@ TEST(ArmConfig, ShippedFileEqualsBuiltInDefaults) {
   EXPECT_DOUBLE_EQ(shipped.ik.dls_damping, o.dls_damping);
   EXPECT_EQ(shipped.ik.max_step_cm, o.max_step_cm);
   EXPECT_EQ(shipped.ik.stall_iterations, o.stall_iterations);
+  EXPECT_DOUBLE_EQ(shipped.ik.max_joint_step_deg, o.max_joint_step_deg);
 }
 
 TEST(ArmConfig, PartialFileOverridesOnlyWhatItNames) {

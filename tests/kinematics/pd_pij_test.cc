@@ -19,9 +19,14 @@ void ExpectSaneResult(const ArmModel& m, const IkResult& r) {
   ASSERT_TRUE(r.q_rad.allFinite());
   ASSERT_TRUE(m.WithinLimits(r.q_rad));
   ASSERT_TRUE(std::isfinite(r.final_error_cm));
-  for (const JointVector& q : r.path_rad) {
-    ASSERT_TRUE(q.allFinite());
-    ASSERT_TRUE(m.WithinLimits(q));
+  for (std::size_t k = 0; k < r.path_rad.size(); ++k) {
+    ASSERT_TRUE(r.path_rad[k].allFinite());
+    ASSERT_TRUE(m.WithinLimits(r.path_rad[k]));
+    // The servo path never jumps: at most max_joint_step_deg per iteration.
+    if (k > 0) {
+      ASSERT_LE((r.path_rad[k] - r.path_rad[k - 1]).cwiseAbs().maxCoeff(),
+                DegToRad(IkOptions{}.max_joint_step_deg) + 1e-12);
+    }
   }
 }
 
@@ -186,17 +191,37 @@ TEST(PdPij, SlidesAlongALimitInsteadOfSticking) {
   EXPECT_GT(at_limit, 1) << "the path never touched the θ2 limit: the test does not exercise it";
 }
 
-TEST(PdPij, SingularStartDoesNotProduceNaN) {
-  // Stretched arm (θ3 = 0) pointing straight up: the planar Jacobian has rank 1.
+TEST(PdPij, SingularStartConvergesWithoutNaN) {
+  // Stretched arm (θ3 = 0) pointing straight up: the arm-plane Jacobian has
+  // rank 1 and the truncated pseudoinverse must still lead away from it.
   ArmModel m = PaperArm();
   m.joint_limits_rad = {Interval{-kPi, kPi}, Interval{-kPi, kPi}, Interval{-kPi, kPi}};
   const JointVector q0(DegToRad(90), DegToRad(90), 0.0);
-  const IkResult r = SolvePdPij(m, {0, 40, 30}, q0, {});
-  ExpectSaneResult(m, r);
-  EXPECT_EQ(r.status, IkStatus::kConverged) << r.message;
-  // A target straight along the singular direction (further up) is unreachable.
-  const IkResult up = SolvePdPij(m, {0, 20, 60}, JointVector(DegToRad(90), DegToRad(60), 0.0), {});
-  ExpectSaneResult(m, up);
+  for (const auto& t : PaperObjects()) {
+    const IkResult r = SolvePdPij(m, t.p(), q0, {});
+    ExpectSaneResult(m, r);
+    EXPECT_EQ(r.status, IkStatus::kConverged) << t.name << ": " << r.message;
+  }
+}
+
+TEST(PdPij, TargetAtTheSingularReachBoundaryEndsWithAStatus) {
+  // A target on the outer boundary of reach is a singular configuration
+  // (θ3 = 0): the iteration slows as σ → 0 but must end converged or with a
+  // status, never NaN.
+  ArmModel m = PaperArm();
+  m.joint_limits_rad = {Interval{-kPi, kPi}, Interval{-kPi, kPi}, Interval{-kPi, kPi}};
+  for (double elevation_deg : {10.0, 30.0, 45.0}) {
+    const Eigen::Vector3d p = EndEffectorPosition(m, JointVector(DegToRad(90), DegToRad(elevation_deg), 0.0));
+    if (!m.workspace.Contains(p)) continue;
+    const IkResult r = SolvePdPij(m, p, m.initial_q_rad, {});
+    ExpectSaneResult(m, r);
+    EXPECT_TRUE(r.status == IkStatus::kConverged || r.status == IkStatus::kUnreachable)
+        << ToString(r.status) << ": " << r.message;
+    EXPECT_LT(r.iterations, IkOptions{}.max_iterations) << "ran to the cap";
+    if (r.status == IkStatus::kConverged) {
+      EXPECT_LT(r.final_error_cm, IkOptions{}.tolerance_cm);
+    }
+  }
 }
 
 TEST(PdPij, IterationCapIsReported) {

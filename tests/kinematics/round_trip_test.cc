@@ -37,7 +37,7 @@ TEST_P(RoundTrip, FkOfIkReturnsTheTarget) {
   const ArmModel m = PaperArm();
   IkOptions o;
   o.solver = GetParam();
-  o.record_path = false;
+  o.record_path = true;
   const double tol = o.solver == IkSolverKind::kAnalytic ? 1e-9 : o.tolerance_cm;
   int converged = 0;
   double worst_angle_gap_deg = 0;
@@ -47,6 +47,12 @@ TEST_P(RoundTrip, FkOfIkReturnsTheTarget) {
     ASSERT_TRUE(m.WithinLimits(r.q_rad));
     ASSERT_EQ(r.status, IkStatus::kConverged) << FormatPointCm(p) << ": " << r.message;
     ASSERT_LT((EndEffectorPosition(m, r.q_rad) - p).norm(), tol) << FormatPointCm(p);
+    if (o.solver != IkSolverKind::kAnalytic) {
+      for (std::size_t k = 1; k < r.path_rad.size(); ++k) {
+        ASSERT_TRUE(m.WithinLimits(r.path_rad[k]));
+        ASSERT_LE((r.path_rad[k] - r.path_rad[k - 1]).cwiseAbs().maxCoeff(), DegToRad(o.max_joint_step_deg) + 1e-12);
+      }
+    }
     ++converged;
     // Closed form and iteration agree: the iterate is one of the exact solutions.
     double gap = 1e9;
