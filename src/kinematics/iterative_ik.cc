@@ -293,24 +293,28 @@ void SolveIterative(const ArmModel& model, const Eigen::Vector3d& p_target, cons
   out->final_error_cm = std::sqrt(err2);
 }
 
-IkResult SolvePdPij(const ArmModel& model, const Eigen::Vector3d& p_target,
-                    const JointVector& q0, const IkOptions& options) {
+namespace {
+
+IkResult SolveWith(IkSolverKind kind, const ArmModel& model, const Eigen::Vector3d& p_target,
+                   const JointVector& q0, const IkOptions& options) {
   IkOptions o = options;
-  o.solver = IkSolverKind::kPdPij;
+  o.solver = kind;
   IkResult r;
   r.path_rad.reserve(128);
   SolveIterative(model, p_target, q0, o, &r);
   return r;
 }
 
+}  // namespace
+
+IkResult SolvePdPij(const ArmModel& model, const Eigen::Vector3d& p_target,
+                    const JointVector& q0, const IkOptions& options) {
+  return SolveWith(IkSolverKind::kPdPij, model, p_target, q0, options);
+}
+
 IkResult SolveDls(const ArmModel& model, const Eigen::Vector3d& p_target, const JointVector& q0,
                   const IkOptions& options) {
-  IkOptions o = options;
-  o.solver = IkSolverKind::kDls;
-  IkResult r;
-  r.path_rad.reserve(128);
-  SolveIterative(model, p_target, q0, o, &r);
-  return r;
+  return SolveWith(IkSolverKind::kDls, model, p_target, q0, options);
 }
 
 }  // namespace mearm::kinematics
