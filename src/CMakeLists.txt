@@ -1,5 +1,11 @@
 # One library per capability; dependencies point one way:
-#   kinematics (Eigen)  <-  config (yaml-cpp)  <-  app (CLI11, nlohmann-json)
+#   kinematics (Eigen)   vision (OpenCV)
+#        \                 /
+#         sim (MuJoCo) ----      sim_render (GL: OSMesa | EGL)
+#              \                  /
+#   config (yaml-cpp) <- app (CLI11, nlohmann-json)
 add_subdirectory(kinematics)
+add_subdirectory(vision)
+add_subdirectory(sim)
 add_subdirectory(config)
 add_subdirectory(app)

@@ -19,6 +19,9 @@ jobs=${MEARM_JOBS:-2}
 packages=(
   build-essential cmake pkg-config                 # toolchain
   libeigen3-dev                                    # kinematics
+  libopencv-dev                                    # vision
+  libmujoco-dev libosmesa6-dev                     # sim, sim/render (offscreen GL)
+  libmujoco-samples                                # mujoco-simulate, to view models
   libyaml-cpp-dev                                  # config
   libcli11-dev nlohmann-json3-dev                  # app
   libgtest-dev libgmock-dev                        # tests

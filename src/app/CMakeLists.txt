@@ -1,12 +1,15 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
 
 # The CLI's commands as a library, so tests can drive them in-process too.
 mearm_add_library(cli
   SOURCES
     cli_common.cc
     cmd_kinematics.cc
-  DEPS mearm::kinematics mearm::config CLI11::CLI11 nlohmann_json::nlohmann_json)
+    cmd_vision.cc
+  DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render CLI11::CLI11
+       nlohmann_json::nlohmann_json opencv_imgcodecs)
 
 add_executable(mearm main.cc)
 target_link_libraries(mearm PRIVATE mearm::cli mearm::warnings)

@@ -20,6 +20,7 @@ int RunCli(int argc, const char* const* argv) {
       ->check(CLI::ExistingFile);
   CommandBody selected;
   RegisterKinematicsCommands(app, global, &selected);
+  RegisterVisionCommands(app, global, &selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

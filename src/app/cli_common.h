@@ -36,6 +36,9 @@ using CommandBody = std::function<int()>;
 /// Registers the kinematics commands `fk` and `ik`.
 void RegisterKinematicsCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
+/// Registers `render` and `detect`.
+void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
 /// Parses argv and runs the chosen subcommand; returns the exit code.
 int RunCli(int argc, const char* const* argv);
 

@@ -1,0 +1,63 @@
+<!--
+  The sorting cell without objects: table, the three placement bins of paper
+  Table 2, lights and the overhead camera. Scenes include it after the arm.
+  Metres; world = robot base frame B, table top z = 0.
+-->
+<mujoco model="sorting_cell">
+  <visual>
+    <global offwidth="640" offheight="480"/>
+    <quality offsamples="0" shadowsize="2048"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.4 0.4 0.4" specular="0 0 0"/>
+    <map znear="0.01" zfar="5"/>
+  </visual>
+
+  <asset>
+    <material name="table" rgba="0.55 0.55 0.55 1" specular="0.05"/>
+    <material name="bin" rgba="0.93 0.93 0.9 1" specular="0.05"/>
+    <material name="red" rgba="0.80 0.08 0.08 1" specular="0.1"/>
+    <material name="green" rgba="0.10 0.60 0.18 1" specular="0.1"/>
+    <material name="blue" rgba="0.08 0.20 0.80 1" specular="0.1"/>
+  </asset>
+
+  <default>
+    <default class="cell">
+      <geom condim="3" friction="0.8 0.005 0.0001"/>
+      <default class="bin_wall">
+        <geom type="box" material="bin" size="0.03 0.003 0.008"/>
+      </default>
+      <!-- 2 cm diameter, 1 cm tall cylinder, about 4 g (PLA). -->
+      <default class="object">
+        <geom type="cylinder" size="0.01 0.005" mass="0.004" condim="4" friction="1 0.005 0.0001"
+              solref="0.004 1" priority="1"/>
+      </default>
+    </default>
+  </default>
+
+  <worldbody>
+    <light name="key" pos="0 0.45 1.2" dir="0 0 -1" diffuse="0.5 0.5 0.5" specular="0 0 0"
+           castshadow="false"/>
+    <geom name="table" class="cell" type="box" pos="0 0.3 -0.01" size="0.6 0.5 0.01" material="table"/>
+    <!-- Overhead camera (Logitech C310, 640x480): 52 cm above the table, centred on
+         (-0.5, 44) cm, looking straight down; image right = +x, image up = +y. -->
+    <camera name="overhead" pos="-0.005 0.44 0.52" xyaxes="1 0 0 0 1 0" fovy="32.2"/>
+    <!-- Placement bins, centred on the Table 2 positions (x, y) = (-20, 35 | 45 | 55) cm. -->
+    <body name="bin_red" pos="-0.20 0.35 0" childclass="cell">
+      <geom class="bin_wall" pos="0 0.03 0.008"/>
+      <geom class="bin_wall" pos="0 -0.03 0.008"/>
+      <geom class="bin_wall" pos="0.03 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.03 0 0.008" euler="0 0 1.5707963"/>
+    </body>
+    <body name="bin_green" pos="-0.20 0.45 0" childclass="cell">
+      <geom class="bin_wall" pos="0 0.03 0.008"/>
+      <geom class="bin_wall" pos="0 -0.03 0.008"/>
+      <geom class="bin_wall" pos="0.03 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.03 0 0.008" euler="0 0 1.5707963"/>
+    </body>
+    <body name="bin_blue" pos="-0.20 0.55 0" childclass="cell">
+      <geom class="bin_wall" pos="0 0.03 0.008"/>
+      <geom class="bin_wall" pos="0 -0.03 0.008"/>
+      <geom class="bin_wall" pos="0.03 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.03 0 0.008" euler="0 0 1.5707963"/>
+    </body>
+  </worldbody>
+</mujoco>

@@ -1,0 +1,178 @@
+// `mearm render` and `mearm detect`: the twin's overhead camera and the
+// colour detection pipeline from the command line.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/cli_common.h"
+#include "config/vision_config.h"
+#include "sim/camera.h"
+#include "sim/render/offscreen_renderer.h"
+#include "sim/scene.h"
+#include "vision/detector.h"
+
+namespace mearm::app {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// The shipped overhead camera (scenes/table.xml), for frames without a scene.
+vision::PinholeCamera ShippedCamera(int width_px, int height_px) {
+  return vision::OverheadCamera({-0.5, 44.0, 52.0}, 32.2, width_px, height_px);
+}
+
+struct RenderArgs {
+  std::string scene;
+  std::string layout;
+  std::string out;
+  std::string ids_out;
+  std::string truth_out;
+  std::string camera = "overhead";
+  std::vector<double> pose_deg;
+};
+
+struct DetectArgs {
+  std::string image;
+  std::string profile = "default";
+  std::string overlay;
+  std::string mapping = "pinhole";
+  std::string calibration;
+  double object_height_cm = 1.0;
+  bool json = false;
+};
+
+std::unique_ptr<sim::Twin> LoadScene(const RenderArgs& a) {
+  if (!a.scene.empty() && !a.layout.empty()) throw UsageError("render: give --scene or --layout, not both");
+  try {
+    if (!a.layout.empty()) return sim::LoadLayoutScene(sim::LoadLayout(a.layout), a.layout);
+    return sim::Twin::LoadFile(sim::ResolveScenePath(a.scene.empty() ? "paper12" : a.scene));
+  } catch (const sim::SimError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void WriteImage(const std::string& path, const cv::Mat& image, const char* what) {
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, image);
+  } catch (const cv::Exception&) {
+    ok = false;
+  }
+  if (!ok) throw UsageError(std::string(what) + " " + path + ": cannot write the image (check the folder and the extension)");
+}
+
+int RunRender(const GlobalOptions& global, const RenderArgs& a) {
+  if (a.out.empty()) throw UsageError("render: --out FRAME.png is required");
+  const config::ArmConfig cfg = global.LoadConfig();
+  std::unique_ptr<sim::Twin> twin = LoadScene(a);
+  sim::ArmPose pose;
+  pose.q_rad = cfg.model.initial_q_rad;
+  if (!a.pose_deg.empty()) {
+    pose.q_rad = Eigen::Vector3d(a.pose_deg[0], a.pose_deg[1], a.pose_deg[2]) * (kinematics::kPi / 180.0);
+  }
+  pose.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
+  twin->SetArmPose(pose);
+  const int w = twin->model()->vis.global.offwidth, h = twin->model()->vis.global.offheight;
+  sim::OffscreenRenderer renderer(twin->model(), std::min(w, 640), std::min(h, 480));
+  WriteImage(a.out, renderer.RenderBgr(twin->model(), twin->data(), a.camera), "--out");
+  if (!a.ids_out.empty()) {
+    cv::Mat ids = renderer.RenderBodyIds(twin->model(), twin->data(), a.camera), ids16;
+    ids.convertTo(ids16, CV_16U, 1.0, 1.0);  // body id + 1, 0 = nothing
+    WriteImage(a.ids_out, ids16, "--ids");
+  }
+  if (!a.truth_out.empty()) {
+    const vision::PinholeCamera cam = sim::CameraFromModel(twin->model(), twin->data(), a.camera, renderer.width(), renderer.height());
+    Json objects = Json::array();
+    for (const sim::ObjectState& o : twin->Objects()) {
+      Eigen::Vector2d uv;
+      cam.PointToPixel(o.p_B_cm + Eigen::Vector3d(0, 0, 0.5), &uv);
+      objects.push_back({{"name", o.name}, {"color", o.color}, {"body_id", o.body_id}, {"x_cm", o.p_B_cm.x()},
+                         {"y_cm", o.p_B_cm.y()}, {"z_cm", o.p_B_cm.z()}, {"u_px", uv.x()}, {"v_px", uv.y()}});
+    }
+    std::ofstream(a.truth_out) << Json{{"objects", objects}}.dump(2) << "\n";
+  }
+  std::cout << "rendered " << renderer.width() << "x" << renderer.height() << " (" << sim::OffscreenRenderer::Backend()
+            << ") -> " << a.out << "\n";
+  return kExitOk;
+}
+
+int RunDetect(const DetectArgs& a) {
+  if (!std::filesystem::exists(a.image)) throw UsageError(a.image + ": no such image file");
+  cv::Mat frame;
+  try {
+    frame = cv::imread(a.image, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+  }
+  if (frame.empty()) throw UsageError(a.image + ": cannot read the image (not a format OpenCV decodes, or corrupt)");
+  const vision::DetectionProfile profile = config::ResolveDetectionProfile(a.profile);
+  const vision::Detector detector(profile);
+  const std::vector<vision::Detection> found = detector.Detect(frame);
+
+  vision::LinearMapping linear;
+  vision::PinholeCamera camera = a.calibration.empty() ? ShippedCamera(frame.cols, frame.rows)
+                                                       : config::LoadCameraCalibration(a.calibration);
+  if (a.mapping != "pinhole" && a.mapping != "linear") {
+    throw UsageError("detect: --mapping '" + a.mapping + "' is not pinhole or linear");
+  }
+  Json objects = Json::array();
+  for (const vision::Detection& d : found) {
+    Eigen::Vector2d xy;
+    if (a.mapping == "linear") {
+      xy = linear.PixelToTable(d.u_px, d.v_px);
+    } else {
+      Eigen::Vector3d p;
+      if (!camera.PixelToPlane(d.u_px, d.v_px, a.object_height_cm, &p)) {
+        throw std::runtime_error("detect: the ray through (" + std::to_string(d.u_px) + ", " + std::to_string(d.v_px) +
+                                 ") misses the table plane: check the calibration");
+      }
+      xy = p.head<2>();
+    }
+    objects.push_back({{"color", d.color}, {"u_px", d.u_px}, {"v_px", d.v_px}, {"area_px", d.area_px},
+                       {"x_cm", xy.x()}, {"y_cm", xy.y()}});
+  }
+  if (!a.overlay.empty()) WriteImage(a.overlay, vision::DrawOverlay(frame, found, profile), "--overlay");
+  if (a.json) {
+    std::cout << Json{{"image", a.image}, {"profile", profile.name}, {"mapping", a.mapping}, {"objects", objects}}.dump(2)
+              << "\n";
+  } else {
+    std::printf("%zu objects (profile %s, %s mapping)\n", found.size(), profile.name.c_str(), a.mapping.c_str());
+    for (const Json& o : objects) {
+      std::printf("  %-6s u %7.2f v %7.2f px  area %5d px  ->  x %7.2f y %7.2f cm\n",
+                  o["color"].get<std::string>().c_str(), o["u_px"].get<double>(), o["v_px"].get<double>(),
+                  o["area_px"].get<int>(), o["x_cm"].get<double>(), o["y_cm"].get<double>());
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected) {
+  auto r = std::make_shared<RenderArgs>();
+  CLI::App* render = app.add_subcommand("render", "Render the twin's overhead camera offscreen to an image");
+  render->add_option("--scene", r->scene, "Shipped scene name (paper12) or an MJCF file; default paper12");
+  render->add_option("--layout", r->layout, "A layout JSON {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
+  render->add_option("--out", r->out, "Output image (PNG)")->required();
+  render->add_option("--ids", r->ids_out, "Also write the segmentation: 16-bit PNG of body id + 1");
+  render->add_option("--truth", r->truth_out, "Also write the objects' true positions (JSON, cm and px)");
+  render->add_option("--camera", r->camera, "Camera name in the scene (default overhead)");
+  render->add_option("--pose", r->pose_deg, "Arm pose theta1 theta2 theta3 (deg); default the initial pose")->expected(3);
+  render->callback([r, &global, selected] { *selected = [r, &global] { return RunRender(global, *r); }; });
+
+  auto d = std::make_shared<DetectArgs>();
+  CLI::App* detect = app.add_subcommand("detect", "Detect coloured objects in an image and project them onto the table");
+  detect->add_option("image", d->image, "Input image (PNG, JPEG, ...)")->required();
+  detect->add_option("--profile", d->profile, "default, paper, or a profile YAML");
+  detect->add_option("--overlay", d->overlay, "Write the frame with the detections drawn");
+  detect->add_option("--mapping", d->mapping, "pinhole (default: the camera model at the objects' top face) or linear (the paper's)");
+  detect->add_option("--calibration", d->calibration, "Camera calibration YAML (default: the shipped overhead camera)");
+  detect->add_option("--object-height-cm", d->object_height_cm, "Height of the objects' top face (default 1)");
+  detect->add_flag("--json", d->json, "Print {\"objects\": [{\"color\", \"u_px\", \"v_px\", \"area_px\", \"x_cm\", \"y_cm\"}]}");
+  detect->callback([d, selected] { *selected = [d] { return RunDetect(*d); }; });
+}
+
+}  // namespace mearm::app

@@ -1,0 +1,22 @@
+include(MearmMujoco)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+
+mearm_add_library(sim
+  SOURCES twin.cc scene.cc camera.cc
+  DEPS mearm::kinematics mearm::vision mearm::mujoco
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(mearm_sim PRIVATE MEARM_DATA_DIR="${MEARM_DATA_DIR}")
+
+# Only sim/render touches GL.
+set(MEARM_GL OSMESA CACHE STRING "Offscreen GL platform: OSMESA (default, no display) or EGL")
+set_property(CACHE MEARM_GL PROPERTY STRINGS OSMESA EGL)
+mearm_add_library(sim_render
+  SOURCES render/offscreen_renderer.cc
+  DEPS mearm::mujoco opencv_core opencv_imgproc)
+if(MEARM_GL STREQUAL "EGL")
+  target_compile_definitions(mearm_sim_render PRIVATE MEARM_GL_EGL)
+  target_link_libraries(mearm_sim_render PRIVATE EGL)
+else()
+  target_link_libraries(mearm_sim_render PRIVATE OSMesa)
+endif()

@@ -1,0 +1,203 @@
+#include "sim/scene.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "kinematics/target_check.h"
+
+namespace mearm::sim {
+
+namespace {
+
+using Json = nlohmann::json;
+
+[[noreturn]] void Fail(const std::string& source, const std::string& what) {
+  throw SimError(source + ": " + what);
+}
+
+std::array<double, 3> ReadRgb(const Json& j, const std::string& source, const std::string& field) {
+  if (!j.is_array() || j.size() != 3) Fail(source, field + " must be [r, g, b] with values in 0..1");
+  std::array<double, 3> out{};
+  for (int i = 0; i < 3; ++i) {
+    if (!j[i].is_number() || j[i].get<double>() < 0 || j[i].get<double>() > 1) {
+      Fail(source, field + "[" + std::to_string(i) + "] must be a number in 0..1");
+    }
+    out[i] = j[i].get<double>();
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& LayoutColors() {
+  static const std::vector<std::string> k = {"red", "green", "blue"};
+  return k;
+}
+
+Layout ParseLayoutJson(const std::string& text, const std::string& source) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    Fail(source, std::string("not valid JSON (") + e.what() + ")");
+  }
+  if (!j.is_object()) Fail(source, "the layout must be a JSON object with \"objects\"");
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& k = it.key();
+    if (k != "objects" && k != "table_rgb" && k != "light_rgb" && k != "ambient") {
+      Fail(source, "unknown key \"" + k + "\" (expected objects, table_rgb, light_rgb, ambient)");
+    }
+  }
+  if (!j.contains("objects") || !j["objects"].is_array()) Fail(source, "\"objects\" must be a list");
+  Layout layout;
+  const auto& colors = LayoutColors();
+  for (std::size_t i = 0; i < j["objects"].size(); ++i) {
+    const Json& o = j["objects"][i];
+    const std::string f = "objects[" + std::to_string(i) + "]";
+    if (!o.is_object()) Fail(source, f + " must be {\"color\", \"x_cm\", \"y_cm\"}");
+    for (auto it = o.begin(); it != o.end(); ++it) {
+      if (it.key() != "color" && it.key() != "x_cm" && it.key() != "y_cm") {
+        Fail(source, f + ": unknown key \"" + it.key() + "\" (expected color, x_cm, y_cm)");
+      }
+    }
+    LayoutObject obj;
+    if (!o.contains("color") || !o["color"].is_string()) Fail(source, f + ".color must be a string");
+    obj.color = o["color"].get<std::string>();
+    if (std::find(colors.begin(), colors.end(), obj.color) == colors.end()) {
+      Fail(source, f + ".color \"" + obj.color + "\" is not one of red, green, blue");
+    }
+    for (const char* key : {"x_cm", "y_cm"}) {
+      if (!o.contains(key) || !o[key].is_number() || !std::isfinite(o[key].get<double>())) {
+        Fail(source, f + "." + key + " must be a number (cm)");
+      }
+    }
+    obj.x_cm = o["x_cm"].get<double>();
+    obj.y_cm = o["y_cm"].get<double>();
+    if (std::abs(obj.x_cm) > 60 || obj.y_cm < -20 || obj.y_cm > 80) {
+      Fail(source, f + " at (" + std::to_string(obj.x_cm) + ", " + std::to_string(obj.y_cm) +
+                       ") cm is off the table (|x| <= 60, -20 <= y <= 80)");
+    }
+    layout.objects.push_back(obj);
+  }
+  if (j.contains("table_rgb")) layout.appearance.table_rgb = ReadRgb(j["table_rgb"], source, "table_rgb");
+  if (j.contains("light_rgb")) layout.appearance.light_rgb = ReadRgb(j["light_rgb"], source, "light_rgb");
+  if (j.contains("ambient")) {
+    if (!j["ambient"].is_number() || j["ambient"].get<double>() < 0 || j["ambient"].get<double>() > 1) {
+      Fail(source, "ambient must be a number in 0..1");
+    }
+    layout.appearance.ambient = j["ambient"].get<double>();
+  }
+  return layout;
+}
+
+Layout LoadLayout(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw SimError(path + ": cannot open the layout file");
+  std::stringstream s;
+  s << in.rdbuf();
+  return ParseLayoutJson(s.str(), path);
+}
+
+std::string LayoutToJson(const Layout& layout) {
+  Json objects = Json::array();
+  for (const LayoutObject& o : layout.objects) objects.push_back({{"color", o.color}, {"x_cm", o.x_cm}, {"y_cm", o.y_cm}});
+  Json j = {{"objects", objects}};
+  if (layout.appearance.table_rgb) j["table_rgb"] = *layout.appearance.table_rgb;
+  if (layout.appearance.light_rgb) j["light_rgb"] = *layout.appearance.light_rgb;
+  if (layout.appearance.ambient) j["ambient"] = *layout.appearance.ambient;
+  return j.dump(2);
+}
+
+std::string DataDir() {
+  const char* env = std::getenv("MEARM_DATA_DIR");
+  return env && *env ? env : MEARM_DATA_DIR;
+}
+
+std::string ResolveScenePath(const std::string& name_or_file) {
+  if (name_or_file.find('/') != std::string::npos || name_or_file.find(".xml") != std::string::npos) {
+    return name_or_file;
+  }
+  return DataDir() + "/scenes/" + name_or_file + ".xml";
+}
+
+std::string SceneXml(const Layout& layout) {
+  std::ostringstream x;
+  x.setf(std::ios::fixed);
+  x.precision(5);
+  x << "<mujoco model=\"layout\">\n"
+    << "  <include file=\"" << DataDir() << "/models/mearm/mearm.xml\"/>\n"
+    << "  <include file=\"" << DataDir() << "/scenes/table.xml\"/>\n"
+    << "  <worldbody>\n";
+  for (std::size_t i = 0; i < layout.objects.size(); ++i) {
+    const LayoutObject& o = layout.objects[i];
+    char name[32];
+    std::snprintf(name, sizeof name, "obj%02zu_%s", i, o.color.c_str());
+    x << "    <body name=\"" << name << "\" pos=\"" << o.x_cm / 100.0 << " " << o.y_cm / 100.0
+      << " 0.005\" childclass=\"cell\">\n"
+      << "      <joint type=\"free\"/>\n"
+      << "      <geom class=\"object\" material=\"" << o.color << "\"/>\n"
+      << "    </body>\n";
+  }
+  x << "  </worldbody>\n</mujoco>\n";
+  return x.str();
+}
+
+void ApplyAppearance(const Appearance& a, Twin* twin) {
+  mjModel* m = const_cast<mjModel*>(twin->model());
+  if (a.table_rgb) {
+    const int mat = mj_name2id(m, mjOBJ_MATERIAL, "table");
+    if (mat >= 0) {
+      for (int i = 0; i < 3; ++i) m->mat_rgba[4 * mat + i] = static_cast<float>((*a.table_rgb)[i]);
+    }
+  }
+  if (a.light_rgb) {
+    const int light = mj_name2id(m, mjOBJ_LIGHT, "key");
+    if (light >= 0) {
+      for (int i = 0; i < 3; ++i) m->light_diffuse[3 * light + i] = static_cast<float>((*a.light_rgb)[i]);
+    }
+  }
+  if (a.ambient) {
+    for (int i = 0; i < 3; ++i) m->vis.headlight.ambient[i] = static_cast<float>(*a.ambient);
+  }
+}
+
+std::unique_ptr<Twin> LoadLayoutScene(const Layout& layout, const std::string& source) {
+  std::unique_ptr<Twin> twin = Twin::LoadText(SceneXml(layout), source);
+  ApplyAppearance(layout.appearance, twin.get());
+  return twin;
+}
+
+Layout RandomLayout(std::uint64_t seed, const kinematics::ArmModel& arm, const RandomLayoutOptions& o) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(o.x_min_cm, o.x_max_cm), uy(o.y_min_cm, o.y_max_cm);
+  Layout layout;
+  const double min_dist = 2 * o.radius_cm + o.min_gap_cm;
+  for (int k = 0; k < o.per_color; ++k) {
+    for (const std::string& color : LayoutColors()) {
+      bool placed = false;
+      for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
+        const double x = ux(rng), y = uy(rng);
+        bool clear = true;
+        for (const LayoutObject& other : layout.objects) {
+          clear &= std::hypot(x - other.x_cm, y - other.y_cm) >= min_dist;
+        }
+        if (!clear) continue;
+        if (!kinematics::CheckTarget(arm, {x, y, o.pick_height_cm}).ok()) continue;
+        layout.objects.push_back({color, x, y});
+        placed = true;
+      }
+      if (!placed) {
+        throw SimError("random layout (seed " + std::to_string(seed) + "): no room for another object " +
+                       std::to_string(min_dist) + " cm from the others: widen the area or lower per_color");
+      }
+    }
+  }
+  return layout;
+}
+
+}  // namespace mearm::sim

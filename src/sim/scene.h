@@ -1,0 +1,73 @@
+#pragma once
+/// @file
+/// Scenes and layouts: which objects lie where, as JSON
+/// `{"objects": [{"color": "red", "x_cm": -10.99, "y_cm": 49.70}, ...]}`,
+/// turned into an MJCF scene on the shipped sorting cell, and seeded random
+/// layouts.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "kinematics/arm_model.h"
+#include "sim/twin.h"
+
+namespace mearm::sim {
+
+struct LayoutObject {
+  std::string color;  ///< "red", "green" or "blue"
+  double x_cm = 0.0;  ///< centre on the table, base frame
+  double y_cm = 0.0;
+};
+
+/// How the cell looks (for photos made in tests and for users' own tables).
+struct Appearance {
+  std::optional<std::array<double, 3>> table_rgb;  ///< 0..1
+  std::optional<std::array<double, 3>> light_rgb;  ///< key light diffuse, 0..1 (warm/cool, dim/bright)
+  std::optional<double> ambient;                   ///< headlight ambient, 0..1
+};
+
+struct Layout {
+  std::vector<LayoutObject> objects;
+  Appearance appearance;
+};
+
+/// The colours a layout may use (materials of scenes/table.xml).
+const std::vector<std::string>& LayoutColors();
+
+/// Parses layout JSON; throws SimError naming `source` and the field.
+Layout ParseLayoutJson(const std::string& text, const std::string& source);
+/// Reads a layout file; throws SimError.
+Layout LoadLayout(const std::string& path);
+std::string LayoutToJson(const Layout& layout);
+
+/// Where models/ and scenes/ are: $MEARM_DATA_DIR, else the source tree.
+std::string DataDir();
+/// "paper12" → <data>/scenes/paper12.xml; a path is returned as it is.
+std::string ResolveScenePath(const std::string& name_or_file);
+
+/// The MJCF text of the sorting cell with the layout's objects.
+std::string SceneXml(const Layout& layout);
+/// Loads the scene of a layout and applies its appearance.
+std::unique_ptr<Twin> LoadLayoutScene(const Layout& layout, const std::string& source);
+/// Applies an appearance to a loaded twin's model.
+void ApplyAppearance(const Appearance& appearance, Twin* twin);
+
+struct RandomLayoutOptions {
+  int per_color = 4;
+  double min_gap_cm = 1.0;   ///< edge to edge between objects (paper: at least 1 cm)
+  double radius_cm = 1.0;    ///< object radius
+  /// Where centres may fall: inside the camera's view and the detection ROI
+  /// with a margin, clear of the bins.
+  double x_min_cm = -13.0, x_max_cm = 17.0, y_min_cm = 32.0, y_max_cm = 57.0;
+  double pick_height_cm = 12.73;  ///< every object must be reachable there
+};
+
+/// A layout from its own seeded stream: per_color objects of each colour, at
+/// least min_gap_cm apart, each reachable by `arm` at the pick height.
+/// Throws SimError when the area cannot hold them.
+Layout RandomLayout(std::uint64_t seed, const kinematics::ArmModel& arm, const RandomLayoutOptions& options = {});
+
+}  // namespace mearm::sim

@@ -1,0 +1,156 @@
+#include "sim/twin.h"
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace mearm::sim {
+
+namespace {
+
+constexpr std::array<const char*, 7> kJoints = {"theta1", "theta2", "theta3", "theta4",
+                                                "gripper_pitch", "finger_left", "finger_right"};
+constexpr std::array<const char*, 5> kActuators = {"servo1", "servo2", "servo3", "servo4", "servo5"};
+
+std::string Trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (char& c : s) {
+    if (c == '\n') c = ' ';
+  }
+  return s;
+}
+
+}  // namespace
+
+Twin::Twin(mjModel* m, mjData* d) : model_(m), data_(d) {
+  for (std::size_t i = 0; i < kJoints.size(); ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, kJoints[i]);
+    if (j < 0) {
+      mj_deleteData(d);
+      mj_deleteModel(m);
+      throw SimError(std::string("the model has no joint '") + kJoints[i] + "': include models/mearm/mearm.xml");
+    }
+    qadr_[i] = m->jnt_qposadr[j];
+  }
+  for (std::size_t i = 0; i < kActuators.size(); ++i) {
+    actuator_[i] = mj_name2id(m, mjOBJ_ACTUATOR, kActuators[i]);
+    if (actuator_[i] < 0) {
+      mj_deleteData(d);
+      mj_deleteModel(m);
+      throw SimError(std::string("the model has no actuator '") + kActuators[i] + "'");
+    }
+  }
+}
+
+Twin::~Twin() {
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
+}
+
+std::unique_ptr<Twin> Twin::LoadFile(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw SimError(path + ": no such scene file");
+  char error[1024] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  if (!m) throw SimError(path + ": MuJoCo cannot load it: " + Trim(error));
+  if (error[0]) {
+    mj_deleteModel(m);
+    throw SimError(path + ": MuJoCo warns: " + Trim(error));
+  }
+  mjData* d = mj_makeData(m);
+  std::unique_ptr<Twin> twin(new Twin(m, d));
+  mj_forward(m, d);
+  return twin;
+}
+
+std::unique_ptr<Twin> Twin::LoadText(const std::string& xml, const std::string& what) {
+  char dir_template[] = "/tmp/mearm_scene_XXXXXX";
+  if (!mkdtemp(dir_template)) throw SimError(what + ": cannot create a temporary folder for the scene");
+  const std::string dir = dir_template, path = dir + "/scene.xml";
+  {
+    std::ofstream out(path);
+    out << xml;
+  }
+  std::unique_ptr<Twin> twin;
+  try {
+    twin = LoadFile(path);
+  } catch (const SimError& e) {
+    std::filesystem::remove_all(dir);
+    std::string msg = e.what();
+    if (msg.rfind(path, 0) == 0) msg = what + msg.substr(path.size());
+    throw SimError(msg);
+  }
+  std::filesystem::remove_all(dir);
+  return twin;
+}
+
+void Twin::SetServoTargets(const ArmPose& pose) {
+  for (int i = 0; i < 3; ++i) data_->ctrl[actuator_[i]] = pose.q_rad[i];
+  data_->ctrl[actuator_[3]] = pose.gripper_pitch_rad;
+  data_->ctrl[actuator_[4]] = pose.finger_half_gap_m;
+}
+
+void Twin::SetArmPose(const ArmPose& pose) {
+  for (int i = 0; i < 3; ++i) data_->qpos[qadr_[i]] = pose.q_rad[i];
+  data_->qpos[qadr_[3]] = -(pose.q_rad[1] + pose.q_rad[2]);
+  data_->qpos[qadr_[4]] = pose.gripper_pitch_rad;
+  data_->qpos[qadr_[5]] = data_->qpos[qadr_[6]] = pose.finger_half_gap_m;
+  for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = 0.0;
+  SetServoTargets(pose);
+  mj_forward(model_, data_);
+}
+
+void Twin::Step(int n) {
+  for (int i = 0; i < n; ++i) mj_step(model_, data_);
+}
+
+Eigen::Vector3d Twin::SitePositionCm(const std::string& site) const {
+  const int id = mj_name2id(model_, mjOBJ_SITE, site.c_str());
+  if (id < 0) throw SimError("the model has no site '" + site + "'");
+  const mjtNum* p = data_->site_xpos + 3 * id;
+  return Eigen::Vector3d(p[0], p[1], p[2]) * 100.0;
+}
+
+Eigen::Vector4d Twin::ArmJointsRad() const {
+  return {data_->qpos[qadr_[0]], data_->qpos[qadr_[1]], data_->qpos[qadr_[2]], data_->qpos[qadr_[3]]};
+}
+
+std::vector<ObjectState> Twin::Objects() const {
+  std::vector<ObjectState> out;
+  for (int b = 0; b < model_->nbody; ++b) {
+    const char* name = mj_id2name(model_, mjOBJ_BODY, b);
+    if (!name || std::string(name).rfind("obj", 0) != 0) continue;
+    const std::string n = name;
+    const std::size_t us = n.find('_');
+    ObjectState o;
+    o.name = n;
+    o.color = us == std::string::npos ? "" : n.substr(us + 1);
+    o.body_id = b;
+    const mjtNum* p = data_->xpos + 3 * b;
+    o.p_B_cm = Eigen::Vector3d(p[0], p[1], p[2]) * 100.0;
+    out.push_back(o);
+  }
+  return out;
+}
+
+int Twin::WarningCount() const {
+  int n = 0;
+  for (int i = 0; i < mjNWARNING; ++i) n += data_->warning[i].number;
+  return n;
+}
+
+std::string Twin::WarningSummary() const {
+  static const char* kNames[mjNWARNING] = {"inertia", "contact full", "constraint full", "vgeom full",
+                                           "bad qpos", "bad qvel", "bad qacc", "bad ctrl"};
+  std::string out;
+  for (int i = 0; i < mjNWARNING; ++i) {
+    if (data_->warning[i].number) {
+      out += (out.empty() ? "" : ", ") + std::string(i < 8 ? kNames[i] : "other") + " x" +
+             std::to_string(data_->warning[i].number);
+    }
+  }
+  return out;
+}
+
+}  // namespace mearm::sim

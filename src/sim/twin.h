@@ -1,0 +1,82 @@
+#pragma once
+/// @file
+/// The MuJoCo twin: a loaded scene (arm, table, bins, objects, camera), its
+/// state, and the conversions between MuJoCo's SI units and the project's
+/// cm and degrees at this boundary.
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+namespace mearm::sim {
+
+/// A model that cannot be loaded or lacks a part the twin needs.
+class SimError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Ground truth of one object in the scene.
+struct ObjectState {
+  std::string name;   ///< body name, "obj<NN>_<color>"
+  std::string color;  ///< from the name
+  int body_id = -1;
+  Eigen::Vector3d p_B_cm;  ///< centre of the cylinder in the base frame
+};
+
+/// Arm joint targets for the five servos.
+struct ArmPose {
+  Eigen::Vector3d q_rad = Eigen::Vector3d::Zero();  ///< θ1..θ3 (DH)
+  double gripper_pitch_rad = 0.0;                   ///< servo 4: +30° up, −60° grip
+  double finger_half_gap_m = 0.02;                  ///< servo 5: 0 closed, 0.02 open
+};
+
+class Twin {
+ public:
+  /// Loads an MJCF file. Throws SimError with MuJoCo's message and the file.
+  static std::unique_ptr<Twin> LoadFile(const std::string& path);
+  /// Loads MJCF text; its includes must be absolute paths. `what` names the
+  /// source (a layout file) in errors.
+  static std::unique_ptr<Twin> LoadText(const std::string& xml, const std::string& what);
+  ~Twin();
+  Twin(const Twin&) = delete;
+  Twin& operator=(const Twin&) = delete;
+
+  const mjModel* model() const { return model_; }
+  mjData* data() { return data_; }
+  const mjData* data() const { return data_; }
+
+  /// Puts the arm at a pose kinematically (θ4 from the coupling), sets the
+  /// servo targets to it and runs mj_forward. Objects are left where they are.
+  void SetArmPose(const ArmPose& pose);
+  /// Servo targets only (the physics moves the arm on the next steps).
+  void SetServoTargets(const ArmPose& pose);
+  /// Advances the physics by n steps.
+  void Step(int n = 1);
+  /// Seconds simulated.
+  double time_s() const { return data_->time; }
+
+  /// Position of a site in the base frame, cm ("s", "grip").
+  Eigen::Vector3d SitePositionCm(const std::string& site) const;
+  /// θ1..θ4 of the joints now, rad.
+  Eigen::Vector4d ArmJointsRad() const;
+  /// Every object body, in model order.
+  std::vector<ObjectState> Objects() const;
+  /// Sum of MuJoCo's warning counters since the last reset.
+  int WarningCount() const;
+  /// Name and count of every warning raised, "" when none.
+  std::string WarningSummary() const;
+
+ private:
+  Twin(mjModel* m, mjData* d);
+  mjModel* model_;
+  mjData* data_;
+  int qadr_[7];       // theta1..4, gripper_pitch, finger_left, finger_right
+  int actuator_[5];   // servo1..5
+};
+
+}  // namespace mearm::sim

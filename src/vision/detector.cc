@@ -1,0 +1,348 @@
+#include "vision/detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace mearm::vision {
+
+namespace {
+
+constexpr int kTile = 16;    // tile edge, px
+constexpr int kStride = 4;   // coarse sampling step, px
+
+void RequireFrame(const cv::Mat& bgr) {
+  if (bgr.empty()) throw std::invalid_argument("detect: the frame is empty");
+  if (bgr.type() != CV_8UC3) {
+    throw std::invalid_argument("detect: the frame must be 8-bit BGR (CV_8UC3), got type " +
+                                std::to_string(bgr.type()));
+  }
+}
+
+cv::Rect EffectiveRoi(const cv::Mat& img, const DetectionProfile& p) {
+  const cv::Rect full(0, 0, img.cols, img.rows);
+  return p.roi_px ? (*p.roi_px & full) : full;
+}
+
+void SortDetections(std::vector<Detection>* d) {
+  std::sort(d->begin(), d->end(), [](const Detection& a, const Detection& b) {
+    if (a.class_index != b.class_index) return a.class_index < b.class_index;
+    if (a.v_px != b.v_px) return a.v_px < b.v_px;
+    return a.u_px < b.u_px;
+  });
+}
+
+// Union–find over provisional labels.
+int Find(std::vector<int>& parent, int x) {
+  while (parent[x] != x) {
+    parent[x] = parent[parent[x]];
+    x = parent[x];
+  }
+  return x;
+}
+
+struct RegionStats {
+  long long area = 0;
+  double sum_u = 0, sum_v = 0;
+  int min_u = 1 << 30, min_v = 1 << 30, max_u = -1, max_v = -1;
+  int cls = 0;
+};
+
+}  // namespace
+
+Detector::Detector(DetectionProfile profile) : profile_(std::move(profile)) {
+  profile_.Validate();
+  any_s_min_ = 1.0f;
+  any_v_min_ = 1.0f;
+  for (const ColorClass& c : profile_.classes) {
+    ClassLimits l{};
+    l.s_min = static_cast<float>(c.s_min);
+    l.s_max = static_cast<float>(c.s_max);
+    l.v_min = static_cast<float>(c.v_min);
+    l.v_max = static_cast<float>(c.v_max);
+    l.n_hue = static_cast<int>(std::min<std::size_t>(c.hue_deg.size(), 4));
+    if (c.hue_deg.size() > 4) throw std::invalid_argument("profile '" + profile_.name + "': at most 4 hue ranges per class");
+    for (int i = 0; i < l.n_hue; ++i) {
+      l.hue_lo[i] = static_cast<float>(c.hue_deg[i].lo_deg);
+      l.hue_hi[i] = static_cast<float>(c.hue_deg[i].hi_deg);
+    }
+    limits_.push_back(l);
+    any_s_min_ = std::min(any_s_min_, l.s_min);
+    any_v_min_ = std::min(any_v_min_, l.v_min);
+  }
+}
+
+std::uint8_t Detector::Classify(std::uint8_t b, std::uint8_t g, std::uint8_t r) const {
+  const int mx = std::max({r, g, b}), mn = std::min({r, g, b});
+  const int delta = mx - mn;
+  // Cheap rejections first: grey and dark pixels, most of any frame.
+  if (static_cast<float>(mx) < any_v_min_ * 255.0f || mx == 0) return 0;
+  if (static_cast<float>(delta) < any_s_min_ * static_cast<float>(mx)) return 0;
+  const float v = static_cast<float>(mx) * (1.0f / 255.0f);
+  const float s = static_cast<float>(delta) / static_cast<float>(mx);
+  float h = 0.0f;
+  if (delta > 0) {
+    const float inv = 60.0f / static_cast<float>(delta);
+    if (mx == r) {
+      h = static_cast<float>(g - b) * inv;
+      if (h < 0.0f) h += 360.0f;
+    } else if (mx == g) {
+      h = 120.0f + static_cast<float>(b - r) * inv;
+    } else {
+      h = 240.0f + static_cast<float>(r - g) * inv;
+    }
+  }
+  for (std::size_t k = 0; k < limits_.size(); ++k) {
+    const ClassLimits& l = limits_[k];
+    if (s < l.s_min || s > l.s_max || v < l.v_min || v > l.v_max) continue;
+    for (int i = 0; i < l.n_hue; ++i) {
+      if (h >= l.hue_lo[i] && h <= l.hue_hi[i]) return static_cast<std::uint8_t>(k + 1);
+    }
+  }
+  return 0;
+}
+
+std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
+  RequireFrame(bgr);
+  const cv::Rect roi = EffectiveRoi(bgr, profile_);
+  std::vector<Detection> out;
+  if (roi.area() == 0) return out;
+
+  // 1. Coarse hits on a 4-px lattice, marked per 16-px tile.
+  const int tiles_x = (roi.width + kTile - 1) / kTile, tiles_y = (roi.height + kTile - 1) / kTile;
+  std::vector<std::uint8_t> hit(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  for (int y = roi.y + kStride / 2; y < roi.y + roi.height; y += kStride) {
+    const std::uint8_t* row = bgr.ptr<std::uint8_t>(y);
+    std::uint8_t* hit_row = &hit[static_cast<std::size_t>((y - roi.y) / kTile) * tiles_x];
+    for (int x = roi.x + kStride / 2; x < roi.x + roi.width; x += kStride) {
+      const std::uint8_t* px = row + 3 * x;
+      if (Classify(px[0], px[1], px[2])) hit_row[(x - roi.x) / kTile] = 1;
+    }
+  }
+  // 2. Tiles with a hit and their 8 neighbours, grouped into connected blocks.
+  std::vector<std::uint8_t> work(hit.size(), 0);
+  for (int ty = 0; ty < tiles_y; ++ty) {
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      if (!hit[static_cast<std::size_t>(ty) * tiles_x + tx]) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = tx + dx, ny = ty + dy;
+          if (nx >= 0 && ny >= 0 && nx < tiles_x && ny < tiles_y) work[static_cast<std::size_t>(ny) * tiles_x + nx] = 1;
+        }
+      }
+    }
+  }
+  std::vector<cv::Rect> blocks;
+  std::vector<int> stack;
+  for (int start = 0; start < static_cast<int>(work.size()); ++start) {
+    if (work[start] != 1) continue;
+    int x0 = tiles_x, y0 = tiles_y, x1 = -1, y1 = -1;
+    stack.assign(1, start);
+    work[start] = 2;
+    while (!stack.empty()) {
+      const int t = stack.back();
+      stack.pop_back();
+      const int tx = t % tiles_x, ty = t / tiles_x;
+      x0 = std::min(x0, tx), x1 = std::max(x1, tx), y0 = std::min(y0, ty), y1 = std::max(y1, ty);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = tx + dx, ny = ty + dy;
+          if (nx < 0 || ny < 0 || nx >= tiles_x || ny >= tiles_y) continue;
+          const int n = ny * tiles_x + nx;
+          if (work[n] == 1) {
+            work[n] = 2;
+            stack.push_back(n);
+          }
+        }
+      }
+    }
+    blocks.push_back(cv::Rect(roi.x + x0 * kTile, roi.y + y0 * kTile, (x1 - x0 + 1) * kTile,
+                              (y1 - y0 + 1) * kTile) & roi);
+  }
+
+  // Bounding rectangles of separate tile groups can still overlap (an L-shaped
+  // group): merge them so no pixel is processed twice.
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (std::size_t i = 0; i < blocks.size() && !merged; ++i) {
+      for (std::size_t j = i + 1; j < blocks.size() && !merged; ++j) {
+        if ((blocks[i] & blocks[j]).area() > 0) {
+          blocks[i] |= blocks[j];
+          blocks.erase(blocks.begin() + static_cast<long>(j));
+          merged = true;
+        }
+      }
+    }
+  }
+
+  // 3. Each block in full: classify, median, label, measure.
+  std::vector<std::uint8_t> raw, filtered;
+  std::vector<int> label, parent;
+  std::vector<RegionStats> stats;
+  for (const cv::Rect& b : blocks) {
+    const int w = b.width, h = b.height, stride = w + 2;
+    // Raw classes with a one-pixel border of 0 (outside the ROI counts as none).
+    raw.assign(static_cast<std::size_t>(stride) * (h + 2), 0);
+    for (int y = 0; y < h; ++y) {
+      const std::uint8_t* row = bgr.ptr<std::uint8_t>(b.y + y) + 3 * b.x;
+      std::uint8_t* dst = &raw[static_cast<std::size_t>(y + 1) * stride + 1];
+      for (int x = 0; x < w; ++x) dst[x] = Classify(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+    }
+    // The border of the block inside the ROI is classified too, so the 3×3
+    // median sees the same neighbours as on the whole frame.
+    for (int y = -1; y <= h; ++y) {
+      const int fy = b.y + y;
+      for (int x = -1; x <= w; ++x) {
+        if (y >= 0 && y < h && x >= 0 && x < w) continue;
+        const int fx = b.x + x;
+        if (fx < roi.x || fy < roi.y || fx >= roi.x + roi.width || fy >= roi.y + roi.height) continue;
+        const std::uint8_t* px = bgr.ptr<std::uint8_t>(fy) + 3 * fx;
+        raw[static_cast<std::size_t>(y + 1) * stride + (x + 1)] = Classify(px[0], px[1], px[2]);
+      }
+    }
+    filtered.assign(static_cast<std::size_t>(w) * h, 0);
+    if (profile_.median_kernel_px == 1) {
+      for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) filtered[static_cast<std::size_t>(y) * w + x] = raw[static_cast<std::size_t>(y + 1) * stride + x + 1];
+      }
+    } else {
+      // Median of each binary class mask over 3×3 = the class holding ≥ 5 of 9.
+      for (int y = 0; y < h; ++y) {
+        const std::uint8_t* r0 = &raw[static_cast<std::size_t>(y) * stride];
+        const std::uint8_t* r1 = r0 + stride;
+        const std::uint8_t* r2 = r1 + stride;
+        for (int x = 0; x < w; ++x) {
+          const std::uint8_t n[9] = {r0[x], r0[x + 1], r0[x + 2], r1[x], r1[x + 1], r1[x + 2], r2[x], r2[x + 1], r2[x + 2]};
+          int nonzero = 0;
+          for (std::uint8_t c : n) nonzero += c != 0;
+          if (nonzero < 5) continue;
+          std::uint8_t best = 0;
+          for (int i = 0; i < 9 && !best; ++i) {
+            if (!n[i]) continue;
+            int count = 0;
+            for (std::uint8_t c : n) count += c == n[i];
+            if (count >= 5) best = n[i];
+          }
+          filtered[static_cast<std::size_t>(y) * w + x] = best;
+        }
+      }
+    }
+    // Two-pass 8-connected labelling of equal classes.
+    label.assign(static_cast<std::size_t>(w) * h, -1);
+    parent.clear();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::uint8_t c = filtered[static_cast<std::size_t>(y) * w + x];
+        if (!c) continue;
+        int l = -1;
+        const int nbr[4][2] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+        for (const auto& d : nbr) {
+          const int nx = x + d[0], ny = y + d[1];
+          if (nx < 0 || ny < 0 || nx >= w) continue;
+          const std::size_t ni = static_cast<std::size_t>(ny) * w + nx;
+          if (filtered[ni] != c) continue;
+          const int nl = Find(parent, label[ni]);
+          if (l < 0) {
+            l = nl;
+          } else if (nl != l) {
+            parent[std::max(l, nl)] = std::min(l, nl);
+            l = std::min(l, nl);
+          }
+        }
+        if (l < 0) {
+          l = static_cast<int>(parent.size());
+          parent.push_back(l);
+        }
+        label[static_cast<std::size_t>(y) * w + x] = l;
+      }
+    }
+    stats.assign(parent.size(), RegionStats{});
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        if (label[i] < 0) continue;
+        RegionStats& s = stats[Find(parent, label[i])];
+        const int u = b.x + x, v = b.y + y;
+        ++s.area;
+        s.sum_u += u;
+        s.sum_v += v;
+        s.min_u = std::min(s.min_u, u), s.max_u = std::max(s.max_u, u);
+        s.min_v = std::min(s.min_v, v), s.max_v = std::max(s.max_v, v);
+        s.cls = filtered[i];
+      }
+    }
+    for (const RegionStats& s : stats) {
+      if (s.area < profile_.min_area_px) continue;
+      Detection d;
+      d.class_index = s.cls - 1;
+      d.color = profile_.classes[d.class_index].name;
+      d.area_px = static_cast<int>(s.area);
+      d.u_px = s.sum_u / static_cast<double>(s.area);
+      d.v_px = s.sum_v / static_cast<double>(s.area);
+      d.bbox_px = cv::Rect(s.min_u, s.min_v, s.max_u - s.min_u + 1, s.max_v - s.min_v + 1);
+      out.push_back(d);
+    }
+  }
+  SortDetections(&out);
+  return out;
+}
+
+std::vector<Detection> DetectPlainOpenCV(const cv::Mat& bgr, const DetectionProfile& profile) {
+  RequireFrame(bgr);
+  profile.Validate();
+  const cv::Rect roi = EffectiveRoi(bgr, profile);
+  std::vector<Detection> out;
+  if (roi.area() == 0) return out;
+  cv::Mat hsv;
+  cv::cvtColor(bgr(roi), hsv, cv::COLOR_BGR2HSV_FULL);  // H 0..255 for 0..360 deg
+  cv::Mat taken = cv::Mat::zeros(hsv.size(), CV_8U);    // earlier classes win overlaps
+  for (std::size_t k = 0; k < profile.classes.size(); ++k) {
+    const ColorClass& c = profile.classes[k];
+    cv::Mat mask = cv::Mat::zeros(hsv.size(), CV_8U), part;
+    for (const HueRange& hr : c.hue_deg) {
+      const cv::Scalar lo(std::ceil(hr.lo_deg * 256.0 / 360.0), std::ceil(c.s_min * 255.0), std::ceil(c.v_min * 255.0));
+      const cv::Scalar hi(std::min(255.0, std::floor(hr.hi_deg * 256.0 / 360.0)), std::floor(c.s_max * 255.0),
+                          std::floor(c.v_max * 255.0));
+      cv::inRange(hsv, lo, hi, part);
+      mask |= part;
+    }
+    mask &= ~taken;
+    taken |= mask;
+    if (profile.median_kernel_px == 3) cv::medianBlur(mask, mask, 3);
+    cv::Mat labels, st, centroids;
+    const int n = cv::connectedComponentsWithStats(mask, labels, st, centroids, 8, CV_32S);
+    for (int i = 1; i < n; ++i) {
+      const int area = st.at<int>(i, cv::CC_STAT_AREA);
+      if (area < profile.min_area_px) continue;
+      Detection d;
+      d.class_index = static_cast<int>(k);
+      d.color = c.name;
+      d.area_px = area;
+      d.u_px = centroids.at<double>(i, 0) + roi.x;
+      d.v_px = centroids.at<double>(i, 1) + roi.y;
+      d.bbox_px = cv::Rect(st.at<int>(i, cv::CC_STAT_LEFT) + roi.x, st.at<int>(i, cv::CC_STAT_TOP) + roi.y,
+                           st.at<int>(i, cv::CC_STAT_WIDTH), st.at<int>(i, cv::CC_STAT_HEIGHT));
+      out.push_back(d);
+    }
+  }
+  SortDetections(&out);
+  return out;
+}
+
+cv::Mat DrawOverlay(const cv::Mat& bgr, const std::vector<Detection>& detections,
+                    const DetectionProfile& profile) {
+  cv::Mat out = bgr.clone();
+  if (profile.roi_px) cv::rectangle(out, *profile.roi_px, cv::Scalar(255, 255, 0), 1);
+  for (const Detection& d : detections) {
+    const cv::Point c(static_cast<int>(std::lround(d.u_px)), static_cast<int>(std::lround(d.v_px)));
+    cv::rectangle(out, d.bbox_px, cv::Scalar(255, 255, 255), 1);
+    cv::drawMarker(out, c, cv::Scalar(255, 255, 255), cv::MARKER_CROSS, 8, 1);
+    cv::putText(out, d.color, c + cv::Point(8, -8), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(255, 255, 255), 1);
+  }
+  return out;
+}
+
+}  // namespace mearm::vision
