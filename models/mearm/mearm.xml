@@ -55,21 +55,25 @@
               <!-- s: origin of DH frame 4, 14 cm along link 4 (a4). -->
               <site name="s" pos="0.14 0 0" size="0.004" rgba="1 0.8 0 1" group="4"/>
               <!-- Servo 4 pitches the gripper arm: +30 deg up (travel), -60 deg down (grip). -->
-              <body name="gripper" pos="0.09 0 -0.0257">
+              <body name="gripper" pos="0.09 0 -0.02569746">
                 <joint name="gripper_pitch" axis="0 -1 0" range="-1.2217305 0.6981317"/>
                 <inertial pos="0.07 0 0" mass="0.05" diaginertia="1e-5 6e-5 6e-5"/>
                 <geom class="visual" type="box" pos="0.045 0 0" size="0.045 0.02 0.004"/>
                 <!-- Grip point G: 10 cm along the gripper arm, between the finger pads. -->
                 <site name="grip" pos="0.10 0 0" size="0.004" rgba="0 1 1 1" group="4"/>
+                <!-- Finger pads: plates that stand upright at the gripping angle (-60 deg),
+                     1.2 cm long, 1.1 cm tall, from 0.05 to 1.15 cm below G (0.35 cm above the table). -->
                 <body name="finger_left" pos="0.10 0 0">
                   <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.02"/>
-                  <inertial pos="0.007 0.004 0" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
-                  <geom class="pad" name="pad_left" pos="0.005 0.004 0" size="0.006 0.004 0.004"/>
+                  <inertial pos="0.0052 0.004 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
+                  <geom class="pad" name="pad_left" pos="0.0052 0.004 -0.003" euler="0 -1.0471976 0"
+                        size="0.006 0.004 0.0055"/>
                 </body>
                 <body name="finger_right" pos="0.10 0 0">
                   <joint name="finger_right" type="slide" axis="0 -1 0" range="0 0.02"/>
-                  <inertial pos="0.007 -0.004 0" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
-                  <geom class="pad" name="pad_right" pos="0.005 -0.004 0" size="0.006 0.004 0.004"/>
+                  <inertial pos="0.0052 -0.004 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
+                  <geom class="pad" name="pad_right" pos="0.0052 -0.004 -0.003" euler="0 -1.0471976 0"
+                        size="0.006 0.004 0.0055"/>
                 </body>
               </body>
             </body>

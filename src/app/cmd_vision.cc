@@ -124,12 +124,10 @@ int RunDetect(const DetectArgs& a) {
     if (a.mapping == "linear") {
       xy = linear.PixelToTable(d.u_px, d.v_px);
     } else {
-      Eigen::Vector3d p;
-      if (!camera.PixelToPlane(d.u_px, d.v_px, a.object_height_cm, &p)) {
+      if (!vision::CylinderCentreOnTable(camera, d.u_px, d.v_px, a.object_height_cm, &xy)) {
         throw std::runtime_error("detect: the ray through (" + std::to_string(d.u_px) + ", " + std::to_string(d.v_px) +
                                  ") misses the table plane: check the calibration");
       }
-      xy = p.head<2>();
     }
     objects.push_back({{"color", d.color}, {"u_px", d.u_px}, {"v_px", d.v_px}, {"area_px", d.area_px},
                        {"x_cm", xy.x()}, {"y_cm", xy.y()}});

@@ -68,9 +68,19 @@ std::unique_ptr<Twin> Twin::LoadText(const std::string& xml, const std::string& 
   char dir_template[] = "/tmp/mearm_scene_XXXXXX";
   if (!mkdtemp(dir_template)) throw SimError(what + ": cannot create a temporary folder for the scene");
   const std::string dir = dir_template, path = dir + "/scene.xml";
+  // MuJoCo 2.2.2 resolves includes against the model's folder, even absolute
+  // ones: rewrite them relative to the temporary folder.
+  std::string text = xml;
+  const std::string key = "file=\"/";
+  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+    const std::size_t start = at + key.size() - 1, end = text.find('"', start);
+    const std::string abs = text.substr(start, end - start);
+    const std::string rel = std::filesystem::relative(abs, dir).string();
+    text.replace(start, end - start, rel);
+  }
   {
     std::ofstream out(path);
-    out << xml;
+    out << text;
   }
   std::unique_ptr<Twin> twin;
   try {

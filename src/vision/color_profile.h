@@ -44,7 +44,7 @@ struct DetectionProfile {
 DetectionProfile PaperProfile();
 
 /// The default: standard hues (red ≤ 18 or ≥ 330, green 75–165, blue 190–255)
-/// with S ≥ 0.4 and V ≥ 0.12, so grey, tinted and wooden tables and warm to
+/// with S ≥ 0.4 and V ≥ 0.08, so grey, tinted and wooden tables and warm to
 /// cool light from dim to bright pass; ROI x ≥ 72 px leaves the bins out of
 /// the overhead camera's frame.
 DetectionProfile DefaultProfile();

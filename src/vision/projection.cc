@@ -58,6 +58,14 @@ void PinholeCamera::Validate() const {
   }
 }
 
+bool CylinderCentreOnTable(const PinholeCamera& camera, double u_px, double v_px, double height_cm,
+                           Eigen::Vector2d* xy_cm) {
+  Eigen::Vector3d p;
+  if (!camera.PixelToPlane(u_px, v_px, 0.5 * height_cm, &p)) return false;
+  *xy_cm = p.head<2>();
+  return true;
+}
+
 PinholeCamera OverheadCamera(const Eigen::Vector3d& position_cm, double fovy_deg, int width_px, int height_px) {
   PinholeCamera c;
   c.width_px = width_px;

@@ -38,6 +38,13 @@ struct PinholeCamera {
   void Validate() const;
 };
 
+/// Table position (x, y) of an upright cylinder of `height_cm` from the
+/// centroid of its blob. The blob is the silhouette (the top face and the
+/// side the camera sees), whose centroid is, to first order, the image of the
+/// axis midpoint: the ray is cut at z = height/2. False if it misses.
+bool CylinderCentreOnTable(const PinholeCamera& camera, double u_px, double v_px, double height_cm,
+                           Eigen::Vector2d* xy_cm);
+
 /// A camera looking straight down from `position_cm` with image right = +x,
 /// image down = −y (the paper's overhead camera), vertical field of view
 /// `fovy_deg`, principal point at the image centre, no distortion.

@@ -1,0 +1,187 @@
+// Rendered scenes, detected: every object found with the right colour and its
+// table position within 0.2 cm of the simulator's ground truth, no extras —
+// on paper12, 20 seeded random layouts and "photos" (tinted and wooden
+// tables, warm/cool light from dim to bright, camera noise).
+#include <random>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "kinematics/arm_model.h"
+#include "sim/camera.h"
+#include "sim/render/offscreen_renderer.h"
+#include "sim/scene.h"
+#include "vision/detector.h"
+
+namespace mearm::sim {
+namespace {
+
+using kinematics::DegToRad;
+
+struct Frame {
+  cv::Mat bgr;
+  std::vector<ObjectState> truth;
+  vision::PinholeCamera camera;
+};
+
+Frame RenderScene(Twin* twin) {
+  ArmPose home;
+  home.q_rad = kinematics::PaperArm().initial_q_rad;
+  home.gripper_pitch_rad = DegToRad(30);
+  twin->SetArmPose(home);
+  OffscreenRenderer renderer(twin->model(), 640, 480);
+  Frame f;
+  f.bgr = renderer.RenderBgr(twin->model(), twin->data(), "overhead");
+  f.truth = twin->Objects();
+  f.camera = CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+  return f;
+}
+
+// Matches detections to the truth one to one; returns the worst error (cm).
+double ExpectDetectedExactly(const Frame& f, const vision::DetectionProfile& profile, const std::string& what) {
+  const vision::Detector detector(profile);
+  const auto found = detector.Detect(f.bgr);
+  EXPECT_EQ(found.size(), f.truth.size()) << what;
+  std::vector<bool> used(found.size(), false);
+  double worst = 0;
+  for (const ObjectState& o : f.truth) {
+    int best = -1;
+    double best_d = 1e9;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      Eigen::Vector2d xy;
+      if (used[i] || !vision::CylinderCentreOnTable(f.camera, found[i].u_px, found[i].v_px, 1.0, &xy)) continue;
+      const double d = (xy - o.p_B_cm.head<2>()).norm();
+      if (d < best_d) best_d = d, best = static_cast<int>(i);
+    }
+    if (best < 0) {
+      ADD_FAILURE() << what << ": " << o.name << " not found";
+      continue;
+    }
+    used[best] = true;
+    EXPECT_EQ(found[best].color, o.color) << what << ": " << o.name;
+    EXPECT_LT(best_d, 0.2) << what << ": " << o.name;
+    worst = std::max(worst, best_d);
+  }
+  return worst;
+}
+
+TEST(RenderedScenes, Paper12IsDetectedWithinTwoMillimetres) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  const Frame f = RenderScene(twin.get());
+  ASSERT_EQ(f.bgr.cols, 640);
+  ASSERT_EQ(f.bgr.rows, 480);
+  const double worst = ExpectDetectedExactly(f, vision::DefaultProfile(), "paper12");
+  RecordProperty("paper12_worst_error_cm", std::to_string(worst));
+  std::printf("  paper12: worst table error %.3f cm\n", worst);
+}
+
+TEST(RenderedScenes, TwentyRandomLayoutsAreDetectedWithinTwoMillimetres) {
+  double worst = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto twin = LoadLayoutScene(RandomLayout(seed, kinematics::PaperArm()), "random");
+    worst = std::max(worst, ExpectDetectedExactly(RenderScene(twin.get()), vision::DefaultProfile(),
+                                                  "seed " + std::to_string(seed)));
+  }
+  std::printf("  20 random layouts: worst table error %.3f cm\n", worst);
+}
+
+TEST(RenderedScenes, PhotosWithTintedTablesLightAndNoise) {
+  struct Look {
+    const char* name;
+    std::array<double, 3> table, light;
+    double ambient;
+  };
+  const Look looks[] = {
+      {"grey, neutral", {0.55, 0.55, 0.55}, {0.5, 0.5, 0.5}, 0.35},
+      {"tinted blue-grey", {0.42, 0.47, 0.56}, {0.5, 0.5, 0.5}, 0.35},
+      {"wooden", {0.62, 0.45, 0.28}, {0.5, 0.5, 0.5}, 0.35},
+      {"warm light", {0.55, 0.55, 0.55}, {0.6, 0.45, 0.3}, 0.3},
+      {"cool light", {0.55, 0.55, 0.55}, {0.35, 0.45, 0.6}, 0.3},
+      {"dim (500 lux)", {0.55, 0.55, 0.55}, {0.2, 0.2, 0.2}, 0.15},
+      {"bright (1000 lux)", {0.55, 0.55, 0.55}, {0.8, 0.8, 0.8}, 0.5},
+  };
+  cv::RNG noise(1234);
+  int frames = 0;
+  for (const Look& look : looks) {
+    for (std::uint64_t seed : {7, 8}) {
+      Layout layout = RandomLayout(seed, kinematics::PaperArm());
+      layout.appearance.table_rgb = look.table;
+      layout.appearance.light_rgb = look.light;
+      layout.appearance.ambient = look.ambient;
+      const auto twin = LoadLayoutScene(layout, look.name);
+      Frame f = RenderScene(twin.get());
+      // Camera noise: Gaussian, sigma 4 of 255, seeded.
+      cv::Mat n(f.bgr.size(), CV_16SC3);
+      noise.fill(n, cv::RNG::NORMAL, 0, 4);
+      cv::Mat noisy;
+      f.bgr.convertTo(noisy, CV_16SC3);
+      noisy += n;
+      noisy.convertTo(f.bgr, CV_8UC3);
+      ExpectDetectedExactly(f, vision::DefaultProfile(), std::string(look.name) + ", seed " + std::to_string(seed));
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 14);
+}
+
+TEST(RenderedScenes, FastDetectorEqualsThePlainPipeline) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto twin = LoadLayoutScene(RandomLayout(seed, kinematics::PaperArm()), "random");
+    const Frame f = RenderScene(twin.get());
+    const auto a = vision::Detector(vision::DefaultProfile()).Detect(f.bgr);
+    const auto b = vision::DetectPlainOpenCV(f.bgr, vision::DefaultProfile());
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].color, b[i].color);
+      EXPECT_NEAR(a[i].u_px, b[i].u_px, 0.15);
+      EXPECT_NEAR(a[i].v_px, b[i].v_px, 0.15);
+      EXPECT_NEAR(a[i].area_px, b[i].area_px, 0.03 * b[i].area_px);
+    }
+  }
+}
+
+TEST(RenderedScenes, SegmentationGivesEachObjectItsBody) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  ArmPose home;
+  home.q_rad = kinematics::PaperArm().initial_q_rad;
+  twin->SetArmPose(home);
+  OffscreenRenderer renderer(twin->model(), 640, 480);
+  const cv::Mat ids = renderer.RenderBodyIds(twin->model(), twin->data(), "overhead");
+  const vision::PinholeCamera cam = CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+  for (const ObjectState& o : twin->Objects()) {
+    const cv::Mat mask = ids == o.body_id;
+    const cv::Moments m = cv::moments(mask, true);
+    EXPECT_GT(m.m00, 700) << o.name;
+    EXPECT_LT(m.m00, 1100) << o.name;
+    Eigen::Vector2d xy;
+    ASSERT_TRUE(vision::CylinderCentreOnTable(cam, m.m10 / m.m00, m.m01 / m.m00, 1.0, &xy));
+    EXPECT_LT((xy - o.p_B_cm.head<2>()).norm(), 0.1) << o.name;
+  }
+  // The table is a body too; nothing is left unlabelled inside the view.
+  EXPECT_EQ(cv::countNonZero(ids == -1), 0);
+}
+
+TEST(RenderedScenes, CameraFromTheMjcfIsTheShippedOverheadCamera) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  const vision::PinholeCamera a = CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+  const vision::PinholeCamera b = vision::OverheadCamera({-0.5, 44, 52}, 32.2, 640, 480);
+  EXPECT_NEAR(a.fy_px, b.fy_px, 1e-6);
+  EXPECT_NEAR(a.cx_px, b.cx_px, 1e-9);
+  EXPECT_LT((a.X_BC.matrix() - b.X_BC.matrix()).norm(), 1e-6);
+  EXPECT_THROW(CameraFromModel(twin->model(), twin->data(), "nope", 640, 480), SimError);
+}
+
+TEST(RenderedScenes, UnknownCameraAndOversizedFramesAreErrors) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  OffscreenRenderer renderer(twin->model(), 640, 480);
+  EXPECT_THROW(renderer.RenderBgr(twin->model(), twin->data(), "nope"), RenderError);
+  try {
+    OffscreenRenderer big(twin->model(), 1920, 1080);
+    FAIL();
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("offwidth"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace mearm::sim
