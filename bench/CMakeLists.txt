@@ -13,3 +13,11 @@ if(MEARM_BUILD_TESTS)
   add_test(NAME bench_smoke.kinematics
            COMMAND mearm_kinematics_bench --benchmark_min_time=0.001)
 endif()
+
+add_executable(mearm_vision_bench vision_bench.cc)
+target_link_libraries(mearm_vision_bench PRIVATE mearm::sim mearm::sim_render mearm::vision benchmark::benchmark
+                      mearm::warnings)
+set_target_properties(mearm_vision_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+if(MEARM_BUILD_TESTS)
+  add_test(NAME bench_smoke.vision COMMAND mearm_vision_bench --benchmark_min_time=0.001)
+endif()

@@ -113,40 +113,36 @@ std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
 
   // 1. Coarse hits on a 4-px lattice, marked per 16-px tile.
   const int tiles_x = (roi.width + kTile - 1) / kTile, tiles_y = (roi.height + kTile - 1) / kTile;
-  std::vector<std::uint8_t> hit(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  std::vector<std::uint8_t> work(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
+  std::vector<cv::Rect> tile_hits(work.size());  // bounding box of the hits in each tile
   for (int y = roi.y + kStride / 2; y < roi.y + roi.height; y += kStride) {
     const std::uint8_t* row = bgr.ptr<std::uint8_t>(y);
-    std::uint8_t* hit_row = &hit[static_cast<std::size_t>((y - roi.y) / kTile) * tiles_x];
+    const std::size_t tile_row = static_cast<std::size_t>((y - roi.y) / kTile) * tiles_x;
     for (int x = roi.x + kStride / 2; x < roi.x + roi.width; x += kStride) {
       const std::uint8_t* px = row + 3 * x;
-      if (Classify(px[0], px[1], px[2])) hit_row[(x - roi.x) / kTile] = 1;
+      if (!Classify(px[0], px[1], px[2])) continue;
+      const std::size_t t = tile_row + (x - roi.x) / kTile;
+      const cv::Rect point(x, y, 1, 1);
+      tile_hits[t] = work[t] ? (tile_hits[t] | point) : point;
+      work[t] = 1;
     }
   }
-  // 2. Tiles with a hit and their 8 neighbours, grouped into connected blocks.
-  std::vector<std::uint8_t> work(hit.size(), 0);
-  for (int ty = 0; ty < tiles_y; ++ty) {
-    for (int tx = 0; tx < tiles_x; ++tx) {
-      if (!hit[static_cast<std::size_t>(ty) * tiles_x + tx]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = tx + dx, ny = ty + dy;
-          if (nx >= 0 && ny >= 0 && nx < tiles_x && ny < tiles_y) work[static_cast<std::size_t>(ny) * tiles_x + nx] = 1;
-        }
-      }
-    }
-  }
+  // 2. Tiles with hits, grouped 8-connected; each group's block is the box of
+  // its hits grown by one sampling step (a region's pixels lie within a step
+  // of its hits) and one pixel for the median.
+  constexpr int kMargin = kStride + 1;
   std::vector<cv::Rect> blocks;
   std::vector<int> stack;
   for (int start = 0; start < static_cast<int>(work.size()); ++start) {
     if (work[start] != 1) continue;
-    int x0 = tiles_x, y0 = tiles_y, x1 = -1, y1 = -1;
+    cv::Rect box = tile_hits[start];
     stack.assign(1, start);
     work[start] = 2;
     while (!stack.empty()) {
       const int t = stack.back();
       stack.pop_back();
       const int tx = t % tiles_x, ty = t / tiles_x;
-      x0 = std::min(x0, tx), x1 = std::max(x1, tx), y0 = std::min(y0, ty), y1 = std::max(y1, ty);
+      box |= tile_hits[t];
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int nx = tx + dx, ny = ty + dy;
@@ -159,8 +155,8 @@ std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
         }
       }
     }
-    blocks.push_back(cv::Rect(roi.x + x0 * kTile, roi.y + y0 * kTile, (x1 - x0 + 1) * kTile,
-                              (y1 - y0 + 1) * kTile) & roi);
+    blocks.push_back(cv::Rect(box.x - kMargin, box.y - kMargin, box.width + 2 * kMargin, box.height + 2 * kMargin) &
+                     roi);
   }
 
   // Bounding rectangles of separate tile groups can still overlap (an L-shaped

@@ -25,11 +25,13 @@ struct Detection {
 
 /// Detects coloured regions in BGR frames (CV_8UC3).
 ///
-/// Coarse to fine: every 4th pixel of every 4th row is classified; 16×16
-/// tiles with a hit, and their neighbours, are then processed in full (HSV,
-/// median, 8-connected labelling). Any region that survives the median and
-/// is thicker than 4 px has hits, so the result equals the whole-frame
-/// pipeline (tested against DetectPlainOpenCV) at a fraction of the work.
+/// Coarse to fine: every 4th pixel of every 4th row is classified; hits are
+/// grouped by 16×16 tile, and the box around each group's hits, grown by a
+/// sampling step, is processed in full (HSV, median, 8-connected labelling).
+/// A region that survives the median and is at least 4 px thick everywhere
+/// has hits and lies within a step of them, so the result equals the
+/// whole-frame pipeline (tested against DetectPlainOpenCV) at a fraction of
+/// the work.
 class Detector {
  public:
   /// Throws std::invalid_argument when the profile is invalid.

@@ -123,3 +123,63 @@ TEST(Cli, BadBatchRowNamesTheLine) {
 
 }  // namespace
 }  // namespace mearm::testing
+
+namespace mearm::testing {
+namespace {
+
+TEST(CliVision, RenderThenDetectPaper12) {
+  const std::string frame = ::testing::TempDir() + "/paper12.png";
+  const std::string truth = ::testing::TempDir() + "/paper12_truth.json";
+  const CommandResult r = Mearm("render --scene paper12 --out " + frame + " --truth " + truth);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CommandResult d = Mearm("detect " + frame + " --json --overlay " + ::testing::TempDir() + "/overlay.png");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const Json j = Json::parse(d.out);
+  ASSERT_EQ(j["objects"].size(), 12u);
+  const Json t = Json::parse(ReadFile(truth));
+  for (const Json& o : j["objects"]) {
+    double best = 1e9;
+    for (const Json& g : t["objects"]) {
+      if (g["color"] != o["color"]) continue;
+      best = std::min(best, std::hypot(g["x_cm"].get<double>() - o["x_cm"].get<double>(),
+                                       g["y_cm"].get<double>() - o["y_cm"].get<double>()));
+    }
+    EXPECT_LT(best, 0.2) << o.dump();
+    EXPECT_GT(o["area_px"].get<int>(), 700);
+  }
+  EXPECT_FALSE(ReadFile(::testing::TempDir() + "/overlay.png").empty());
+}
+
+TEST(CliVision, RenderALayoutFile) {
+  const std::string layout = ::testing::TempDir() + "/one.json";
+  std::ofstream(layout) << R"({"objects": [{"color": "blue", "x_cm": 2, "y_cm": 45}]})";
+  const std::string frame = ::testing::TempDir() + "/one.png";
+  ASSERT_EQ(Mearm("render --layout " + layout + " --out " + frame).exit_code, 0);
+  const Json j = Json::parse(Mearm("detect " + frame + " --json").out);
+  ASSERT_EQ(j["objects"].size(), 1u);
+  EXPECT_EQ(j["objects"][0]["color"], "blue");
+  EXPECT_NEAR(j["objects"][0]["x_cm"].get<double>(), 2.0, 0.2);
+  EXPECT_NEAR(j["objects"][0]["y_cm"].get<double>(), 45.0, 0.2);
+  // The paper's linear mapping, exact only at the table plane, is close.
+  const Json lin = Json::parse(Mearm("detect " + frame + " --json --mapping linear").out);
+  EXPECT_NEAR(lin["objects"][0]["x_cm"].get<double>(), 2.0, 0.5);
+}
+
+TEST(CliVision, BadInputIsOneLineAndExitTwo) {
+  ExpectOneLineError(Mearm("detect /nonexistent.png"), 2, "/nonexistent.png: no such image file");
+  const std::string junk = ::testing::TempDir() + "/junk.png";
+  std::ofstream(junk) << "not an image";
+  ExpectOneLineError(Mearm("detect " + junk), 2, "junk.png: cannot read the image");
+  ExpectOneLineError(Mearm("render --scene nowhere --out /tmp/x.png"), 2, "nowhere.xml: no such scene file");
+  const std::string bad = ::testing::TempDir() + "/bad_layout.json";
+  std::ofstream(bad) << R"({"objects": [{"color": "purple", "x_cm": 0, "y_cm": 40}]})";
+  ExpectOneLineError(Mearm("render --layout " + bad + " --out /tmp/x.png"), 2, "bad_layout.json: objects[0].color");
+  ExpectOneLineError(Mearm("render --out /nonexistent/dir/x.png"), 2, "/nonexistent/dir/x.png");
+  ExpectOneLineError(Mearm("detect " + junk + " --profile sparkly"), 2, "");
+  const std::string broken = ::testing::TempDir() + "/broken.xml";
+  std::ofstream(broken) << "<mujoco><worldbody><geom size=\"x\"/></worldbody></mujoco>";
+  ExpectOneLineError(Mearm("render --scene " + broken + " --out /tmp/x.png"), 2, "broken.xml");
+}
+
+}  // namespace
+}  // namespace mearm::testing

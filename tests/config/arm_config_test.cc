@@ -1,5 +1,7 @@
 #include "config/arm_config.h"
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 namespace mearm::config {
@@ -87,6 +89,90 @@ TEST(ArmConfig, MissingFileSaysSo) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/arm.yaml: cannot open"), std::string::npos);
   }
+}
+
+}  // namespace
+}  // namespace mearm::config
+
+#include "config/vision_config.h"
+
+namespace mearm::config {
+namespace {
+
+std::string WriteTemp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(DetectionProfileFile, LoadsClassesAndRoi) {
+  const auto p = LoadDetectionProfile(WriteTemp("p.yaml", R"(name: wood_table
+min_area_px: 80
+roi_px: [10, 0, 600, 480]
+classes:
+  - {name: red, hue_deg: [[0, 15], [340, 360]], s_min: 0.5, v_min: 0.1}
+  - {name: yellow, hue_deg: [[45, 65]]}
+)"));
+  EXPECT_EQ(p.name, "wood_table");
+  EXPECT_EQ(p.min_area_px, 80);
+  ASSERT_TRUE(p.roi_px.has_value());
+  EXPECT_EQ(p.roi_px->x, 10);
+  ASSERT_EQ(p.classes.size(), 2u);
+  EXPECT_EQ(p.classes[1].name, "yellow");
+  EXPECT_DOUBLE_EQ(p.classes[0].hue_deg[1].lo_deg, 340);
+  EXPECT_DOUBLE_EQ(p.classes[0].s_min, 0.5);
+  EXPECT_EQ(ResolveDetectionProfile("paper").name, "paper");
+}
+
+TEST(DetectionProfileFile, ErrorsNameFileLineAndField) {
+  auto error = [](const std::string& text) {
+    try {
+      LoadDetectionProfile(WriteTemp("bad.yaml", text));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("classes:\n  - {name: red, hue_deg: [[0, 15]], smin: 1}\n").find("bad.yaml:2: classes[0].smin: unknown key"),
+            std::string::npos);
+  EXPECT_NE(error("classes:\n  - {name: red, hue_deg: [[20, 10]]}\n").find("hue_deg"), std::string::npos);
+  EXPECT_NE(error("name: x\n").find("classes: must be a list"), std::string::npos);
+  EXPECT_THROW(ResolveDetectionProfile("sparkly"), ConfigError);
+}
+
+TEST(CameraCalibrationFile, LoadsIntrinsicsPoseAndDistortion) {
+  const auto c = LoadCameraCalibration(WriteTemp("cam.yaml", R"(width_px: 640
+height_px: 480
+fx_px: 830
+fy_px: 828
+cx_px: 321
+cy_px: 238
+distortion: [-0.1, 0.02, 0, 0, 0]
+position_cm: [-0.5, 44, 52]
+look_down: true
+)"));
+  EXPECT_DOUBLE_EQ(c.fx_px, 830);
+  EXPECT_DOUBLE_EQ(c.distortion[0], -0.1);
+  EXPECT_DOUBLE_EQ(c.X_BC.translation().z(), 52);
+  EXPECT_DOUBLE_EQ(c.X_BC.linear()(2, 2), -1);
+}
+
+TEST(CameraCalibrationFile, MissingAndBadFieldsAreNamed) {
+  auto error = [](const std::string& text) {
+    try {
+      LoadCameraCalibration(WriteTemp("badcam.yaml", text));
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("width_px: 640\n").find("height_px: is required"), std::string::npos);
+  EXPECT_NE(error("width_px: 640\nheight_px: 480\nfx_px: 0\nfy_px: 1\ncx_px: 1\ncy_px: 1\nposition_cm: [0, 0, 50]\nlook_down: true\n")
+                .find("fx_px and fy_px must be > 0"),
+            std::string::npos);
+  EXPECT_NE(error("width_px: 640\nheight_px: 480\nfx_px: 1\nfy_px: 1\ncx_px: 1\ncy_px: 1\nposition_cm: [0, 0]\nlook_down: true\n")
+                .find("position_cm: must be a list of 3 numbers"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,3 @@
+mearm_add_test(vision_test
+  SOURCES projection_test.cc detector_test.cc
+  DEPS mearm::vision opencv_imgproc)
