@@ -102,6 +102,7 @@ TEST(RenderedScenes, PhotosWithTintedTablesLightAndNoise) {
   };
   cv::RNG noise(1234);
   int frames = 0;
+  double worst = 0;
   for (const Look& look : looks) {
     for (std::uint64_t seed : {7, 8}) {
       Layout layout = RandomLayout(seed, kinematics::PaperArm());
@@ -117,11 +118,13 @@ TEST(RenderedScenes, PhotosWithTintedTablesLightAndNoise) {
       f.bgr.convertTo(noisy, CV_16SC3);
       noisy += n;
       noisy.convertTo(f.bgr, CV_8UC3);
-      ExpectDetectedExactly(f, vision::DefaultProfile(), std::string(look.name) + ", seed " + std::to_string(seed));
+      worst = std::max(worst, ExpectDetectedExactly(f, vision::DefaultProfile(),
+                                                    std::string(look.name) + ", seed " + std::to_string(seed)));
       ++frames;
     }
   }
   EXPECT_EQ(frames, 14);
+  std::printf("  14 photos: worst table error %.3f cm\n", worst);
 }
 
 TEST(RenderedScenes, FastDetectorEqualsThePlainPipeline) {
