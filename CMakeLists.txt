@@ -23,6 +23,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(src)
 
+# Every test (and every program it starts) runs with these.
+set(MEARM_TEST_ENV "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+
 if(MEARM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -12,6 +12,7 @@ set_target_properties(mearm_kinematics_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY
 if(MEARM_BUILD_TESTS)
   add_test(NAME bench_smoke.kinematics
            COMMAND mearm_kinematics_bench --benchmark_min_time=0.001)
+  set_tests_properties(bench_smoke.kinematics PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}")
 endif()
 
 add_executable(mearm_vision_bench vision_bench.cc)
@@ -20,4 +21,5 @@ target_link_libraries(mearm_vision_bench PRIVATE mearm::sim mearm::sim_render me
 set_target_properties(mearm_vision_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 if(MEARM_BUILD_TESTS)
   add_test(NAME bench_smoke.vision COMMAND mearm_vision_bench --benchmark_min_time=0.001)
+  set_tests_properties(bench_smoke.vision PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}")
 endif()

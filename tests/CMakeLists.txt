@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+
 include(GoogleTest)
 
 # mearm_add_test(NAME SOURCES... DEPS ...): one GoogleTest binary, its cases
@@ -9,7 +10,7 @@ function(mearm_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main mearm::warnings)
   target_compile_definitions(${name} PRIVATE MEARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MEARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" ${ARG_PROPERTIES})
 endfunction()
 
 add_subdirectory(kinematics)

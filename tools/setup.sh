@@ -22,6 +22,7 @@ packages=(
   libopencv-dev                                    # vision
   libmujoco-dev libosmesa6-dev                     # sim, sim/render (offscreen GL)
   libmujoco-samples                                # mujoco-simulate, to view models
+  libglfw3-dev xvfb xauth libgl1-mesa-dri          # mearm-view (window), tested under Xvfb
   libyaml-cpp-dev                                  # config
   libcli11-dev nlohmann-json3-dev                  # app
   libgtest-dev libgmock-dev                        # tests

@@ -14,3 +14,13 @@ mearm_add_library(cli
 add_executable(mearm main.cc)
 target_link_libraries(mearm PRIVATE mearm::cli mearm::warnings)
 set_target_properties(mearm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# The window viewer: GLFW + the system's OpenGL, no OSMesa (see view_main.cc).
+find_package(glfw3 3.3 QUIET)
+find_package(OpenGL QUIET)
+if(glfw3_FOUND AND OpenGL_FOUND)
+  add_executable(mearm-view view_main.cc)
+  target_link_libraries(mearm-view PRIVATE mearm::sim CLI11::CLI11 glfw OpenGL::GL opencv_imgcodecs opencv_imgproc
+                        mearm::warnings)
+  set_target_properties(mearm-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()

@@ -1,10 +1,11 @@
 #include "config/arm_config.h"
 
 #include <fstream>
-#include <set>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
+
+#include "config/yaml_reader.h"
 
 #include "kinematics/ik_solver.h"
 
@@ -15,65 +16,7 @@ namespace {
 using kinematics::DegToRad;
 using kinematics::Interval;
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field,
-                         const std::string& what) const {
-    std::ostringstream s;
-    s << source_;
-    if (node.IsDefined() && node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
-    s << ": " << field << ": " << what;
-    throw ConfigError(s.str());
-  }
-
-  void RequireMap(const YAML::Node& node, const std::string& field,
-                  const std::set<std::string>& known) const {
-    if (!node.IsMap()) Fail(node, field, "must be a mapping");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (!known.count(key)) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        Fail(kv.first, field.empty() ? key : field + "." + key,
-             "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-
-  double Number(const YAML::Node& node, const std::string& field) const {
-    try {
-      return node.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "must be a number, got '" + Scalar(node) + "'");
-    }
-  }
-
-  int Integer(const YAML::Node& node, const std::string& field) const {
-    try {
-      return node.as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(node, field, "must be an integer, got '" + Scalar(node) + "'");
-    }
-  }
-
-  void MaybeNumber(const YAML::Node& parent, const char* key, const std::string& prefix,
-                   double* out, double scale = 1.0) const {
-    if (parent[key]) *out = Number(parent[key], prefix + key) * scale;
-  }
-
-  Interval Range(const YAML::Node& node, const std::string& field, double scale) const {
-    if (!node.IsSequence() || node.size() != 2) Fail(node, field, "must be [min, max]");
-    return {Number(node[0], field + "[0]") * scale, Number(node[1], field + "[1]") * scale};
-  }
-
- private:
-  static std::string Scalar(const YAML::Node& node) {
-    return node.IsScalar() ? node.Scalar() : std::string("<not a scalar>");
-  }
-  std::string source_;
-};
+using Reader = YamlReader;
 
 void ReadModel(const Reader& r, const YAML::Node& root, kinematics::ArmModel* m) {
   if (const YAML::Node dh = root["dh"]) {
@@ -138,12 +81,7 @@ void ReadIk(const Reader& r, const YAML::Node& ik, kinematics::IkOptions* o) {
 
 ArmConfig ParseArmConfig(const std::string& yaml_text, const std::string& source) {
   const Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = r.Parse(yaml_text);
   ArmConfig cfg;
   if (root.IsNull()) return cfg;
   r.RequireMap(root, "",

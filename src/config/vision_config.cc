@@ -6,73 +6,20 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "config/yaml_reader.h"
+
 namespace mearm::config {
 
 namespace {
 
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void Fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
-    std::ostringstream s;
-    s << source_;
-    if (node.IsDefined() && node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
-    s << ": " << field << ": " << what;
-    throw ConfigError(s.str());
-  }
-  void Keys(const YAML::Node& node, const std::string& field, const std::set<std::string>& known) const {
-    if (!node.IsMap()) Fail(node, field.empty() ? "(top level)" : field, "must be a mapping");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (!known.count(key)) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        Fail(kv.first, field.empty() ? key : field + "." + key, "unknown key (expected one of: " + list + ")");
-      }
-    }
-  }
-  double Number(const YAML::Node& n, const std::string& field) const {
-    try {
-      return n.as<double>();
-    } catch (const YAML::Exception&) {
-      Fail(n, field, "must be a number");
-    }
-  }
-  int Integer(const YAML::Node& n, const std::string& field) const {
-    try {
-      return n.as<int>();
-    } catch (const YAML::Exception&) {
-      Fail(n, field, "must be an integer");
-    }
-  }
-  std::vector<double> Numbers(const YAML::Node& n, const std::string& field, std::size_t count) const {
-    if (!n.IsSequence() || n.size() != count) Fail(n, field, "must be a list of " + std::to_string(count) + " numbers");
-    std::vector<double> out;
-    for (std::size_t i = 0; i < count; ++i) out.push_back(Number(n[i], field + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  YAML::Node Load(const std::string& path) const {
-    std::ifstream in(path);
-    if (!in) throw ConfigError(path + ": cannot open the file (check the path)");
-    std::stringstream text;
-    text << in.rdbuf();
-    try {
-      return YAML::Load(text.str());
-    } catch (const YAML::ParserException& e) {
-      throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-    }
-  }
-
- private:
-  std::string source_;
-};
+using Reader = YamlReader;
 
 }  // namespace
 
 vision::DetectionProfile LoadDetectionProfile(const std::string& path) {
   const Reader r(path);
-  const YAML::Node root = r.Load(path);
-  r.Keys(root, "", {"name", "median_kernel_px", "min_area_px", "roi_px", "classes"});
+  const YAML::Node root = r.LoadFile();
+  r.RequireMap(root, "", {"name", "median_kernel_px", "min_area_px", "roi_px", "classes"});
   vision::DetectionProfile p;
   p.name = root["name"] ? root["name"].as<std::string>() : path;
   if (root["median_kernel_px"]) p.median_kernel_px = r.Integer(root["median_kernel_px"], "median_kernel_px");
@@ -86,7 +33,7 @@ vision::DetectionProfile LoadDetectionProfile(const std::string& path) {
   for (std::size_t i = 0; i < classes.size(); ++i) {
     const std::string f = "classes[" + std::to_string(i) + "]";
     const YAML::Node c = classes[i];
-    r.Keys(c, f, {"name", "hue_deg", "s_min", "s_max", "v_min", "v_max"});
+    r.RequireMap(c, f, {"name", "hue_deg", "s_min", "s_max", "v_min", "v_max"});
     vision::ColorClass cc;
     if (!c["name"]) r.Fail(c, f + ".name", "is required");
     cc.name = c["name"].as<std::string>();
@@ -120,8 +67,8 @@ vision::DetectionProfile ResolveDetectionProfile(const std::string& name_or_file
 
 vision::PinholeCamera LoadCameraCalibration(const std::string& path) {
   const Reader r(path);
-  const YAML::Node root = r.Load(path);
-  r.Keys(root, "", {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "distortion", "position_cm",
+  const YAML::Node root = r.LoadFile();
+  r.RequireMap(root, "", {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "distortion", "position_cm",
                     "rotation_B_C", "look_down"});
   vision::PinholeCamera c;
   for (const char* key : {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "position_cm"}) {

@@ -183,3 +183,31 @@ TEST(CliVision, BadInputIsOneLineAndExitTwo) {
 
 }  // namespace
 }  // namespace mearm::testing
+
+namespace mearm::testing {
+namespace {
+
+// The window path (GLFW + GLX) renders the same scene as the offscreen one.
+TEST(CliView, WindowUnderXvfbShowsThePaper12Scene) {
+  if (RunCommand("command -v xvfb-run").exit_code != 0) GTEST_SKIP() << "xvfb-run is not installed";
+  const std::string viewer = std::string(MEARM_BINARY_DIR) + "/bin/mearm-view";
+  if (RunCommand("test -x " + viewer).exit_code != 0) GTEST_SKIP() << "mearm-view was not built (no GLFW)";
+  const std::string shot = ::testing::TempDir() + "/window.png";
+  // Mesa's llvmpipe keeps allocations from its JIT-compiled code until exit,
+  // where LeakSanitizer cannot attribute them: leak checks off for the viewer.
+  const CommandResult r = RunCommand("ASAN_OPTIONS=detect_leaks=0 timeout 120 xvfb-run -a -s '-screen 0 800x600x24' " +
+                                     viewer + " --scene paper12 --frames 3 --screenshot " + shot);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(Mearm("detect " + shot + " --json").out);
+  EXPECT_EQ(j["objects"].size(), 12u);
+}
+
+TEST(CliView, NoDisplayIsOneLineAndExitTwo) {
+  const std::string viewer = std::string(MEARM_BINARY_DIR) + "/bin/mearm-view";
+  if (RunCommand("test -x " + viewer).exit_code != 0) GTEST_SKIP() << "mearm-view was not built (no GLFW)";
+  ExpectOneLineError(RunCommand("DISPLAY= WAYLAND_DISPLAY= " + viewer + " --frames 1"), 2,
+                     "no display");
+}
+
+}  // namespace
+}  // namespace mearm::testing

@@ -11,8 +11,9 @@ find_program(MUJOCO_COMPILE mujoco-compile)
 if(MUJOCO_COMPILE)
   foreach(model models/mearm/mearm.xml scenes/paper12.xml)
     string(REPLACE "/" "_" name ${model})
+    # mujoco-compile asks before overwriting: remove the last output first.
     add_test(NAME mujoco_compile.${name}
-             COMMAND ${MUJOCO_COMPILE} ${PROJECT_SOURCE_DIR}/${model} ${CMAKE_CURRENT_BINARY_DIR}/${name}.mjb)
+             COMMAND sh -c "rm -f '${CMAKE_CURRENT_BINARY_DIR}/${name}.mjb' && '${MUJOCO_COMPILE}' '${PROJECT_SOURCE_DIR}/${model}' '${CMAKE_CURRENT_BINARY_DIR}/${name}.mjb' < /dev/null")
     set_tests_properties(mujoco_compile.${name} PROPERTIES
       PASS_REGULAR_EXPRESSION "Done" FAIL_REGULAR_EXPRESSION "[Ww]arning|[Ee]rror")
   endforeach()

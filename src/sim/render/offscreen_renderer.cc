@@ -17,14 +17,19 @@ struct OffscreenRenderer::Gl {
   Gl(int, int) {
     display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
     if (display == EGL_NO_DISPLAY || !eglInitialize(display, nullptr, nullptr)) {
-      throw RenderError("no offscreen GL: EGL has no display (install libegl1 and a GPU driver, or build with OSMesa)");
+      throw RenderError("no offscreen GL: EGL has no display (with Mesa and no GPU set EGL_PLATFORM=surfaceless; "
+                        "else install a GPU driver with EGL, or build with the default -DMEARM_GL=OSMESA)");
     }
-    const EGLint attribs[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
-                              EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                              EGL_NONE};
+    // MuJoCo renders into its own framebuffer object: any pbuffer-capable
+    // desktop-GL config will do.
+    const EGLint attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8,
+                              EGL_BLUE_SIZE, 8, EGL_DEPTH_SIZE, 24, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config;
     EGLint n = 0;
-    if (!eglChooseConfig(display, attribs, &config, 1, &n) || n < 1) throw RenderError("no offscreen GL: no EGL config");
+    if (!eglChooseConfig(display, attribs, &config, 1, &n) || n < 1) {
+      throw RenderError("no offscreen GL: EGL offers no desktop-GL config (install a GPU driver with EGL, "
+                        "or build with the default -DMEARM_GL=OSMESA)");
+    }
     eglBindAPI(EGL_OPENGL_API);
     context = eglCreateContext(display, config, EGL_NO_CONTEXT, nullptr);
     if (context == EGL_NO_CONTEXT || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
