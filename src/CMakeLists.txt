@@ -1,9 +1,11 @@
 # One library per capability; dependencies point one way:
+#   backend (interfaces only)
 #   kinematics (Eigen)   vision (OpenCV)
 #        \                 /
 #         sim (MuJoCo) ----      sim_render (GL: OSMesa | EGL)
 #              \                  /
 #   config (yaml-cpp) <- app (CLI11, nlohmann-json)
+add_subdirectory(backend)
 add_subdirectory(kinematics)
 add_subdirectory(vision)
 add_subdirectory(sim)

@@ -1,0 +1,4 @@
+# Interfaces only: what the controller needs from an arm and a camera.
+add_library(mearm_backend INTERFACE)
+add_library(mearm::backend ALIAS mearm_backend)
+target_include_directories(mearm_backend INTERFACE ${PROJECT_SOURCE_DIR}/src)

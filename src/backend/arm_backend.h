@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The interface between the sorting controller and an arm: the MuJoCo twin
+/// (`sim`), the real firmware under simavr (`hil`) or an Arduino Uno over USB
+/// (`serial`). The controller never knows which one runs (ros2_control's
+/// hardware interface, LeRobot's Robot).
+///
+/// Life cycle: Connect() → Arm() → Send()/Wait()/Read() … → Disarm().
+/// Connected but not armed: the backend talks but does not move (no pulses).
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace mearm::backend {
+
+/// Servo order, as the paper numbers them.
+enum ServoIndex : int {
+  kBase = 0,          ///< θ1
+  kShoulder = 1,      ///< θ2
+  kElbow = 2,         ///< θ3
+  kGripperPitch = 3,  ///< servo 4: +30° travel, −60° grip
+  kGripper = 4,       ///< servo 5: 60° open, 0° closed
+  kServoCount = 5,
+};
+
+/// Five servo targets or positions in degrees: θ1..θ3 as DH joint angles,
+/// then the gripper pitch and the gripper opening.
+using ServoDegrees = std::array<double, kServoCount>;
+
+/// A backend that cannot do what was asked (no port, no firmware, not armed).
+class BackendError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What the backend reports back.
+struct ServoReadback {
+  ServoDegrees commanded_deg{};  ///< the last targets accepted (after the backend's clamping)
+  ServoDegrees measured_deg{};   ///< where the servos are, as far as the backend knows
+  double time_s = 0.0;           ///< backend time (simulated or wall clock since Connect)
+};
+
+class ArmBackend {
+ public:
+  virtual ~ArmBackend() = default;
+  /// "sim", "hil", "serial", …
+  virtual std::string name() const = 0;
+  /// Opens the connection. Throws BackendError with the reason and the fix.
+  virtual void Connect() = 0;
+  /// Starts driving the servos, holding `hold_deg` (no jump to a default).
+  virtual void Arm(const ServoDegrees& hold_deg) = 0;
+  /// Stops driving the servos.
+  virtual void Disarm() = 0;
+  virtual bool armed() const = 0;
+  /// Sends targets; returns them as applied (clamped to the servo limits).
+  /// Throws BackendError when not armed.
+  virtual ServoDegrees Send(const ServoDegrees& target_deg) = 0;
+  /// Lets dt_s pass (simulated time, or wall time on hardware).
+  virtual void Wait(double dt_s) = 0;
+  virtual ServoReadback Read() const = 0;
+};
+
+}  // namespace mearm::backend

@@ -1,0 +1,70 @@
+#include "sim/servo_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace mearm::sim {
+
+void ServoParams::Validate(const std::string& name) const {
+  auto fail = [&](const std::string& what) { throw std::invalid_argument("servo " + name + ": " + what); };
+  if (!(std::isfinite(min_deg) && std::isfinite(max_deg) && min_deg < max_deg)) fail("need min_deg < max_deg");
+  if (!(max_speed_deg_s > 0)) fail("max_speed_deg_s must be > 0");
+  if (!(resolution_deg >= 0)) fail("resolution_deg must be >= 0");
+  if (!(deadband_deg >= 0)) fail("deadband_deg must be >= 0");
+  if (!(backlash_deg >= 0)) fail("backlash_deg must be >= 0");
+}
+
+ServoModel::ServoModel(const std::array<ServoParams, backend::kServoCount>& params) : params_(params) {
+  for (int i = 0; i < backend::kServoCount; ++i) params_[i].Validate(std::to_string(i + 1));
+}
+
+void ServoModel::Reset(const backend::ServoDegrees& deg) {
+  for (int i = 0; i < backend::kServoCount; ++i) {
+    const double d = std::clamp(deg[i], params_[i].min_deg, params_[i].max_deg);
+    target_[i] = horn_[i] = output_[i] = d;
+  }
+}
+
+backend::ServoDegrees ServoModel::SetTarget(const backend::ServoDegrees& target_deg) {
+  for (int i = 0; i < backend::kServoCount; ++i) {
+    const ServoParams& p = params_[i];
+    double t = std::clamp(target_deg[i], p.min_deg, p.max_deg);
+    if (p.resolution_deg > 0) {
+      t = std::round(t / p.resolution_deg) * p.resolution_deg;
+      // Rounding may step past a travel limit that is not on the grid.
+      if (t > p.max_deg) t -= p.resolution_deg;
+      if (t < p.min_deg) t += p.resolution_deg;
+    }
+    target_[i] = t;
+  }
+  return target_;
+}
+
+const backend::ServoDegrees& ServoModel::Advance(double dt_s) {
+  for (int i = 0; i < backend::kServoCount; ++i) {
+    const ServoParams& p = params_[i];
+    const double error = target_[i] - horn_[i];
+    if (std::abs(error) > 0.5 * p.deadband_deg) {
+      const double step = p.max_speed_deg_s * dt_s;
+      horn_[i] += std::clamp(error, -step, step);
+    }
+    const double half_play = 0.5 * p.backlash_deg;
+    output_[i] = std::clamp(output_[i], horn_[i] - half_play, horn_[i] + half_play);
+  }
+  return output_;
+}
+
+std::array<ServoParams, backend::kServoCount> NominalServos(const std::array<double, 6>& limits_deg) {
+  std::array<ServoParams, backend::kServoCount> s;
+  for (int i = 0; i < 3; ++i) {
+    s[i].min_deg = limits_deg[2 * i];
+    s[i].max_deg = limits_deg[2 * i + 1];
+    s[i].max_speed_deg_s = 400.0;  // RDS3135: about 0.15 s per 60° at 6 V
+  }
+  s[backend::kGripperPitch] = {-70.0, 40.0, 353.0, 0.0, 0.0, 0.0};  // MG996R: 0.17 s per 60°
+  s[backend::kGripper] = {0.0, 60.0, 353.0, 0.0, 0.0, 0.0};
+  return s;
+}
+
+}  // namespace mearm::sim

@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// A hobby position servo as the twin's backends drive it: command
+/// resolution, travel limits, speed limit, deadband and backlash. The torque
+/// limit lives in the MJCF actuator (forcerange). Pure C++, no MuJoCo.
+///
+/// Each control tick: the target is clamped to the travel and quantised to
+/// the resolution (Servo.write sends whole degrees); the horn turns toward it
+/// at up to max_speed and stops once within half the deadband; the output
+/// link follows the horn through the backlash play (it moves only when the
+/// horn pushes it).
+
+#include <array>
+#include <string>
+
+#include "backend/arm_backend.h"
+
+namespace mearm::sim {
+
+struct ServoParams {
+  double min_deg = -180.0, max_deg = 180.0;  ///< travel (the joint limits)
+  double max_speed_deg_s = 360.0;            ///< no-load speed
+  double resolution_deg = 0.0;               ///< 0: continuous; 1: whole degrees
+  double deadband_deg = 0.0;                 ///< full width
+  double backlash_deg = 0.0;                 ///< full play
+  /// Throws std::invalid_argument naming `name` and the field.
+  void Validate(const std::string& name) const;
+};
+
+class ServoModel {
+ public:
+  explicit ServoModel(const std::array<ServoParams, backend::kServoCount>& params);
+
+  /// Puts every horn and output at `deg` (clamped), at rest.
+  void Reset(const backend::ServoDegrees& deg);
+  /// A new target for every servo; returns it clamped and quantised.
+  backend::ServoDegrees SetTarget(const backend::ServoDegrees& target_deg);
+  /// Moves the horns for dt_s toward the targets; returns the outputs.
+  const backend::ServoDegrees& Advance(double dt_s);
+
+  const backend::ServoDegrees& target() const { return target_; }
+  const backend::ServoDegrees& horn() const { return horn_; }
+  const backend::ServoDegrees& output() const { return output_; }
+  const std::array<ServoParams, backend::kServoCount>& params() const { return params_; }
+
+ private:
+  std::array<ServoParams, backend::kServoCount> params_;
+  backend::ServoDegrees target_{}, horn_{}, output_{};
+};
+
+/// The RDS3135 arm servos and MG996R gripper servos without errors: travel =
+/// the joint limits, their speeds (about 0.15 s and 0.17 s per 60°),
+/// continuous commands, no deadband, no backlash. `limits_deg` are θ1..θ3.
+std::array<ServoParams, backend::kServoCount> NominalServos(const std::array<double, 6>& limits_deg);
+
+}  // namespace mearm::sim

@@ -1,0 +1,73 @@
+#include "sim/sim_backend.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mearm::sim {
+
+namespace {
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kOpenHalfGapM = 0.02, kOpenDeg = 60.0;
+}  // namespace
+
+double GripperDegToHalfGapM(double deg) { return kOpenHalfGapM * std::clamp(deg, 0.0, kOpenDeg) / kOpenDeg; }
+double GripperHalfGapMToDeg(double half_gap_m) { return kOpenDeg * half_gap_m / kOpenHalfGapM; }
+
+SimBackend::SimBackend(Twin* twin, const std::array<ServoParams, backend::kServoCount>& servos)
+    : twin_(twin), servos_(servos) {}
+
+void SimBackend::Connect() {
+  if (!twin_) throw backend::BackendError("sim backend: no twin to drive");
+  connected_ = true;
+}
+
+void SimBackend::Arm(const backend::ServoDegrees& hold_deg) {
+  if (!connected_) throw backend::BackendError("sim backend: Arm() before Connect()");
+  servos_.Reset(hold_deg);
+  armed_ = true;
+  ApplyOutputs();
+}
+
+void SimBackend::Disarm() { armed_ = false; }
+
+backend::ServoDegrees SimBackend::Send(const backend::ServoDegrees& target_deg) {
+  if (!armed_) throw backend::BackendError("sim backend: Send() while disarmed: call Arm() first");
+  return servos_.SetTarget(target_deg);
+}
+
+void SimBackend::ApplyOutputs() {
+  const backend::ServoDegrees& out = servos_.output();
+  ArmPose pose;
+  pose.q_rad = {out[backend::kBase] * kDegToRad, out[backend::kShoulder] * kDegToRad, out[backend::kElbow] * kDegToRad};
+  pose.gripper_pitch_rad = out[backend::kGripperPitch] * kDegToRad;
+  pose.finger_half_gap_m = GripperDegToHalfGapM(out[backend::kGripper]);
+  twin_->SetServoTargets(pose);
+}
+
+void SimBackend::Wait(double dt_s) {
+  const double step_s = twin_->model()->opt.timestep;
+  const int steps = std::max(1, static_cast<int>(std::lround(dt_s / step_s)));
+  for (int i = 0; i < steps; ++i) {
+    if (armed_) {
+      servos_.Advance(step_s);
+      ApplyOutputs();
+    }
+    twin_->Step();
+  }
+}
+
+backend::ServoReadback SimBackend::Read() const {
+  backend::ServoReadback r;
+  r.commanded_deg = servos_.target();
+  const Eigen::Vector4d q = twin_->ArmJointsRad();
+  for (int i = 0; i < 3; ++i) r.measured_deg[i] = q[i] / kDegToRad;
+  const mjModel* m = twin_->model();
+  const mjData* d = twin_->data();
+  r.measured_deg[backend::kGripperPitch] = d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "gripper_pitch")]] / kDegToRad;
+  r.measured_deg[backend::kGripper] =
+      GripperHalfGapMToDeg(d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "finger_left")]]);
+  r.time_s = twin_->time_s();
+  return r;
+}
+
+}  // namespace mearm::sim

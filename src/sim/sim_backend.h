@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// The `sim` backend: servo commands drive the twin's MuJoCo actuators
+/// through the servo model; time is simulated time.
+
+#include <memory>
+
+#include "backend/arm_backend.h"
+#include "sim/servo_model.h"
+#include "sim/twin.h"
+
+namespace mearm::sim {
+
+/// Gripper servo degrees ↔ half gap between the pads: 0° closed, 60° open
+/// (the paper's initial gripper angle) = 2 cm half gap, linear in between.
+double GripperDegToHalfGapM(double deg);
+double GripperHalfGapMToDeg(double half_gap_m);
+
+class SimBackend : public backend::ArmBackend {
+ public:
+  /// Drives `twin` (not owned; it must outlive the backend).
+  SimBackend(Twin* twin, const std::array<ServoParams, backend::kServoCount>& servos);
+
+  std::string name() const override { return "sim"; }
+  void Connect() override;
+  void Arm(const backend::ServoDegrees& hold_deg) override;
+  void Disarm() override;
+  bool armed() const override { return armed_; }
+  backend::ServoDegrees Send(const backend::ServoDegrees& target_deg) override;
+  /// Steps the physics for dt_s, the servo model advancing every step.
+  void Wait(double dt_s) override;
+  backend::ServoReadback Read() const override;
+
+  Twin& twin() { return *twin_; }
+  const ServoModel& servos() const { return servos_; }
+
+ private:
+  void ApplyOutputs();
+  Twin* twin_;
+  ServoModel servos_;
+  bool connected_ = false;
+  bool armed_ = false;
+};
+
+}  // namespace mearm::sim
