@@ -6,7 +6,7 @@
 -->
 <mujoco model="mearm">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10"/>
+  <option timestep="0.002" integrator="Euler" cone="elliptic" impratio="10"/>
 
   <default>
     <default class="mearm">

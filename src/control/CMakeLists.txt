@@ -1,0 +1,3 @@
+mearm_add_library(control
+  SOURCES sorting_controller.cc
+  DEPS mearm::backend mearm::kinematics mearm::vision)
