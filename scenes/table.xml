@@ -23,7 +23,7 @@
     <default class="cell">
       <geom condim="3" friction="0.8 0.005 0.0001"/>
       <default class="bin_wall">
-        <geom type="box" material="bin" size="0.03 0.003 0.008"/>
+        <geom type="box" material="bin" size="0.048 0.003 0.008"/>
       </default>
       <!-- 2 cm diameter, 1 cm tall cylinder, about 4 g (PLA). -->
       <default class="object">
@@ -40,24 +40,25 @@
     <!-- Overhead camera (Logitech C310, 640x480): 52 cm above the table, centred on
          (-0.5, 44) cm, looking straight down; image right = +x, image up = +y. -->
     <camera name="overhead" pos="-0.005 0.44 0.52" xyaxes="1 0 0 0 1 0" fovy="32.2"/>
-    <!-- Placement bins, centred on the Table 2 positions (x, y) = (-20, 35 | 45 | 55) cm. -->
+    <!-- Placement bins, centred on the Table 2 positions (x, y) = (-20, 35 | 45 | 55) cm:
+         9 cm inside (the 10 cm spacing allows), walls 1.6 cm tall. -->
     <body name="bin_red" pos="-0.20 0.35 0" childclass="cell">
-      <geom class="bin_wall" pos="0 0.03 0.008"/>
-      <geom class="bin_wall" pos="0 -0.03 0.008"/>
-      <geom class="bin_wall" pos="0.03 0 0.008" euler="0 0 1.5707963"/>
-      <geom class="bin_wall" pos="-0.03 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="0 0.045 0.008"/>
+      <geom class="bin_wall" pos="0 -0.045 0.008"/>
+      <geom class="bin_wall" pos="0.045 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.045 0 0.008" euler="0 0 1.5707963"/>
     </body>
     <body name="bin_green" pos="-0.20 0.45 0" childclass="cell">
-      <geom class="bin_wall" pos="0 0.03 0.008"/>
-      <geom class="bin_wall" pos="0 -0.03 0.008"/>
-      <geom class="bin_wall" pos="0.03 0 0.008" euler="0 0 1.5707963"/>
-      <geom class="bin_wall" pos="-0.03 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="0 0.045 0.008"/>
+      <geom class="bin_wall" pos="0 -0.045 0.008"/>
+      <geom class="bin_wall" pos="0.045 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.045 0 0.008" euler="0 0 1.5707963"/>
     </body>
     <body name="bin_blue" pos="-0.20 0.55 0" childclass="cell">
-      <geom class="bin_wall" pos="0 0.03 0.008"/>
-      <geom class="bin_wall" pos="0 -0.03 0.008"/>
-      <geom class="bin_wall" pos="0.03 0 0.008" euler="0 0 1.5707963"/>
-      <geom class="bin_wall" pos="-0.03 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="0 0.045 0.008"/>
+      <geom class="bin_wall" pos="0 -0.045 0.008"/>
+      <geom class="bin_wall" pos="0.045 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.045 0 0.008" euler="0 0 1.5707963"/>
     </body>
   </worldbody>
 </mujoco>

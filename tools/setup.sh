@@ -67,8 +67,8 @@ case "$mode" in
     install_packages
     configure_and_build build -DCMAKE_BUILD_TYPE=Release
     echo
-    echo "== mearm ik: the paper's 12 targets (Table 5, z = 12.73 cm) and 3 bins, from the initial pose =="
-    ./build/bin/mearm ik --batch scenes/paper12_targets.csv
+    echo "== mearm sort: one offscreen sorting trial of the paper's 12 objects on the twin =="
+    ./build/bin/mearm sort --scene paper12 --out sort_out
     ;;
   test)
     install_packages

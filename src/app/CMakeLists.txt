@@ -8,7 +8,9 @@ mearm_add_library(cli
     cli_common.cc
     cmd_kinematics.cc
     cmd_vision.cc
-  DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render CLI11::CLI11
+    cmd_sort.cc
+  DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control
+       CLI11::CLI11
        nlohmann_json::nlohmann_json opencv_imgcodecs)
 
 add_executable(mearm main.cc)

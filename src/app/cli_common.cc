@@ -21,6 +21,7 @@ int RunCli(int argc, const char* const* argv) {
   CommandBody selected;
   RegisterKinematicsCommands(app, global, &selected);
   RegisterVisionCommands(app, global, &selected);
+  RegisterSortCommands(app, global, &selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -39,6 +39,9 @@ void RegisterKinematicsCommands(CLI::App& app, const GlobalOptions& global, Comm
 /// Registers `render` and `detect`.
 void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
+/// Registers `sort`.
+void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
 /// Parses argv and runs the chosen subcommand; returns the exit code.
 int RunCli(int argc, const char* const* argv);
 

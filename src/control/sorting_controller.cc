@@ -60,6 +60,7 @@ SortingResult SortingController::Run(SortingObserver* observer) {
   kinematics::JointVector q = model_.initial_q_rad;
   arm_.Arm(Servos(q, options_.pitch_travel_deg, options_.gripper_open_deg));
   int object = 0;
+  std::vector<std::pair<Eigen::Vector2d, int>> attempts;  // where picks were tried, how often
   while (static_cast<int>(result.routes.size()) < options_.max_routes) {
     const std::vector<vision::Detection> found = detector_.Detect(camera_.Capture());
     ++result.frames;
@@ -86,6 +87,16 @@ SortingResult SortingController::Run(SortingObserver* observer) {
     const auto bin = options_.bins_cm.find(next->color);
     if (bin == options_.bins_cm.end()) {
       result.skipped.push_back({next->color, next_xy, "no bin for colour '" + next->color + "'"});
+      if (observer) observer->OnSkip(result.skipped.back());
+      continue;
+    }
+    // An object still where it was picked: count the attempt, give up after max_attempts.
+    auto tried = std::find_if(attempts.begin(), attempts.end(),
+                              [&](const auto& a) { return (a.first - next_xy).norm() < kSameObjectCm; });
+    if (tried == attempts.end()) tried = attempts.insert(attempts.end(), {next_xy, 0});
+    if (++tried->second > options_.max_attempts) {
+      result.skipped.push_back({next->color, next_xy,
+                                "still on the table after " + std::to_string(options_.max_attempts) + " picks"});
       if (observer) observer->OnSkip(result.skipped.back());
       continue;
     }

@@ -37,6 +37,7 @@ struct SortingOptions {
   double pitch_move_s = 0.5;         ///< wait for the gripper arm to swing
   double grip_move_s = 0.4;          ///< wait for the fingers
   int max_routes = 200;              ///< a guard against a scene that never empties
+  int max_attempts = 3;              ///< picks of one object before it is skipped
 };
 
 /// One pick or one place.

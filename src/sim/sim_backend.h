@@ -12,7 +12,8 @@
 namespace mearm::sim {
 
 /// Gripper servo degrees ↔ half gap between the pads: 0° closed, 60° open
-/// (the paper's initial gripper angle) = 2 cm half gap, linear in between.
+/// (the paper's initial gripper angle) = 1.7 cm half gap (0.7 cm clear of a
+/// 2 cm object on each side), linear in between.
 double GripperDegToHalfGapM(double deg);
 double GripperHalfGapMToDeg(double half_gap_m);
 

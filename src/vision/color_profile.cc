@@ -49,7 +49,7 @@ DetectionProfile DefaultProfile() {
       {"green", {{75, 165}}, 0.4, 1.0, 0.08, 1.0},
       {"blue", {{190, 255}}, 0.4, 1.0, 0.08, 1.0},
   };
-  p.roi_px = cv::Rect(72, 0, 568, 480);
+  p.roi_px = cv::Rect(88, 0, 552, 480);
   return p;
 }
 

@@ -45,7 +45,7 @@ DetectionProfile PaperProfile();
 
 /// The default: standard hues (red ≤ 18 or ≥ 330, green 75–165, blue 190–255)
 /// with S ≥ 0.4 and V ≥ 0.08, so grey, tinted and wooden tables and warm to
-/// cool light from dim to bright pass; ROI x ≥ 72 px leaves the bins out of
+/// cool light from dim to bright pass; ROI u ≥ 88 px (x ≥ −15 cm) leaves the bins out of
 /// the overhead camera's frame.
 DetectionProfile DefaultProfile();
 

@@ -211,3 +211,45 @@ TEST(CliView, NoDisplayIsOneLineAndExitTwo) {
 
 }  // namespace
 }  // namespace mearm::testing
+
+namespace mearm::testing {
+namespace {
+
+Json SortTrial(const std::string& args, const std::string& out) {
+  const CommandResult r = Mearm("sort " + args + " --json --out " + out);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return Json::parse(r.out);
+}
+
+TEST(CliSort, Paper12IsSortedTwelveOfTwelveByThePhysics) {
+  const std::string out = ::testing::TempDir() + "/sort_paper12";
+  const Json t = SortTrial("--scene paper12", out);
+  EXPECT_EQ(t["objects"], 12);
+  EXPECT_EQ(t["picked"], 12);
+  EXPECT_EQ(t["placed"], 12);
+  EXPECT_EQ(t["routes"], 24);
+  EXPECT_EQ(t["frames"], 13);  // one detection per object, one to see the table empty
+  EXPECT_EQ(t["warnings"], 0);
+  for (const char* c : {"red", "green", "blue"}) EXPECT_EQ(t["per_color"][c]["placed"], 4) << c;
+  const std::string csv = ReadFile(out + "/routes.csv");
+  int lines = 0;
+  for (char ch : csv) lines += ch == '\n';
+  EXPECT_EQ(lines, 25);
+  EXPECT_EQ(csv.rfind("trial,object,color,step,target_x_cm,target_y_cm,target_z_cm,ee_x_cm,ee_y_cm,ee_z_cm,err_x_cm,"
+                      "err_y_cm,err_z_cm,err_xy_cm,err_xyz_cm,true_err_xyz_cm,iterations,duration_s,success", 0),
+            0u);
+  EXPECT_EQ(Json::parse(ReadFile(out + "/trial.json"))["placed"], 12);
+}
+
+TEST(CliSort, ARandomLayoutIsSortedTwelveOfTwelve) {
+  const Json t = SortTrial("--scene random --seed 3", ::testing::TempDir() + "/sort_random3");
+  EXPECT_EQ(t["seed"], 3);
+  EXPECT_EQ(t["placed"], 12);
+}
+
+TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
+  ExpectOneLineError(Mearm("sort --backend serial --out /tmp/x"), 2, "--backend 'serial'");
+}
+
+}  // namespace
+}  // namespace mearm::testing

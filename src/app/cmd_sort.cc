@@ -1,0 +1,159 @@
+// `mearm sort`: one closed-loop sorting trial on the twin.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_common.h"
+#include "config/vision_config.h"
+#include "control/sorting_controller.h"
+#include "sim/camera.h"
+#include "sim/render/rendered_camera.h"
+#include "sim/scene.h"
+#include "sim/sim_backend.h"
+#include "sim/trial_judge.h"
+
+namespace mearm::app {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+struct SortArgs {
+  std::string scene;
+  std::string layout;
+  std::string backend = "sim";
+  std::string profile = "default";
+  std::string out = "sort_out";
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+
+// Progress lines: on stdout, or on stderr when stdout carries JSON.
+class Progress : public control::SortingObserver {
+ public:
+  Progress(sim::TrialJudge* judge, std::ostream& out) : judge_(judge), out_(out) {}
+  void OnRouteEnd(const control::Route& r) override {
+    judge_->OnRouteEnd(r);
+    const sim::RouteRow& row = judge_->rows().back();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  object %2d %-5s %-5s -> (%6.2f, %6.2f, %5.2f) cm  %2d it  |e| %.3f cm\n", r.object,
+                  r.color.c_str(), r.step.c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(), r.iterations,
+                  row.err_cm.norm());
+    out_ << buf << std::flush;
+  }
+  void OnGripperDone(const control::Route& r) override {
+    judge_->OnGripperDone(r);
+    if (r.step == "pick" && !judge_->rows().back().success) out_ << "  object " << r.object << ": not picked\n";
+  }
+  void OnSkip(const control::Skip& s) override {
+    judge_->OnSkip(s);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  skipped %s at (%.2f, %.2f) cm: ", s.color.c_str(), s.xy_cm.x(), s.xy_cm.y());
+    out_ << buf << s.reason << "\n";
+  }
+
+ private:
+  sim::TrialJudge* judge_;
+  std::ostream& out_;
+};
+
+int RunSort(const GlobalOptions& global, const SortArgs& a) {
+  if (a.backend != "sim") {
+    throw UsageError("sort: --backend '" + a.backend + "' is not available yet (sim; hil and serial come with the hardware path)");
+  }
+  if (!a.scene.empty() && !a.layout.empty()) throw UsageError("sort: give --scene or --layout, not both");
+  const config::ArmConfig cfg = global.LoadConfig();
+  std::unique_ptr<sim::Twin> twin;
+  std::string scene_name;
+  try {
+    if (!a.layout.empty()) {
+      twin = sim::LoadLayoutScene(sim::LoadLayout(a.layout), a.layout);
+      scene_name = a.layout;
+    } else if (a.scene == "random") {
+      twin = sim::LoadLayoutScene(sim::RandomLayout(a.seed, cfg.model), "random layout");
+      scene_name = "random(seed " + std::to_string(a.seed) + ")";
+    } else {
+      scene_name = a.scene.empty() ? "paper12" : a.scene;
+      twin = sim::Twin::LoadFile(sim::ResolveScenePath(scene_name));
+    }
+  } catch (const sim::SimError& e) {
+    throw UsageError(e.what());
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  std::ofstream routes(a.out + "/routes.csv");
+  if (!routes) throw UsageError("sort: --out " + a.out + ": cannot write routes.csv there");
+
+  const auto wall0 = std::chrono::steady_clock::now();
+  sim::ArmPose home;
+  home.q_rad = cfg.model.initial_q_rad;
+  home.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
+  home.finger_half_gap_m = sim::GripperDegToHalfGapM(60.0);
+  twin->SetArmPose(home);
+  std::array<double, 6> limits{};
+  for (int i = 0; i < 3; ++i) {
+    limits[2 * i] = kinematics::RadToDeg(cfg.model.joint_limits_rad[i].lo);
+    limits[2 * i + 1] = kinematics::RadToDeg(cfg.model.joint_limits_rad[i].hi);
+  }
+  sim::SimBackend backend(twin.get(), sim::NominalServos(limits));
+  sim::RenderedCamera camera(twin.get());
+  const vision::Detector detector(config::ResolveDetectionProfile(a.profile));
+  const vision::PinholeCamera pinhole = sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+  const control::SortingOptions options;
+  control::SortingController controller(
+      backend, camera, detector,
+      [&](double u, double v, Eigen::Vector2d* xy) {
+        return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
+      },
+      cfg.model, cfg.ik, options);
+  sim::TrialJudge judge(twin.get(), 0);
+  std::ostream& log = a.json ? std::cerr : std::cout;
+  log << "mearm sort: " << scene_name << ", backend sim, seed " << a.seed << "\n";
+  Progress progress(&judge, log);
+  const control::SortingResult result = controller.Run(&progress);
+  const sim::TrialSummary summary = judge.Finish(options);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  routes << sim::RoutesCsvHeader();
+  for (const sim::RouteRow& row : judge.rows()) routes << sim::RoutesCsvLine(row);
+  routes.close();
+  Json per_color = Json::object();
+  for (const auto& [color, counts] : summary.per_color) per_color[color] = {{"picked", counts[0]}, {"placed", counts[1]}};
+  Json skipped = Json::array();
+  for (const control::Skip& s : result.skipped) {
+    skipped.push_back({{"color", s.color}, {"x_cm", s.xy_cm.x()}, {"y_cm", s.xy_cm.y()}, {"reason", s.reason}});
+  }
+  const Json trial = {{"scene", scene_name},  {"backend", "sim"},           {"seed", a.seed},
+                      {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
+                      {"routes", judge.rows().size()}, {"frames", result.frames}, {"per_color", per_color},
+                      {"skipped", skipped}, {"sim_s", twin->time_s()},     {"wall_s", wall_s},
+                      {"warnings", twin->WarningCount()}};
+  std::ofstream(a.out + "/trial.json") << trial.dump(2) << "\n";
+  if (a.json) std::cout << trial.dump(2) << "\n";
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "picked %d, placed %d of %d objects (%zu skipped) in %.1f s simulated, %.1f s wall\n",
+                summary.picked, summary.placed, summary.objects, result.skipped.size(), twin->time_s(), wall_s);
+  log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/trial.json\n";
+  return summary.placed == summary.objects ? kExitOk : kExitFailed;
+}
+
+}  // namespace
+
+void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected) {
+  auto a = std::make_shared<SortArgs>();
+  CLI::App* sort = app.add_subcommand("sort", "Run one closed-loop colour-sorting trial (camera -> detection -> PD-PIJ -> servos). "
+                                              "Exit 1 when an object is left unsorted.");
+  sort->add_option("--scene", a->scene, "paper12 (default), random (from --seed), or an MJCF file");
+  sort->add_option("--layout", a->layout, "A layout JSON instead of a scene");
+  sort->add_option("--backend", a->backend, "sim (default)");
+  sort->add_option("--profile", a->profile, "Detection profile: default, paper, or a YAML file");
+  sort->add_option("--seed", a->seed, "Seed of the trial's random processes (recorded; picks the random layout)");
+  sort->add_option("--out", a->out, "Folder for routes.csv and trial.json (default sort_out)");
+  sort->add_flag("--json", a->json, "Print the trial summary as JSON on stdout (progress goes to stderr)");
+  sort->callback([a, &global, selected] { *selected = [a, &global] { return RunSort(global, *a); }; });
+}
+
+}  // namespace mearm::app
