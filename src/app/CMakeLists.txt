@@ -9,6 +9,7 @@ mearm_add_library(cli
     cmd_kinematics.cc
     cmd_vision.cc
     cmd_sort.cc
+    scene_arg.cc
   DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control
        CLI11::CLI11
        nlohmann_json::nlohmann_json opencv_imgcodecs)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_common.h"
+#include "app/scene_arg.h"
 #include "config/vision_config.h"
 #include "control/sorting_controller.h"
 #include "sim/camera.h"
@@ -64,24 +65,9 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   if (a.backend != "sim") {
     throw UsageError("sort: --backend '" + a.backend + "' is not available yet (sim; hil and serial come with the hardware path)");
   }
-  if (!a.scene.empty() && !a.layout.empty()) throw UsageError("sort: give --scene or --layout, not both");
   const config::ArmConfig cfg = global.LoadConfig();
-  std::unique_ptr<sim::Twin> twin;
   std::string scene_name;
-  try {
-    if (!a.layout.empty()) {
-      twin = sim::LoadLayoutScene(sim::LoadLayout(a.layout), a.layout);
-      scene_name = a.layout;
-    } else if (a.scene == "random") {
-      twin = sim::LoadLayoutScene(sim::RandomLayout(a.seed, cfg.model), "random layout");
-      scene_name = "random(seed " + std::to_string(a.seed) + ")";
-    } else {
-      scene_name = a.scene.empty() ? "paper12" : a.scene;
-      twin = sim::Twin::LoadFile(sim::ResolveScenePath(scene_name));
-    }
-  } catch (const sim::SimError& e) {
-    throw UsageError(e.what());
-  }
+  std::unique_ptr<sim::Twin> twin = LoadSceneArg("sort", a.scene, a.layout, a.seed, cfg.model, &scene_name);
   std::error_code ec;
   std::filesystem::create_directories(a.out, ec);
   std::ofstream routes(a.out + "/routes.csv");

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/cli_common.h"
+#include "app/scene_arg.h"
 #include "config/vision_config.h"
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
@@ -33,6 +34,7 @@ struct RenderArgs {
   std::string truth_out;
   std::string camera = "overhead";
   std::vector<double> pose_deg;
+  std::uint64_t seed = 1;
 };
 
 struct DetectArgs {
@@ -44,16 +46,6 @@ struct DetectArgs {
   double object_height_cm = 1.0;
   bool json = false;
 };
-
-std::unique_ptr<sim::Twin> LoadScene(const RenderArgs& a) {
-  if (!a.scene.empty() && !a.layout.empty()) throw UsageError("render: give --scene or --layout, not both");
-  try {
-    if (!a.layout.empty()) return sim::LoadLayoutScene(sim::LoadLayout(a.layout), a.layout);
-    return sim::Twin::LoadFile(sim::ResolveScenePath(a.scene.empty() ? "paper12" : a.scene));
-  } catch (const sim::SimError& e) {
-    throw UsageError(e.what());
-  }
-}
 
 void WriteImage(const std::string& path, const cv::Mat& image, const char* what) {
   bool ok = false;
@@ -68,7 +60,8 @@ void WriteImage(const std::string& path, const cv::Mat& image, const char* what)
 int RunRender(const GlobalOptions& global, const RenderArgs& a) {
   if (a.out.empty()) throw UsageError("render: --out FRAME.png is required");
   const config::ArmConfig cfg = global.LoadConfig();
-  std::unique_ptr<sim::Twin> twin = LoadScene(a);
+  std::string scene_name;
+  std::unique_ptr<sim::Twin> twin = LoadSceneArg("render", a.scene, a.layout, a.seed, cfg.model, &scene_name);
   sim::ArmPose pose;
   pose.q_rad = cfg.model.initial_q_rad;
   if (!a.pose_deg.empty()) {
@@ -152,7 +145,8 @@ int RunDetect(const DetectArgs& a) {
 void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected) {
   auto r = std::make_shared<RenderArgs>();
   CLI::App* render = app.add_subcommand("render", "Render the twin's overhead camera offscreen to an image");
-  render->add_option("--scene", r->scene, "Shipped scene name (paper12) or an MJCF file; default paper12");
+  render->add_option("--scene", r->scene, "paper12 (default), random (from --seed), or an MJCF file");
+  render->add_option("--seed", r->seed, "Seed of the random layout for --scene random");
   render->add_option("--layout", r->layout, "A layout JSON {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
   render->add_option("--out", r->out, "Output image (PNG)")->required();
   render->add_option("--ids", r->ids_out, "Also write the segmentation: 16-bit PNG of body id + 1");
@@ -166,7 +160,7 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
   detect->add_option("image", d->image, "Input image (PNG, JPEG, ...)")->required();
   detect->add_option("--profile", d->profile, "default, paper, or a profile YAML");
   detect->add_option("--overlay", d->overlay, "Write the frame with the detections drawn");
-  detect->add_option("--mapping", d->mapping, "pinhole (default: the camera model at the objects' top face) or linear (the paper's)");
+  detect->add_option("--mapping", d->mapping, "pinhole (default: the camera model, cut at half the objects' height) or linear (the paper's)");
   detect->add_option("--calibration", d->calibration, "Camera calibration YAML (default: the shipped overhead camera)");
   detect->add_option("--object-height-cm", d->object_height_cm, "Height of the objects' top face (default 1)");
   detect->add_flag("--json", d->json, "Print {\"objects\": [{\"color\", \"u_px\", \"v_px\", \"area_px\", \"x_cm\", \"y_cm\"}]}");

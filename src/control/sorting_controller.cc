@@ -35,6 +35,12 @@ void SortingController::Hold(const kinematics::JointVector& q, double pitch_deg,
   arm_.Wait(seconds);
 }
 
+void SortingController::LowerSetLift(const kinematics::JointVector& q, double from_deg, double to_deg) {
+  Hold(q, options_.pitch_grip_deg, from_deg, options_.pitch_move_s);
+  Hold(q, options_.pitch_grip_deg, to_deg, options_.grip_move_s);
+  Hold(q, options_.pitch_travel_deg, to_deg, options_.pitch_move_s);
+}
+
 Route SortingController::Move(const Eigen::Vector3d& target_cm, double gripper_deg, kinematics::JointVector* q) {
   Route route;
   route.target_cm = target_cm;
@@ -114,9 +120,7 @@ SortingResult SortingController::Run(SortingObserver* observer) {
     }
     result.routes.push_back(pick);
     if (observer) observer->OnRouteEnd(pick);
-    Hold(q, options_.pitch_grip_deg, options_.gripper_open_deg, options_.pitch_move_s);
-    Hold(q, options_.pitch_grip_deg, options_.gripper_closed_deg, options_.grip_move_s);
-    Hold(q, options_.pitch_travel_deg, options_.gripper_closed_deg, options_.pitch_move_s);
+    LowerSetLift(q, options_.gripper_open_deg, options_.gripper_closed_deg);
     if (observer) observer->OnGripperDone(pick);
     // Place.
     Route place = Move(bin->second, options_.gripper_closed_deg, &q);
@@ -125,9 +129,7 @@ SortingResult SortingController::Run(SortingObserver* observer) {
     place.step = "place";
     result.routes.push_back(place);
     if (observer) observer->OnRouteEnd(place);
-    Hold(q, options_.pitch_grip_deg, options_.gripper_closed_deg, options_.pitch_move_s);
-    Hold(q, options_.pitch_grip_deg, options_.gripper_open_deg, options_.grip_move_s);
-    Hold(q, options_.pitch_travel_deg, options_.gripper_open_deg, options_.pitch_move_s);
+    LowerSetLift(q, options_.gripper_closed_deg, options_.gripper_open_deg);
     if (observer) observer->OnGripperDone(place);
     ++object;
   }

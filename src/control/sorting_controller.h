@@ -92,6 +92,8 @@ class SortingController {
   /// Streams the PD-PIJ path to `target`; returns the route (status and iterations).
   Route Move(const Eigen::Vector3d& target_cm, double gripper_deg, kinematics::JointVector* q);
   void Hold(const kinematics::JointVector& q, double pitch_deg, double gripper_deg, double seconds);
+  /// Lowers the gripper arm, moves the fingers from `from_deg` to `to_deg`, lifts it again.
+  void LowerSetLift(const kinematics::JointVector& q, double from_deg, double to_deg);
 
   backend::ArmBackend& arm_;
   backend::FrameSource& camera_;
