@@ -1,0 +1,77 @@
+// A whole sorting trial on paper12 (24 routes, physics and every camera frame)
+// and the physics alone, as real-time factors.
+#include <chrono>
+
+#include <benchmark/benchmark.h>
+
+#include "control/sorting_controller.h"
+#include "kinematics/arm_model.h"
+#include "sim/camera.h"
+#include "sim/render/rendered_camera.h"
+#include "sim/scene.h"
+#include "sim/sim_backend.h"
+#include "sim/trial_judge.h"
+
+namespace {
+
+using namespace mearm;
+
+std::array<double, 6> LimitsDeg(const kinematics::ArmModel& arm) {
+  std::array<double, 6> l{};
+  for (int i = 0; i < 3; ++i) {
+    l[2 * i] = kinematics::RadToDeg(arm.joint_limits_rad[i].lo);
+    l[2 * i + 1] = kinematics::RadToDeg(arm.joint_limits_rad[i].hi);
+  }
+  return l;
+}
+
+void Home(sim::Twin* twin, const kinematics::ArmModel& arm) {
+  sim::ArmPose home;
+  home.q_rad = arm.initial_q_rad;
+  home.gripper_pitch_rad = kinematics::DegToRad(30);
+  home.finger_half_gap_m = sim::GripperDegToHalfGapM(60);
+  twin->SetArmPose(home);
+}
+
+void BM_Trial_Paper12(benchmark::State& state) {
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  const vision::Detector detector(vision::DefaultProfile());
+  double sim_s = 0;
+  int placed = 0;
+  for (auto _ : state) {
+    auto twin = sim::Twin::LoadFile(sim::ResolveScenePath("paper12"));
+    Home(twin.get(), arm);
+    sim::SimBackend backend(twin.get(), sim::NominalServos(LimitsDeg(arm)));
+    sim::RenderedCamera camera(twin.get());
+    const vision::PinholeCamera pinhole = sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+    const control::SortingOptions options;
+    control::SortingController controller(
+        backend, camera, detector,
+        [&](double u, double v, Eigen::Vector2d* xy) { return vision::CylinderCentreOnTable(pinhole, u, v, 1.0, xy); },
+        arm, {}, options);
+    sim::TrialJudge judge(twin.get(), 0);
+    controller.Run(&judge);
+    placed = judge.Finish(options).placed;
+    sim_s = twin->time_s();
+  }
+  state.counters["placed"] = placed;
+  state.counters["sim_s"] = sim_s;
+}
+BENCHMARK(BM_Trial_Paper12)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_Physics_Paper12(benchmark::State& state) {
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  auto twin = sim::Twin::LoadFile(sim::ResolveScenePath("paper12"));
+  Home(twin.get(), arm);
+  const double dt = twin->model()->opt.timestep;
+  for (auto _ : state) twin->Step(500);  // 1 s simulated
+  state.counters["realtime_factor"] =
+      benchmark::Counter(500.0 * dt * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["steps_per_s"] =
+      benchmark::Counter(500.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Physics_Paper12)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
