@@ -8,6 +8,7 @@
 
 #include "app/cli_common.h"
 #include "app/scene_arg.h"
+#include "config/servo_config.h"
 #include "config/vision_config.h"
 #include "control/sorting_controller.h"
 #include "sim/camera.h"
@@ -28,6 +29,8 @@ struct SortArgs {
   std::string backend = "sim";
   std::string profile = "default";
   std::string out = "sort_out";
+  std::string servos;
+  std::string servo_profile = "nominal";
   std::uint64_t seed = 1;
   bool json = false;
 };
@@ -79,12 +82,8 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   home.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
   home.finger_half_gap_m = sim::GripperDegToHalfGapM(60.0);
   twin->SetArmPose(home);
-  std::array<double, 6> limits{};
-  for (int i = 0; i < 3; ++i) {
-    limits[2 * i] = kinematics::RadToDeg(cfg.model.joint_limits_rad[i].lo);
-    limits[2 * i + 1] = kinematics::RadToDeg(cfg.model.joint_limits_rad[i].hi);
-  }
-  sim::SimBackend backend(twin.get(), sim::NominalServos(limits));
+  const std::string servo_file = a.servos.empty() ? config::ShippedServoConfigPath() : a.servos;
+  sim::SimBackend backend(twin.get(), config::LoadServoProfile(servo_file, a.servo_profile));
   sim::RenderedCamera camera(twin.get());
   const vision::Detector detector(config::ResolveDetectionProfile(a.profile));
   const vision::PinholeCamera pinhole = sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
@@ -113,6 +112,7 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
     skipped.push_back({{"color", s.color}, {"x_cm", s.xy_cm.x()}, {"y_cm", s.xy_cm.y()}, {"reason", s.reason}});
   }
   const Json trial = {{"scene", scene_name},  {"backend", "sim"},           {"seed", a.seed},
+                      {"servo_profile", a.servo_profile},
                       {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
                       {"routes", judge.rows().size()}, {"frames", result.frames}, {"per_color", per_color},
                       {"skipped", skipped}, {"sim_s", twin->time_s()},     {"wall_s", wall_s},
@@ -136,6 +136,8 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--layout", a->layout, "A layout JSON instead of a scene");
   sort->add_option("--backend", a->backend, "sim (default)");
   sort->add_option("--profile", a->profile, "Detection profile: default, paper, or a YAML file");
+  sort->add_option("--servos", a->servos, "Servo model file (default models/mearm/servos.yaml)");
+  sort->add_option("--servo-profile", a->servo_profile, "Profile in the servo file: nominal (default) or arduino");
   sort->add_option("--seed", a->seed, "Seed of the trial's random processes (recorded; picks the random layout)");
   sort->add_option("--out", a->out, "Folder for routes.csv and trial.json (default sort_out)");
   sort->add_flag("--json", a->json, "Print the trial summary as JSON on stdout (progress goes to stderr)");

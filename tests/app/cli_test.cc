@@ -249,6 +249,7 @@ TEST(CliSort, ARandomLayoutIsSortedTwelveOfTwelve) {
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
   ExpectOneLineError(Mearm("sort --backend serial --out /tmp/x"), 2, "--backend 'serial'");
+  ExpectOneLineError(Mearm("sort --servo-profile fast --out /tmp/x"), 2, "profiles.fast: no such profile");
 }
 
 }  // namespace

@@ -99,6 +99,11 @@ TEST(ArmConfig, MissingFileSaysSo) {
 namespace mearm::config {
 namespace {
 
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
@@ -172,6 +177,51 @@ TEST(CameraCalibrationFile, MissingAndBadFieldsAreNamed) {
             std::string::npos);
   EXPECT_NE(error("width_px: 640\nheight_px: 480\nfx_px: 1\nfy_px: 1\ncx_px: 1\ncy_px: 1\nposition_cm: [0, 0]\nlook_down: true\n")
                 .find("position_cm: must be a list of 3 numbers"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace mearm::config
+
+#include "config/servo_config.h"
+
+namespace mearm::config {
+namespace {
+
+TEST(ServoConfigFile, ShippedNominalProfileEqualsTheBuiltInNominalServos) {
+  const auto shipped = LoadServoProfile(ShippedServoConfigPath(), "nominal");
+  const auto built_in = sim::NominalServos({20, 160, 30, 150, -160, -20});
+  for (int i = 0; i < backend::kServoCount; ++i) {
+    EXPECT_DOUBLE_EQ(shipped[i].min_deg, built_in[i].min_deg) << i;
+    EXPECT_DOUBLE_EQ(shipped[i].max_deg, built_in[i].max_deg) << i;
+    EXPECT_DOUBLE_EQ(shipped[i].max_speed_deg_s, built_in[i].max_speed_deg_s) << i;
+    EXPECT_EQ(shipped[i].resolution_deg, 0.0);
+    EXPECT_EQ(shipped[i].backlash_deg, 0.0);
+  }
+  const auto arduino = LoadServoProfile(ShippedServoConfigPath(), "arduino");
+  EXPECT_DOUBLE_EQ(arduino[backend::kBase].resolution_deg, 1.0);
+  EXPECT_DOUBLE_EQ(arduino[backend::kElbow].deadband_deg, 0.4);
+}
+
+TEST(ServoConfigFile, ErrorsNameTheProfileServoAndField) {
+  auto error = [](const std::string& text, const std::string& profile) {
+    const std::string path = ::testing::TempDir() + "/servos.yaml";
+    std::ofstream(path) << text;
+    try {
+      LoadServoProfile(path, profile);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string shipped = ReadAll(ShippedServoConfigPath());
+  EXPECT_NE(error(shipped, "fast").find("profiles.fast: no such profile (have: nominal, arduino)"), std::string::npos);
+  EXPECT_NE(error("profiles:\n  p:\n    base: {min_deg: 1}\n", "p").find("profiles.p.base.max_deg: is required"),
+            std::string::npos);
+  EXPECT_NE(error("profiles: {p: {base: {min_deg: 10, max_deg: 0, max_speed_deg_s: 1, resolution_deg: 0, deadband_deg: 0, "
+                  "backlash_deg: 0}}}\n",
+                  "p")
+                .find("min_deg < max_deg"),
             std::string::npos);
 }
 
