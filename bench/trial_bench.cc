@@ -16,23 +16,6 @@ namespace {
 
 using namespace mearm;
 
-std::array<double, 6> LimitsDeg(const kinematics::ArmModel& arm) {
-  std::array<double, 6> l{};
-  for (int i = 0; i < 3; ++i) {
-    l[2 * i] = kinematics::RadToDeg(arm.joint_limits_rad[i].lo);
-    l[2 * i + 1] = kinematics::RadToDeg(arm.joint_limits_rad[i].hi);
-  }
-  return l;
-}
-
-void Home(sim::Twin* twin, const kinematics::ArmModel& arm) {
-  sim::ArmPose home;
-  home.q_rad = arm.initial_q_rad;
-  home.gripper_pitch_rad = kinematics::DegToRad(30);
-  home.finger_half_gap_m = sim::GripperDegToHalfGapM(60);
-  twin->SetArmPose(home);
-}
-
 void BM_Trial_Paper12(benchmark::State& state) {
   const kinematics::ArmModel arm = kinematics::PaperArm();
   const vision::Detector detector(vision::DefaultProfile());
@@ -40,8 +23,8 @@ void BM_Trial_Paper12(benchmark::State& state) {
   int placed = 0;
   for (auto _ : state) {
     auto twin = sim::Twin::LoadFile(sim::ResolveScenePath("paper12"));
-    Home(twin.get(), arm);
-    sim::SimBackend backend(twin.get(), sim::NominalServos(LimitsDeg(arm)));
+    twin->SetArmPose(sim::HomePose(arm));
+    sim::SimBackend backend(twin.get(), sim::NominalServos(arm));
     sim::RenderedCamera camera(twin.get());
     const vision::PinholeCamera pinhole = sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
     const control::SortingOptions options;
@@ -62,7 +45,7 @@ BENCHMARK(BM_Trial_Paper12)->Unit(benchmark::kSecond)->Iterations(1);
 void BM_Physics_Paper12(benchmark::State& state) {
   const kinematics::ArmModel arm = kinematics::PaperArm();
   auto twin = sim::Twin::LoadFile(sim::ResolveScenePath("paper12"));
-  Home(twin.get(), arm);
+  twin->SetArmPose(sim::HomePose(arm));
   const double dt = twin->model()->opt.timestep;
   for (auto _ : state) twin->Step(500);  // 1 s simulated
   state.counters["realtime_factor"] =

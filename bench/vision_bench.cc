@@ -8,6 +8,7 @@
 #include "kinematics/arm_model.h"
 #include "sim/render/offscreen_renderer.h"
 #include "sim/scene.h"
+#include "sim/sim_backend.h"
 #include "vision/detector.h"
 
 namespace {
@@ -20,10 +21,7 @@ struct Paper12 {
   cv::Mat frame;
   Paper12() {
     cv::setNumThreads(1);
-    sim::ArmPose home;
-    home.q_rad = kinematics::PaperArm().initial_q_rad;
-    home.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
-    twin->SetArmPose(home);
+    twin->SetArmPose(sim::HomePose(kinematics::PaperArm()));
     renderer = std::make_unique<sim::OffscreenRenderer>(twin->model(), 640, 480);
     frame = renderer->RenderBgr(twin->model(), twin->data(), "overhead");
   }

@@ -77,11 +77,7 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   if (!routes) throw UsageError("sort: --out " + a.out + ": cannot write routes.csv there");
 
   const auto wall0 = std::chrono::steady_clock::now();
-  sim::ArmPose home;
-  home.q_rad = cfg.model.initial_q_rad;
-  home.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
-  home.finger_half_gap_m = sim::GripperDegToHalfGapM(60.0);
-  twin->SetArmPose(home);
+  twin->SetArmPose(sim::HomePose(cfg.model));
   const std::string servo_file = a.servos.empty() ? config::ShippedServoConfigPath() : a.servos;
   sim::SimBackend backend(twin.get(), config::LoadServoProfile(servo_file, a.servo_profile));
   sim::RenderedCamera camera(twin.get());

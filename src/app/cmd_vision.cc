@@ -13,6 +13,7 @@
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
 #include "sim/scene.h"
+#include "sim/sim_backend.h"
 #include "vision/detector.h"
 
 namespace mearm::app {
@@ -62,12 +63,10 @@ int RunRender(const GlobalOptions& global, const RenderArgs& a) {
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
   std::unique_ptr<sim::Twin> twin = LoadSceneArg("render", a.scene, a.layout, a.seed, cfg.model, &scene_name);
-  sim::ArmPose pose;
-  pose.q_rad = cfg.model.initial_q_rad;
+  sim::ArmPose pose = sim::HomePose(cfg.model);
   if (!a.pose_deg.empty()) {
     pose.q_rad = Eigen::Vector3d(a.pose_deg[0], a.pose_deg[1], a.pose_deg[2]) * (kinematics::kPi / 180.0);
   }
-  pose.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
   twin->SetArmPose(pose);
   const int w = twin->model()->vis.global.offwidth, h = twin->model()->vis.global.offheight;
   sim::OffscreenRenderer renderer(twin->model(), std::min(w, 640), std::min(h, 480));

@@ -13,6 +13,7 @@
 
 #include "kinematics/arm_model.h"
 #include "sim/scene.h"
+#include "sim/sim_backend.h"
 
 namespace {
 
@@ -58,10 +59,7 @@ int Run(int argc, char** argv) {
   glfwMakeContextCurrent(window);
   glfwSwapInterval(1);
 
-  sim::ArmPose home;
-  home.q_rad = kinematics::PaperArm().initial_q_rad;
-  home.gripper_pitch_rad = 30.0 * kinematics::kPi / 180.0;
-  twin->SetArmPose(home);
+  twin->SetArmPose(sim::HomePose(kinematics::PaperArm()));
 
   mjvCamera cam;
   mjvOption opt;

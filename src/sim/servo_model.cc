@@ -55,11 +55,11 @@ const backend::ServoDegrees& ServoModel::Advance(double dt_s) {
   return output_;
 }
 
-std::array<ServoParams, backend::kServoCount> NominalServos(const std::array<double, 6>& limits_deg) {
+std::array<ServoParams, backend::kServoCount> NominalServos(const kinematics::ArmModel& arm) {
   std::array<ServoParams, backend::kServoCount> s;
   for (int i = 0; i < 3; ++i) {
-    s[i].min_deg = limits_deg[2 * i];
-    s[i].max_deg = limits_deg[2 * i + 1];
+    s[i].min_deg = kinematics::RadToDeg(arm.joint_limits_rad[i].lo);
+    s[i].max_deg = kinematics::RadToDeg(arm.joint_limits_rad[i].hi);
     s[i].max_speed_deg_s = 400.0;  // RDS3135: about 0.15 s per 60° at 6 V
   }
   s[backend::kGripperPitch] = {-70.0, 40.0, 353.0, 0.0, 0.0, 0.0};  // MG996R: 0.17 s per 60°

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "backend/arm_backend.h"
+#include "kinematics/arm_model.h"
 
 namespace mearm::sim {
 
@@ -50,7 +51,7 @@ class ServoModel {
 
 /// The RDS3135 arm servos and MG996R gripper servos without errors: travel =
 /// the joint limits, their speeds (about 0.15 s and 0.17 s per 60°),
-/// continuous commands, no deadband, no backlash. `limits_deg` are θ1..θ3.
-std::array<ServoParams, backend::kServoCount> NominalServos(const std::array<double, 6>& limits_deg);
+/// continuous commands, no deadband, no backlash.
+std::array<ServoParams, backend::kServoCount> NominalServos(const kinematics::ArmModel& arm);
 
 }  // namespace mearm::sim

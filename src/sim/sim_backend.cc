@@ -13,6 +13,14 @@ constexpr double kOpenHalfGapM = 0.017, kOpenDeg = 60.0;
 double GripperDegToHalfGapM(double deg) { return kOpenHalfGapM * std::clamp(deg, 0.0, kOpenDeg) / kOpenDeg; }
 double GripperHalfGapMToDeg(double half_gap_m) { return kOpenDeg * half_gap_m / kOpenHalfGapM; }
 
+ArmPose HomePose(const kinematics::ArmModel& arm) {
+  ArmPose p;
+  p.q_rad = arm.initial_q_rad;
+  p.gripper_pitch_rad = 30.0 * kDegToRad;
+  p.finger_half_gap_m = GripperDegToHalfGapM(60.0);
+  return p;
+}
+
 SimBackend::SimBackend(Twin* twin, const std::array<ServoParams, backend::kServoCount>& servos)
     : twin_(twin), servos_(servos) {}
 

@@ -17,6 +17,10 @@ namespace mearm::sim {
 double GripperDegToHalfGapM(double deg);
 double GripperHalfGapMToDeg(double half_gap_m);
 
+/// The paper's initial pose: θ at the model's initial pose, the gripper arm
+/// up (+30°), the gripper open (60°).
+ArmPose HomePose(const kinematics::ArmModel& arm);
+
 class SimBackend : public backend::ArmBackend {
  public:
   /// Drives `twin` (not owned; it must outlive the backend).

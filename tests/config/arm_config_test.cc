@@ -190,7 +190,7 @@ namespace {
 
 TEST(ServoConfigFile, ShippedNominalProfileEqualsTheBuiltInNominalServos) {
   const auto shipped = LoadServoProfile(ShippedServoConfigPath(), "nominal");
-  const auto built_in = sim::NominalServos({20, 160, 30, 150, -160, -20});
+  const auto built_in = sim::NominalServos(kinematics::PaperArm());
   for (int i = 0; i < backend::kServoCount; ++i) {
     EXPECT_DOUBLE_EQ(shipped[i].min_deg, built_in[i].min_deg) << i;
     EXPECT_DOUBLE_EQ(shipped[i].max_deg, built_in[i].max_deg) << i;

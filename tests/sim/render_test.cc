@@ -11,12 +11,12 @@
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
 #include "sim/scene.h"
+#include "sim/sim_backend.h"
 #include "vision/detector.h"
 
 namespace mearm::sim {
 namespace {
 
-using kinematics::DegToRad;
 
 struct Frame {
   cv::Mat bgr;
@@ -25,10 +25,7 @@ struct Frame {
 };
 
 Frame RenderScene(Twin* twin) {
-  ArmPose home;
-  home.q_rad = kinematics::PaperArm().initial_q_rad;
-  home.gripper_pitch_rad = DegToRad(30);
-  twin->SetArmPose(home);
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
   OffscreenRenderer renderer(twin->model(), 640, 480);
   Frame f;
   f.bgr = renderer.RenderBgr(twin->model(), twin->data(), "overhead");

@@ -8,19 +8,9 @@
 namespace mearm::sim {
 namespace {
 
-std::array<double, 6> LimitsDeg() {
-  const auto arm = kinematics::PaperArm();
-  std::array<double, 6> l{};
-  for (int i = 0; i < 3; ++i) {
-    l[2 * i] = kinematics::RadToDeg(arm.joint_limits_rad[i].lo);
-    l[2 * i + 1] = kinematics::RadToDeg(arm.joint_limits_rad[i].hi);
-  }
-  return l;
-}
-
 TEST(SimBackend, LifeCycleAndErrors) {
   const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
-  SimBackend b(twin.get(), NominalServos(LimitsDeg()));
+  SimBackend b(twin.get(), NominalServos(kinematics::PaperArm()));
   EXPECT_EQ(b.name(), "sim");
   EXPECT_THROW(b.Arm({120, 93, -132, 30, 60}), backend::BackendError);
   b.Connect();
@@ -33,11 +23,8 @@ TEST(SimBackend, LifeCycleAndErrors) {
 
 TEST(SimBackend, ServosReachTheirTargetsInSimulatedTime) {
   const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
-  ArmPose home;
-  home.q_rad = kinematics::PaperArm().initial_q_rad;
-  home.gripper_pitch_rad = kinematics::DegToRad(30);
-  twin->SetArmPose(home);
-  SimBackend b(twin.get(), NominalServos(LimitsDeg()));
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  SimBackend b(twin.get(), NominalServos(kinematics::PaperArm()));
   b.Connect();
   b.Arm({120, 93, -132, 30, 60});
   const backend::ServoDegrees applied = b.Send({100, 70, -110, -60, 0});
@@ -56,7 +43,7 @@ TEST(SimBackend, ServosReachTheirTargetsInSimulatedTime) {
 
 TEST(SimBackend, ClampsTargetsToTheServoTravel) {
   const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
-  SimBackend b(twin.get(), NominalServos(LimitsDeg()));
+  SimBackend b(twin.get(), NominalServos(kinematics::PaperArm()));
   b.Connect();
   b.Arm({120, 93, -132, 30, 60});
   const backend::ServoDegrees applied = b.Send({200, 10, -170, 90, 100});
