@@ -23,11 +23,12 @@
     <default class="cell">
       <geom condim="3" friction="0.8 0.005 0.0001"/>
       <default class="bin_wall">
-        <geom type="box" material="bin" size="0.048 0.003 0.008"/>
+        <geom type="box" material="bin" size="0.048 0.003 0.02"/>
       </default>
-      <!-- 2 cm diameter, 1 cm tall cylinder, about 4 g (PLA). -->
+      <!-- 2 cm diameter, 1 cm tall cylinder, about 4 g (PLA). condim 6: a cylinder knocked
+           onto its side rolls to a stop (rolling friction 0.5 mm) instead of rolling for ever. -->
       <default class="object">
-        <geom type="cylinder" size="0.01 0.005" mass="0.004" condim="4" friction="1 0.005 0.0001"
+        <geom type="cylinder" size="0.01 0.005" mass="0.004" condim="6" friction="1 0.005 0.0005"
               solref="0.004 1" priority="1"/>
       </default>
     </default>
@@ -36,29 +37,34 @@
   <worldbody>
     <light name="key" pos="0 0.45 1.2" dir="0 0 -1" diffuse="0.5 0.5 0.5" specular="0 0 0"
            castshadow="false"/>
-    <geom name="table" class="cell" type="box" pos="0 0.3 -0.01" size="0.6 0.5 0.01" material="table"/>
+    <!-- A plane, not a box: MuJoCo 2.2.2 gives a cylinder on a plane several contact points
+         (on a box, one, through its general convex collider), so objects stand still. -->
+    <geom name="table" class="cell" type="plane" pos="0 0.3 0" size="0.6 0.5 0.05" material="table"/>
     <!-- Overhead camera (Logitech C310, 640x480): 52 cm above the table, centred on
          (-0.5, 44) cm, looking straight down; image right = +x, image up = +y. -->
     <camera name="overhead" pos="-0.005 0.44 0.52" xyaxes="1 0 0 0 1 0" fovy="32.2"/>
+    <!-- A view of the whole cell from beyond the table, on the right, for videos (mearm sort --video). -->
+    <camera name="perspective" pos="0.25 0.85 0.45" xyaxes="-0.878 0.479 0 -0.244 -0.447 0.863" fovy="65"/>
     <!-- Placement bins, centred on the Table 2 positions (x, y) = (-20, 35 | 45 | 55) cm:
-         9 cm inside (the 10 cm spacing allows), walls 1.6 cm tall. -->
+         9 cm inside (the 10 cm spacing allows), walls 4 cm tall: an object dropped from the
+         place height onto the ones already there tumbles but stays in. -->
     <body name="bin_red" pos="-0.20 0.35 0" childclass="cell">
-      <geom class="bin_wall" pos="0 0.045 0.008"/>
-      <geom class="bin_wall" pos="0 -0.045 0.008"/>
-      <geom class="bin_wall" pos="0.045 0 0.008" euler="0 0 1.5707963"/>
-      <geom class="bin_wall" pos="-0.045 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="0 0.045 0.02"/>
+      <geom class="bin_wall" pos="0 -0.045 0.02"/>
+      <geom class="bin_wall" pos="0.045 0 0.02" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.045 0 0.02" euler="0 0 1.5707963"/>
     </body>
     <body name="bin_green" pos="-0.20 0.45 0" childclass="cell">
-      <geom class="bin_wall" pos="0 0.045 0.008"/>
-      <geom class="bin_wall" pos="0 -0.045 0.008"/>
-      <geom class="bin_wall" pos="0.045 0 0.008" euler="0 0 1.5707963"/>
-      <geom class="bin_wall" pos="-0.045 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="0 0.045 0.02"/>
+      <geom class="bin_wall" pos="0 -0.045 0.02"/>
+      <geom class="bin_wall" pos="0.045 0 0.02" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.045 0 0.02" euler="0 0 1.5707963"/>
     </body>
     <body name="bin_blue" pos="-0.20 0.55 0" childclass="cell">
-      <geom class="bin_wall" pos="0 0.045 0.008"/>
-      <geom class="bin_wall" pos="0 -0.045 0.008"/>
-      <geom class="bin_wall" pos="0.045 0 0.008" euler="0 0 1.5707963"/>
-      <geom class="bin_wall" pos="-0.045 0 0.008" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="0 0.045 0.02"/>
+      <geom class="bin_wall" pos="0 -0.045 0.02"/>
+      <geom class="bin_wall" pos="0.045 0 0.02" euler="0 0 1.5707963"/>
+      <geom class="bin_wall" pos="-0.045 0 0.02" euler="0 0 1.5707963"/>
     </body>
   </worldbody>
 </mujoco>

@@ -63,8 +63,8 @@
                 <site name="grip" pos="0.10 0 0" size="0.004" rgba="0 1 1 1" group="4"/>
                 <!-- Finger pads: 0.5 cm plates (the paper's gripper tip) that stand upright at the
                      gripping angle (-60 deg), 1.2 cm long, 1.1 cm tall, from 0.05 to 1.15 cm below G
-                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.7 cm half gap) their outer
-                     faces are 2.2 cm from G. -->
+                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.4 cm half gap) their outer
+                     faces are 1.9 cm from G. -->
                 <body name="finger_left" pos="0.10 0 0">
                   <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.02"/>
                   <inertial pos="0.0052 0.0025 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>

@@ -12,7 +12,7 @@ mearm_add_library(cli
     scene_arg.cc
   DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control
        CLI11::CLI11
-       nlohmann_json::nlohmann_json opencv_imgcodecs)
+       nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
 
 add_executable(mearm main.cc)
 target_link_libraries(mearm PRIVATE mearm::cli mearm::warnings)

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "app/cli_common.h"
 #include "app/scene_arg.h"
@@ -31,8 +32,41 @@ struct SortArgs {
   std::string out = "sort_out";
   std::string servos;
   std::string servo_profile = "nominal";
+  std::string calibration;
+  std::string video;
+  std::string video_camera = "perspective";
+  double video_fps = 10.0;
   std::uint64_t seed = 1;
   bool json = false;
+  bool no_sleep = false;
+};
+
+// Frames of a scene camera every 1/fps of simulated time, into an MP4.
+class VideoRecorder {
+ public:
+  VideoRecorder(sim::OffscreenRenderer* renderer, const std::string& path, const std::string& camera, double fps)
+      : renderer_(renderer), camera_(camera), period_s_(1.0 / fps) {
+    writer_.open(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
+                 cv::Size(renderer->width(), renderer->height()));
+    if (!writer_.isOpened()) {
+      throw UsageError("sort: --video " + path + ": OpenCV cannot write an MP4 there (check the folder and that "
+                       "OpenCV has its FFmpeg backend)");
+    }
+  }
+  void OnStep(const sim::Twin& twin) {
+    if (twin.time_s() + 1e-9 < next_s_) return;
+    next_s_ += period_s_;
+    writer_.write(renderer_->RenderBgr(twin.model(), twin.data(), camera_));
+    ++frames_;
+  }
+  int frames() const { return frames_; }
+
+ private:
+  sim::OffscreenRenderer* renderer_;
+  std::string camera_;
+  double period_s_, next_s_ = 0.0;
+  cv::VideoWriter writer_;
+  int frames_ = 0;
 };
 
 // Progress lines: on stdout, or on stderr when stdout carries JSON.
@@ -82,7 +116,19 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   sim::SimBackend backend(twin.get(), config::LoadServoProfile(servo_file, a.servo_profile));
   sim::RenderedCamera camera(twin.get());
   const vision::Detector detector(config::ResolveDetectionProfile(a.profile));
-  const vision::PinholeCamera pinhole = sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+  if (a.no_sleep) twin->SetSleep({.enabled = false});
+  const vision::PinholeCamera pinhole = a.calibration.empty()
+                                            ? sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480)
+                                            : config::LoadCameraCalibration(a.calibration);
+  std::unique_ptr<VideoRecorder> video;
+  if (!a.video.empty()) {
+    if (mj_name2id(twin->model(), mjOBJ_CAMERA, a.video_camera.c_str()) < 0) {
+      throw UsageError("sort: --video-camera '" + a.video_camera + "': the scene has no such camera");
+    }
+    if (!(a.video_fps > 0 && a.video_fps <= 100)) throw UsageError("sort: --video-fps must be in (0, 100]");
+    video = std::make_unique<VideoRecorder>(&camera.renderer(), a.video, a.video_camera, a.video_fps);
+    backend.SetStepHook([&](const sim::Twin& t) { video->OnStep(t); });
+  }
   const control::SortingOptions options;
   control::SortingController controller(
       backend, camera, detector,
@@ -107,18 +153,27 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   for (const control::Skip& s : result.skipped) {
     skipped.push_back({{"color", s.color}, {"x_cm", s.xy_cm.x()}, {"y_cm", s.xy_cm.y()}, {"reason", s.reason}});
   }
+  Json outcomes = Json::array();
+  for (const sim::ObjectOutcome& o : summary.outcomes) {
+    outcomes.push_back({{"name", o.name}, {"color", o.color}, {"x_cm", o.p_B_cm.x()}, {"y_cm", o.p_B_cm.y()},
+                        {"z_cm", o.p_B_cm.z()}, {"in_bin", o.in_bin}});
+  }
   const Json trial = {{"scene", scene_name},  {"backend", "sim"},           {"seed", a.seed},
                       {"servo_profile", a.servo_profile},
                       {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
                       {"routes", judge.rows().size()}, {"frames", result.frames}, {"per_color", per_color},
                       {"skipped", skipped}, {"sim_s", twin->time_s()},     {"wall_s", wall_s},
-                      {"warnings", twin->WarningCount()}};
+                      {"warnings", twin->WarningCount()}, {"sleep", !a.no_sleep},
+                      {"video", a.video.empty() ? Json(nullptr) : Json(a.video)},
+                      {"video_frames", video ? video->frames() : 0}, {"final_objects", outcomes}};
   std::ofstream(a.out + "/trial.json") << trial.dump(2) << "\n";
   if (a.json) std::cout << trial.dump(2) << "\n";
   char buf[256];
   std::snprintf(buf, sizeof buf, "picked %d, placed %d of %d objects (%zu skipped) in %.1f s simulated, %.1f s wall\n",
                 summary.picked, summary.placed, summary.objects, result.skipped.size(), twin->time_s(), wall_s);
-  log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/trial.json\n";
+  log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/trial.json";
+  if (video) log << ", " << a.video << " (" << video->frames() << " frames)";
+  log << "\n";
   return summary.placed == summary.objects ? kExitOk : kExitFailed;
 }
 
@@ -136,6 +191,13 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--servo-profile", a->servo_profile, "Profile in the servo file: nominal (default) or arduino");
   sort->add_option("--seed", a->seed, "Seed of the trial's random processes (recorded; picks the random layout)");
   sort->add_option("--out", a->out, "Folder for routes.csv and trial.json (default sort_out)");
+  sort->add_option("--calibration", a->calibration,
+                   "Camera calibration YAML for the projection (default: the scene's overhead camera)");
+  sort->add_option("--video", a->video, "Also record the trial as an MP4 (rendered offscreen)");
+  sort->add_option("--video-camera", a->video_camera, "Scene camera for --video (default perspective)");
+  sort->add_option("--video-fps", a->video_fps, "Frames per simulated second for --video (default 10)");
+  sort->add_flag("--no-sleep", a->no_sleep,
+                 "Keep every object in the contact solver all the time (slower; resting objects sleep by default)");
   sort->add_flag("--json", a->json, "Print the trial summary as JSON on stdout (progress goes to stderr)");
   sort->callback([a, &global, selected] { *selected = [a, &global] { return RunSort(global, *a); }; });
 }

@@ -60,8 +60,10 @@ struct RandomLayoutOptions {
   double min_gap_cm = 1.0;   ///< edge to edge between objects (paper: at least 1 cm)
   double radius_cm = 1.0;    ///< object radius
   /// Where centres may fall: inside the camera's view and the detection ROI
-  /// with a margin, clear of the bins.
-  double x_min_cm = -13.0, x_max_cm = 17.0, y_min_cm = 32.0, y_max_cm = 57.0;
+  /// with a margin, clear of the bins (from x = −11 cm, the paper's leftmost
+  /// object, the open pads clear the bins' 4 cm walls while the gripper arm
+  /// swings down).
+  double x_min_cm = -11.0, x_max_cm = 17.0, y_min_cm = 32.0, y_max_cm = 57.0;
   double pick_height_cm = 12.73;  ///< every object must be reachable there
 };
 

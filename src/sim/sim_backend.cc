@@ -7,7 +7,7 @@ namespace mearm::sim {
 
 namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-constexpr double kOpenHalfGapM = 0.017, kOpenDeg = 60.0;
+constexpr double kOpenHalfGapM = 0.014, kOpenDeg = 60.0;
 }  // namespace
 
 double GripperDegToHalfGapM(double deg) { return kOpenHalfGapM * std::clamp(deg, 0.0, kOpenDeg) / kOpenDeg; }
@@ -61,6 +61,7 @@ void SimBackend::Wait(double dt_s) {
       ApplyOutputs();
     }
     twin_->Step();
+    if (step_hook_) step_hook_(*twin_);
   }
 }
 

@@ -3,6 +3,7 @@
 /// The `sim` backend: servo commands drive the twin's MuJoCo actuators
 /// through the servo model; time is simulated time.
 
+#include <functional>
 #include <memory>
 
 #include "backend/arm_backend.h"
@@ -12,8 +13,9 @@
 namespace mearm::sim {
 
 /// Gripper servo degrees ↔ half gap between the pads: 0° closed, 60° open
-/// (the paper's initial gripper angle) = 1.7 cm half gap (0.7 cm clear of a
-/// 2 cm object on each side), linear in between.
+/// (the paper's initial gripper angle) = 1.4 cm half gap (0.4 cm clear of a
+/// 2 cm object on each side; the 0.5 cm pads then fit the paper's 1 cm gap
+/// between objects), linear in between.
 double GripperDegToHalfGapM(double deg);
 double GripperHalfGapMToDeg(double half_gap_m);
 
@@ -38,6 +40,8 @@ class SimBackend : public backend::ArmBackend {
 
   Twin& twin() { return *twin_; }
   const ServoModel& servos() const { return servos_; }
+  /// Called after every physics step of Wait (a video recorder, a logger).
+  void SetStepHook(std::function<void(const Twin&)> hook) { step_hook_ = std::move(hook); }
 
  private:
   void ApplyOutputs();
@@ -45,6 +49,7 @@ class SimBackend : public backend::ArmBackend {
   ServoModel servos_;
   bool connected_ = false;
   bool armed_ = false;
+  std::function<void(const Twin&)> step_hook_;
 };
 
 }  // namespace mearm::sim

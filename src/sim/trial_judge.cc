@@ -78,7 +78,9 @@ TrialSummary TrialJudge::Finish(const control::SortingOptions& options) {
     if (row.route.step == "pick" && row.success) ++s.picked, ++s.per_color[row.route.color][0];
   }
   for (const ObjectState& o : objects) {
-    if (in_its_bin(o)) ++s.placed, ++s.per_color[o.color][1];
+    const bool in = in_its_bin(o);
+    if (in) ++s.placed, ++s.per_color[o.color][1];
+    s.outcomes.push_back({o.name, o.color, o.p_B_cm, in});
   }
   return s;
 }

@@ -23,11 +23,19 @@ struct RouteRow {
   bool success = false;                                  ///< pick lifted / place landed in the right bin
 };
 
+/// Where one object ended, judged at the end of the trial.
+struct ObjectOutcome {
+  std::string name, color;
+  Eigen::Vector3d p_B_cm = Eigen::Vector3d::Zero();  ///< centre at the end
+  bool in_bin = false;                               ///< at rest inside the bin of its colour
+};
+
 struct TrialSummary {
   int picked = 0;   ///< pick routes that lifted their object (first attempts and retries)
   int placed = 0;   ///< objects at rest, at the end, inside the bin of their colour
   int skipped = 0, objects = 0;
   std::map<std::string, std::array<int, 2>> per_color;  ///< colour → {picked, placed}
+  std::vector<ObjectOutcome> outcomes;                  ///< every object, in body order
 };
 
 class TrialJudge : public control::SortingObserver {

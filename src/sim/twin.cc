@@ -24,7 +24,7 @@ std::string Trim(std::string s) {
 
 }  // namespace
 
-Twin::Twin(mjModel* m, mjData* d) : model_(m), data_(d) {
+Twin::Twin(mjModel* m, mjData* d) : model_(m), data_(d), sleep_(std::make_unique<ObjectSleep>(m, SleepOptions{})) {
   for (std::size_t i = 0; i < kJoints.size(); ++i) {
     const int j = mj_name2id(m, mjOBJ_JOINT, kJoints[i]);
     if (j < 0) {
@@ -112,8 +112,14 @@ void Twin::SetArmPose(const ArmPose& pose) {
 }
 
 void Twin::Step(int n) {
-  for (int i = 0; i < n; ++i) mj_step(model_, data_);
+  for (int i = 0; i < n; ++i) {
+    sleep_->BeforeStep(model_, data_);
+    mj_step(model_, data_);
+    sleep_->AfterStep(model_, data_);
+  }
 }
+
+void Twin::SetSleep(const SleepOptions& options) { sleep_->Configure(model_, data_, options); }
 
 Eigen::Vector3d Twin::SitePositionCm(const std::string& site) const {
   const int id = mj_name2id(model_, mjOBJ_SITE, site.c_str());

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "sim/object_sleep.h"
+
 namespace mearm::sim {
 
 /// A model that cannot be loaded or lacks a part the twin needs.
@@ -55,8 +57,13 @@ class Twin {
   void SetArmPose(const ArmPose& pose);
   /// Servo targets only (the physics moves the arm on the next steps).
   void SetServoTargets(const ArmPose& pose);
-  /// Advances the physics by n steps.
+  /// Advances the physics by n steps (resting objects sleep; see object_sleep.h).
   void Step(int n = 1);
+  /// Sleeping of resting objects: on by default; off gives MuJoCo's own
+  /// stepping, every object in the solver all the time.
+  void SetSleep(const SleepOptions& options);
+  /// Objects asleep now.
+  int SleepingObjects() const { return sleep_->asleep_count(); }
   /// Seconds simulated.
   double time_s() const { return data_->time; }
 
@@ -77,6 +84,7 @@ class Twin {
   mjData* data_;
   int qadr_[7];       // theta1..4, gripper_pitch, finger_left, finger_right
   int actuator_[5];   // servo1..5
+  std::unique_ptr<ObjectSleep> sleep_;
 };
 
 }  // namespace mearm::sim

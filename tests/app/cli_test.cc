@@ -241,10 +241,78 @@ TEST(CliSort, Paper12IsSortedTwelveOfTwelveByThePhysics) {
   EXPECT_EQ(Json::parse(ReadFile(out + "/trial.json"))["placed"], 12);
 }
 
-TEST(CliSort, ARandomLayoutIsSortedTwelveOfTwelve) {
-  const Json t = SortTrial("--scene random --seed 3", ::testing::TempDir() + "/sort_random3");
-  EXPECT_EQ(t["seed"], 3);
+// Seeded random layouts with the paper's spacing (at least 1 cm between
+// objects), each sorted 12/12 by the physics with the nominal servos.
+class CliSortRandom : public ::testing::TestWithParam<int> {};
+
+TEST_P(CliSortRandom, IsSortedTwelveOfTwelve) {
+  const int seed = GetParam();
+  const Json t = SortTrial("--scene random --seed " + std::to_string(seed),
+                           ::testing::TempDir() + "/sort_random" + std::to_string(seed));
+  EXPECT_EQ(t["seed"], seed);
+  EXPECT_EQ(t["picked"], 12);
   EXPECT_EQ(t["placed"], 12);
+  EXPECT_EQ(t["warnings"], 0);
+  for (const Json& o : t["final_objects"]) EXPECT_TRUE(o["in_bin"].get<bool>()) << o.dump();
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, CliSortRandom, ::testing::Values(1, 2, 3, 4, 5, 6));
+
+std::string WriteOneObjectLayout(const std::string& name) {
+  const std::string path = ::testing::TempDir() + "/" + name + ".json";
+  std::ofstream(path) << R"({"objects": [{"color": "red", "x_cm": 0.0, "y_cm": 45.0}]})";
+  return path;
+}
+
+// A camera calibration 1.5 cm off along the arm: every pick closes 1.5 cm
+// past the object, on nothing; the run says so, tries three times, skips it.
+TEST(CliSort, AMissedPickIsReportedAndSkippedAfterThreeTries) {
+  const std::string calib = ::testing::TempDir() + "/camera_off_1_5cm.yaml";
+  std::ofstream(calib) << (
+            "width_px: 640\nheight_px: 480\nfx_px: 831.45\nfy_px: 831.45\ncx_px: 319.5\ncy_px: 239.5\n"
+            "position_cm: [-0.5, 45.5, 52]\nlook_down: true\n");
+  const std::string out = ::testing::TempDir() + "/sort_missed";
+  const CommandResult r = Mearm("sort --layout " + WriteOneObjectLayout("one_red") + " --calibration " + calib +
+                                " --json --out " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.err;  // an object left unsorted
+  EXPECT_NE(r.err.find("object 0: not picked"), std::string::npos) << r.err;
+  const Json t = Json::parse(r.out);
+  EXPECT_EQ(t["picked"], 0);
+  EXPECT_EQ(t["placed"], 0);
+  ASSERT_EQ(t["skipped"].size(), 1u);
+  EXPECT_NE(t["skipped"][0]["reason"].get<std::string>().find("3 picks"), std::string::npos) << t.dump();
+  EXPECT_LT(t["final_objects"][0]["z_cm"].get<double>(), 1.2);  // still on the table (the pads may nudge it)
+  const std::string csv = ReadFile(out + "/routes.csv");
+  EXPECT_NE(csv.find(",pick,0.0"), std::string::npos) << csv;  // target x 0.0 cm ...
+  EXPECT_NE(csv.find(",46.5"), std::string::npos) << csv;      // ... and y 1.5 cm past the object
+  EXPECT_EQ(csv.find(",1,obj"), std::string::npos) << csv;     // no route succeeded
+}
+
+TEST(CliSort, VideoIsAnMp4OfTheTrial) {
+  const std::string out = ::testing::TempDir() + "/sort_video";
+  const Json t = SortTrial("--layout " + WriteOneObjectLayout("one_red_video") + " --video " + out + "/trial.mp4", out);
+  EXPECT_EQ(t["placed"], 1);
+  const double sim_s = t["sim_s"].get<double>();
+  EXPECT_NEAR(t["video_frames"].get<double>(), 10.0 * sim_s, 2.0);  // 10 frames per simulated second
+  const std::string mp4 = ReadFile(out + "/trial.mp4");
+  ASSERT_GT(mp4.size(), 10000u);
+  EXPECT_EQ(mp4.substr(4, 4), "ftyp");  // an ISO-BMFF (MP4) file
+  ExpectOneLineError(Mearm("sort --layout " + WriteOneObjectLayout("one_red_v2") + " --video /tmp/x.mp4 --video-camera nope"),
+                     2, "--video-camera 'nope'");
+}
+
+TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
+  const std::string layout = WriteOneObjectLayout("one_red_sleep");
+  const Json on = SortTrial("--layout " + layout, ::testing::TempDir() + "/sort_sleep_on");
+  const Json off = SortTrial("--layout " + layout + " --no-sleep", ::testing::TempDir() + "/sort_sleep_off");
+  EXPECT_EQ(on["sleep"], true);
+  EXPECT_EQ(off["sleep"], false);
+  EXPECT_EQ(on["placed"], 1);
+  EXPECT_EQ(off["placed"], 1);
+  EXPECT_NEAR(on["sim_s"].get<double>(), off["sim_s"].get<double>(), 1e-6);  // the same routes, step for step
+  for (const char* k : {"x_cm", "y_cm"}) {
+    EXPECT_NEAR(on["final_objects"][0][k].get<double>(), off["final_objects"][0][k].get<double>(), 1.0) << k;
+  }
 }
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {

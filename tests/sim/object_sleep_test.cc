@@ -1,0 +1,132 @@
+// Sleeping of resting objects: who sleeps, how still, and who wakes them.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include "kinematics/analytic_ik.h"
+#include "kinematics/arm_model.h"
+#include "sim/scene.h"
+#include "sim/sim_backend.h"
+#include "sim/twin.h"
+
+namespace mearm::sim {
+namespace {
+
+using kinematics::DegToRad;
+
+TEST(ObjectSleep, RestingObjectsSleepAndHoldExactlyStill) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  EXPECT_EQ(twin->SleepingObjects(), 0);
+  twin->Step(250);  // 0.5 s: they settle in a few steps, then rest 0.2 s
+  EXPECT_EQ(twin->SleepingObjects(), 12);
+  const std::vector<ObjectState> before = twin->Objects();
+  twin->Step(1000);
+  const std::vector<ObjectState> after = twin->Objects();
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    EXPECT_EQ(before[i].p_B_cm, after[i].p_B_cm) << before[i].name;
+    EXPECT_NEAR(after[i].p_B_cm.z(), 0.5, 0.02) << after[i].name;  // standing on the table
+  }
+  EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
+}
+
+TEST(ObjectSleep, OffKeepsEveryObjectInTheSolver) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->SetSleep({.enabled = false});
+  twin->Step(500);
+  EXPECT_EQ(twin->SleepingObjects(), 0);
+  EXPECT_GT(twin->data()->ncon, 12);  // every object on the table has its contacts
+}
+
+TEST(ObjectSleep, ADroppedObjectWakesTheOneBelowAndComesToRestOnIt) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}};
+  const auto twin = LoadLayoutScene(layout, "drop test");
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->Step(250);
+  ASSERT_EQ(twin->SleepingObjects(), 2);
+  // Hold the blue one 1 cm above the red one and let it fall.
+  mjData* d = twin->data();
+  const mjModel* m = twin->model();
+  const int blue = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]];
+  twin->SetSleep({});  // wake both; the blue one is moved while awake
+  d->qpos[blue + 0] = 0.002, d->qpos[blue + 1] = 0.45, d->qpos[blue + 2] = 0.025;
+  mj_forward(m, d);
+  int min_asleep = 2;
+  for (int k = 0; k < 1250; ++k) {  // the red one wakes as the blue one comes near, and holds it up
+    twin->Step();
+    min_asleep = std::min(min_asleep, twin->SleepingObjects());
+  }
+  EXPECT_EQ(min_asleep, 0);
+  const std::vector<ObjectState> o = twin->Objects();
+  EXPECT_NEAR(o[0].p_B_cm.z(), 0.5, 0.05);
+  // On top of the red one, leaning on it, or beside it: never through it.
+  const double apart_cm = (o[1].p_B_cm.head<2>() - o[0].p_B_cm.head<2>()).norm();
+  EXPECT_TRUE(o[1].p_B_cm.z() > 1.2 || apart_cm > 1.9) << "z " << o[1].p_B_cm.z() << " apart " << apart_cm;
+  EXPECT_EQ(twin->SleepingObjects(), 2);  // and both went back to sleep together
+  EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
+}
+
+// The pick of the grasp tests, through the sim backend and its servo model:
+// the fingers close on a sleeping cylinder, it lifts, and stays in the
+// gripper while the base swings at the controller's top speed.
+TEST(Grasp, AHeldObjectStaysInTheGripperThroughACarryAtFullSpeed) {
+  Layout layout;
+  layout.objects = {{"green", 0.0, 45.0}, {"red", 6.0, 40.0}};
+  const auto twin = LoadLayoutScene(layout, "carry test");
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  const Eigen::Vector3d q_pick =
+      kinematics::SolveAnalytic(arm, {0.0, 45.0, 12.73}, arm.initial_q_rad, kinematics::IkOptions{}).q_rad;
+  const Eigen::Vector3d q_lift =
+      kinematics::SolveAnalytic(arm, {0.0, 45.0, 20.0}, q_pick, kinematics::IkOptions{}).q_rad;
+  auto deg = [](const Eigen::Vector3d& q, double pitch, double gripper) {
+    return backend::ServoDegrees{kinematics::RadToDeg(q[0]), kinematics::RadToDeg(q[1]), kinematics::RadToDeg(q[2]),
+                                 pitch, gripper};
+  };
+  ArmPose up = HomePose(arm);
+  up.q_rad = q_pick;
+  twin->SetArmPose(up);
+  SimBackend b(twin.get(), NominalServos(arm));
+  b.Connect();
+  b.Arm(deg(q_pick, 30, 60));
+  b.Wait(0.5);
+  ASSERT_EQ(twin->SleepingObjects(), 2);
+  b.Send(deg(q_pick, -60, 60));  // lower the gripper arm onto the sleeping cylinder
+  b.Wait(0.5);
+  EXPECT_EQ(twin->SleepingObjects(), 1);  // the pads woke it; the other one sleeps on
+  b.Send(deg(q_pick, -60, 0));
+  b.Wait(0.5);
+  b.Send(deg(q_pick, 30, 0));
+  b.Wait(0.5);
+  b.Send(deg(q_lift, 30, 0));
+  b.Wait(1.0);
+  ASSERT_GT(twin->Objects()[0].p_B_cm.z(), 3.0);
+  double min_z_cm = 1e9, max_off_cm = 0;
+  b.SetStepHook([&](const Twin& t) {
+    const Eigen::Vector3d p = t.Objects()[0].p_B_cm;
+    min_z_cm = std::min(min_z_cm, p.z());
+    max_off_cm = std::max(max_off_cm, (p - t.SitePositionCm("grip")).norm());
+  });
+  // The controller's fastest carry: the base 10° per 72 ms control period
+  // (max_joint_step_deg, 139°/s), over the widest swing a sort needs: to the
+  // bins' side (125°), across to the right edge of the workspace (60°) and back.
+  double base_deg = kinematics::RadToDeg(q_lift[0]);
+  for (double goal_deg : {125.0, 60.0, 90.0}) {
+    while (std::abs(goal_deg - base_deg) > 1e-9) {
+      base_deg += std::clamp(goal_deg - base_deg, -10.0, 10.0);
+      Eigen::Vector3d q = q_lift;
+      q[0] = DegToRad(base_deg);
+      b.Send(deg(q, 30, 0));
+      b.Wait(0.072);
+    }
+  }
+  b.Wait(0.5);
+  EXPECT_GT(min_z_cm, 3.0);     // never dropped
+  EXPECT_LT(max_off_cm, 1.5);   // never slid out from between the pads (held 0.95 cm from G)
+  EXPECT_NEAR(kinematics::RadToDeg(twin->ArmJointsRad()[0]), 90.0, 1.0);
+  EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
+}
+
+}  // namespace
+}  // namespace mearm::sim
