@@ -16,13 +16,16 @@ namespace {
 
 using namespace mearm;
 
-void BM_Trial_Paper12(benchmark::State& state) {
+// sleep: resting objects sleep (the default); the peer, _NoSleep, is
+// MuJoCo's own stepping with every object in the solver all the time.
+void RunTrialPaper12(benchmark::State& state, bool sleep) {
   const kinematics::ArmModel arm = kinematics::PaperArm();
   const vision::Detector detector(vision::DefaultProfile());
   double sim_s = 0;
   int placed = 0;
   for (auto _ : state) {
     auto twin = sim::Twin::LoadFile(sim::ResolveScenePath("paper12"));
+    twin->SetSleep({.enabled = sleep});
     twin->SetArmPose(sim::HomePose(arm));
     sim::SimBackend backend(twin.get(), sim::NominalServos(arm));
     sim::RenderedCamera camera(twin.get());
@@ -40,11 +43,17 @@ void BM_Trial_Paper12(benchmark::State& state) {
   state.counters["placed"] = placed;
   state.counters["sim_s"] = sim_s;
 }
+void BM_Trial_Paper12(benchmark::State& state) { RunTrialPaper12(state, true); }
+void BM_Trial_Paper12_NoSleep(benchmark::State& state) { RunTrialPaper12(state, false); }
 BENCHMARK(BM_Trial_Paper12)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Trial_Paper12_NoSleep)->Unit(benchmark::kSecond)->Iterations(1);
 
-void BM_Physics_Paper12(benchmark::State& state) {
+// The cell at rest, the arm holding its initial pose: what every second of
+// a trial costs at least.
+void RunPhysicsPaper12(benchmark::State& state, bool sleep) {
   const kinematics::ArmModel arm = kinematics::PaperArm();
   auto twin = sim::Twin::LoadFile(sim::ResolveScenePath("paper12"));
+  twin->SetSleep({.enabled = sleep});
   twin->SetArmPose(sim::HomePose(arm));
   const double dt = twin->model()->opt.timestep;
   for (auto _ : state) twin->Step(500);  // 1 s simulated
@@ -53,7 +62,10 @@ void BM_Physics_Paper12(benchmark::State& state) {
   state.counters["steps_per_s"] =
       benchmark::Counter(500.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
+void BM_Physics_Paper12(benchmark::State& state) { RunPhysicsPaper12(state, true); }
+void BM_Physics_Paper12_NoSleep(benchmark::State& state) { RunPhysicsPaper12(state, false); }
 BENCHMARK(BM_Physics_Paper12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Physics_Paper12_NoSleep)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,7 +5,9 @@
 #         sim (MuJoCo) ----      sim_render (GL: OSMesa | EGL)
 #              \                  /
 #   config (yaml-cpp) <- app (CLI11, nlohmann-json)
+#   stats (the standard library only)
 add_subdirectory(backend)
+add_subdirectory(stats)
 add_subdirectory(kinematics)
 add_subdirectory(vision)
 add_subdirectory(sim)

@@ -1,0 +1,4 @@
+mearm_add_library(stats
+  SOURCES
+    descriptive.cc
+    weibull.cc)

@@ -1,0 +1,3 @@
+mearm_add_test(stats_test
+  SOURCES stats_test.cc
+  DEPS mearm::stats)
