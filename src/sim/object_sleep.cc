@@ -90,7 +90,8 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d) {
   const double dt = m->opt.timestep;
   const double v2 = options_.rest_speed_m_s * options_.rest_speed_m_s;
   const double w2 = options_.rest_spin_rad_s * options_.rest_spin_rad_s;
-  std::vector<bool> ready(objects_.size(), false);
+  std::vector<char>& ready = ready_;  // kept between steps: no allocation per step
+  ready.assign(objects_.size(), 0);
   for (std::size_t i = 0; i < objects_.size(); ++i) {
     Object& o = objects_[i];
     const mjtNum* v = d->qvel + o.dof;

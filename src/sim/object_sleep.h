@@ -52,6 +52,7 @@ class ObjectSleep {
   SleepOptions options_;
   std::vector<Object> objects_;
   std::vector<int> movers_;  // colliding geoms of moving bodies that are not objects (the pads)
+  std::vector<char> ready_;
 };
 
 }  // namespace mearm::sim
