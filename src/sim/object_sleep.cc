@@ -85,9 +85,9 @@ void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
   }
 }
 
-void ObjectSleep::AfterStep(mjModel* m, mjData* d) {
+void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
   if (!options_.enabled) return;
-  const double dt = m->opt.timestep;
+  const double dt = m->opt.timestep * base_steps;
   const double v2 = options_.rest_speed_m_s * options_.rest_speed_m_s;
   const double w2 = options_.rest_spin_rad_s * options_.rest_spin_rad_s;
   std::vector<char>& ready = ready_;  // kept between steps: no allocation per step

@@ -30,10 +30,13 @@ class ObjectSleep {
  public:
   ObjectSleep(mjModel* m, const SleepOptions& options);
   void BeforeStep(mjModel* m, mjData* d);
-  void AfterStep(mjModel* m, mjData* d);
+  /// After a step `base_steps` times the model's timestep long.
+  void AfterStep(mjModel* m, mjData* d, int base_steps = 1);
   /// Wakes every object (and stops putting them to sleep when disabled).
   void Configure(mjModel* m, mjData* d, const SleepOptions& options);
   int asleep_count() const;
+  bool all_asleep() const { return !objects_.empty() && asleep_count() == static_cast<int>(objects_.size()); }
+  bool enabled() const { return options_.enabled; }
 
  private:
   struct Object {

@@ -55,13 +55,16 @@ void SimBackend::ApplyOutputs() {
 void SimBackend::Wait(double dt_s) {
   const double step_s = twin_->model()->opt.timestep;
   const int steps = std::max(1, static_cast<int>(std::lround(dt_s / step_s)));
-  for (int i = 0; i < steps; ++i) {
+  for (int i = 0; i < steps;) {
+    // While every object sleeps, two steps are taken as one (Twin::IdleStride).
+    const int k = std::min(twin_->IdleStride(), steps - i);
     if (armed_) {
-      servos_.Advance(step_s);
+      for (int j = 0; j < k; ++j) servos_.Advance(step_s);
       ApplyOutputs();
     }
-    twin_->Step();
+    twin_->Step(k);
     if (step_hook_) step_hook_(*twin_);
+    i += k;
   }
 }
 

@@ -1,6 +1,7 @@
 #include "sim/twin.h"
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -24,7 +25,8 @@ std::string Trim(std::string s) {
 
 }  // namespace
 
-Twin::Twin(mjModel* m, mjData* d) : model_(m), data_(d), sleep_(std::make_unique<ObjectSleep>(m, SleepOptions{})) {
+Twin::Twin(mjModel* m, mjData* d)
+    : model_(m), data_(d), sleep_(std::make_unique<ObjectSleep>(m, SleepOptions{})), base_dt_s_(m->opt.timestep) {
   for (std::size_t i = 0; i < kJoints.size(); ++i) {
     const int j = mj_name2id(m, mjOBJ_JOINT, kJoints[i]);
     if (j < 0) {
@@ -33,6 +35,7 @@ Twin::Twin(mjModel* m, mjData* d) : model_(m), data_(d), sleep_(std::make_unique
       throw SimError(std::string("the model has no joint '") + kJoints[i] + "': include models/mearm/mearm.xml");
     }
     qadr_[i] = m->jnt_qposadr[j];
+    joint_[i] = j;
   }
   for (std::size_t i = 0; i < kActuators.size(); ++i) {
     actuator_[i] = mj_name2id(m, mjOBJ_ACTUATOR, kActuators[i]);
@@ -112,11 +115,33 @@ void Twin::SetArmPose(const ArmPose& pose) {
 }
 
 void Twin::Step(int n) {
+  if (n > 1 && n == IdleStride()) {
+    sleep_->BeforeStep(model_, data_);
+    if (sleep_->all_asleep()) {
+      model_->opt.timestep = base_dt_s_ * n;
+      mj_step(model_, data_);
+      model_->opt.timestep = base_dt_s_;
+      sleep_->AfterStep(model_, data_, n);
+      return;
+    }
+  }
   for (int i = 0; i < n; ++i) {
     sleep_->BeforeStep(model_, data_);
     mj_step(model_, data_);
-    sleep_->AfterStep(model_, data_);
+    sleep_->AfterStep(model_, data_, 1);
   }
+}
+
+int Twin::IdleStride() const {
+  if (!sleep_->enabled() || !sleep_->all_asleep()) return 1;
+  // The light, fast gripper joints (pitch and fingers) need the base step
+  // while they move or are about to: their servo damping is explicit.
+  const double pitch = data_->qpos[qadr_[4]], finger = data_->qpos[qadr_[5]];
+  const int pitch_dof = model_->jnt_dofadr[joint_[4]], finger_dof = model_->jnt_dofadr[joint_[5]];
+  const bool gripper_still = std::abs(data_->qvel[pitch_dof]) < 0.1 && std::abs(data_->qvel[finger_dof]) < 0.002 &&
+                             std::abs(data_->ctrl[actuator_[3]] - pitch) < 0.03 &&
+                             std::abs(data_->ctrl[actuator_[4]] - finger) < 0.001;
+  return gripper_still ? 2 : 1;
 }
 
 void Twin::SetSleep(const SleepOptions& options) { sleep_->Configure(model_, data_, options); }

@@ -57,13 +57,19 @@ class Twin {
   void SetArmPose(const ArmPose& pose);
   /// Servo targets only (the physics moves the arm on the next steps).
   void SetServoTargets(const ArmPose& pose);
-  /// Advances the physics by n steps (resting objects sleep; see object_sleep.h).
+  /// Advances the physics by n base steps (the model's timestep); resting
+  /// objects sleep (see object_sleep.h). n = IdleStride() steps are taken as
+  /// one step of n times the length.
   void Step(int n = 1);
   /// Sleeping of resting objects: on by default; off gives MuJoCo's own
   /// stepping, every object in the solver all the time.
   void SetSleep(const SleepOptions& options);
   /// Objects asleep now.
   int SleepingObjects() const { return sleep_->asleep_count(); }
+  /// How many base steps the next Step(k) may merge into one: 2 while every
+  /// object sleeps and the gripper (pitch and fingers) is still — only the
+  /// arm's links move, stable and accurate at twice the step — else 1.
+  int IdleStride() const;
   /// Seconds simulated.
   double time_s() const { return data_->time; }
 
@@ -83,8 +89,10 @@ class Twin {
   mjModel* model_;
   mjData* data_;
   int qadr_[7];       // theta1..4, gripper_pitch, finger_left, finger_right
+  int joint_[7];      // their joint ids
   int actuator_[5];   // servo1..5
   std::unique_ptr<ObjectSleep> sleep_;
+  double base_dt_s_ = 0.0;
 };
 
 }  // namespace mearm::sim

@@ -1,4 +1,7 @@
 // End-to-end tests of the `mearm` executable: output, JSON, files and exit codes.
+#include <sstream>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -313,6 +316,27 @@ TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
   for (const char* k : {"x_cm", "y_cm"}) {
     EXPECT_NEAR(on["final_objects"][0][k].get<double>(), off["final_objects"][0][k].get<double>(), 1.0) << k;
   }
+  // Where `s` ended on each route (ee_x_cm, ee_y_cm, ee_z_cm: columns 8-10): the
+  // arm's double steps while everything sleeps move it by a few hundredths of a mm.
+  auto ee = [](const std::string& csv) {
+    std::vector<double> v;
+    std::istringstream lines(csv);
+    std::string line;
+    std::getline(lines, line);  // header
+    while (std::getline(lines, line)) {
+      std::istringstream cells(line);
+      std::string cell;
+      for (int c = 0; std::getline(cells, cell, ','); ++c) {
+        if (c >= 7 && c <= 9) v.push_back(std::stod(cell));
+      }
+    }
+    return v;
+  };
+  const std::vector<double> a = ee(ReadFile(::testing::TempDir() + "/sort_sleep_on/routes.csv"));
+  const std::vector<double> b = ee(ReadFile(::testing::TempDir() + "/sort_sleep_off/routes.csv"));
+  ASSERT_EQ(a.size(), 6u);  // a pick and a place
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 0.01) << i;
 }
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {

@@ -20,6 +20,7 @@ TEST(ObjectSleep, RestingObjectsSleepAndHoldExactlyStill) {
   EXPECT_EQ(twin->SleepingObjects(), 0);
   twin->Step(250);  // 0.5 s: they settle in a few steps, then rest 0.2 s
   EXPECT_EQ(twin->SleepingObjects(), 12);
+  EXPECT_EQ(twin->IdleStride(), 2);  // only the arm moves: two steps may be taken as one
   const std::vector<ObjectState> before = twin->Objects();
   twin->Step(1000);
   const std::vector<ObjectState> after = twin->Objects();
@@ -36,6 +37,7 @@ TEST(ObjectSleep, OffKeepsEveryObjectInTheSolver) {
   twin->SetSleep({.enabled = false});
   twin->Step(500);
   EXPECT_EQ(twin->SleepingObjects(), 0);
+  EXPECT_EQ(twin->IdleStride(), 1);
   EXPECT_GT(twin->data()->ncon, 12);  // every object on the table has its contacts
 }
 
