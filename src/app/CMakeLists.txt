@@ -9,8 +9,11 @@ mearm_add_library(cli
     cmd_kinematics.cc
     cmd_vision.cc
     cmd_sort.cc
+    trial_runner.cc
+    campaign.cc
+    cmd_montecarlo.cc
     scene_arg.cc
-  DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control
+  DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control mearm::stats
        CLI11::CLI11
        nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
 

@@ -22,6 +22,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterKinematicsCommands(app, global, &selected);
   RegisterVisionCommands(app, global, &selected);
   RegisterSortCommands(app, global, &selected);
+  RegisterMonteCarloCommands(app, global, &selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -42,6 +42,9 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
 /// Registers `sort`.
 void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
+/// Registers `montecarlo`.
+void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
 /// Parses argv and runs the chosen subcommand; returns the exit code.
 int RunCli(int argc, const char* const* argv);
 

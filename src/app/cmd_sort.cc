@@ -9,6 +9,7 @@
 
 #include "app/cli_common.h"
 #include "app/scene_arg.h"
+#include "app/trial_runner.h"
 #include "config/servo_config.h"
 #include "config/vision_config.h"
 #include "control/sorting_controller.h"
@@ -70,31 +71,25 @@ class VideoRecorder {
 };
 
 // Progress lines: on stdout, or on stderr when stdout carries JSON.
-class Progress : public control::SortingObserver {
+class Progress : public TrialObserver {
  public:
-  Progress(sim::TrialJudge* judge, std::ostream& out) : judge_(judge), out_(out) {}
-  void OnRouteEnd(const control::Route& r) override {
-    judge_->OnRouteEnd(r);
-    const sim::RouteRow& row = judge_->rows().back();
+  explicit Progress(std::ostream& out) : out_(out) {}
+  void OnRoute(const sim::RouteRow& row) override {
+    const control::Route& r = row.route;
     char buf[200];
     std::snprintf(buf, sizeof buf, "  object %2d %-5s %-5s -> (%6.2f, %6.2f, %5.2f) cm  %2d it  |e| %.3f cm\n", r.object,
                   r.color.c_str(), r.step.c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(), r.iterations,
                   row.err_cm.norm());
     out_ << buf << std::flush;
   }
-  void OnGripperDone(const control::Route& r) override {
-    judge_->OnGripperDone(r);
-    if (r.step == "pick" && !judge_->rows().back().success) out_ << "  object " << r.object << ": not picked\n";
-  }
+  void OnMissedPick(int object) override { out_ << "  object " << object << ": not picked\n"; }
   void OnSkip(const control::Skip& s) override {
-    judge_->OnSkip(s);
     char buf[200];
     std::snprintf(buf, sizeof buf, "  skipped %s at (%.2f, %.2f) cm: ", s.color.c_str(), s.xy_cm.x(), s.xy_cm.y());
     out_ << buf << s.reason << "\n";
   }
 
  private:
-  sim::TrialJudge* judge_;
   std::ostream& out_;
 };
 
@@ -110,42 +105,33 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   std::ofstream routes(a.out + "/routes.csv");
   if (!routes) throw UsageError("sort: --out " + a.out + ": cannot write routes.csv there");
 
-  const auto wall0 = std::chrono::steady_clock::now();
-  twin->SetArmPose(sim::HomePose(cfg.model));
-  const std::string servo_file = a.servos.empty() ? config::ShippedServoConfigPath() : a.servos;
-  sim::SimBackend backend(twin.get(), config::LoadServoProfile(servo_file, a.servo_profile));
-  sim::RenderedCamera camera(twin.get());
-  const vision::Detector detector(config::ResolveDetectionProfile(a.profile));
-  if (a.no_sleep) twin->SetSleep({.enabled = false});
-  const vision::PinholeCamera pinhole = a.calibration.empty()
-                                            ? sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480)
-                                            : config::LoadCameraCalibration(a.calibration);
-  std::unique_ptr<VideoRecorder> video;
+  TrialSetup setup;
+  setup.arm = &cfg;
+  setup.servos = config::LoadServoProfile(a.servos.empty() ? config::ShippedServoConfigPath() : a.servos, a.servo_profile);
+  setup.profile = config::ResolveDetectionProfile(a.profile);
+  if (!a.calibration.empty()) setup.calibration = config::LoadCameraCalibration(a.calibration);
+  setup.sleep = !a.no_sleep;
   if (!a.video.empty()) {
     if (mj_name2id(twin->model(), mjOBJ_CAMERA, a.video_camera.c_str()) < 0) {
       throw UsageError("sort: --video-camera '" + a.video_camera + "': the scene has no such camera");
     }
     if (!(a.video_fps > 0 && a.video_fps <= 100)) throw UsageError("sort: --video-fps must be in (0, 100]");
-    video = std::make_unique<VideoRecorder>(&camera.renderer(), a.video, a.video_camera, a.video_fps);
-    backend.SetStepHook([&](const sim::Twin& t) { video->OnStep(t); });
   }
-  const control::SortingOptions options;
-  control::SortingController controller(
-      backend, camera, detector,
-      [&](double u, double v, Eigen::Vector2d* xy) {
-        return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
-      },
-      cfg.model, cfg.ik, options);
-  sim::TrialJudge judge(twin.get(), 0);
+  std::unique_ptr<VideoRecorder> video;
   std::ostream& log = a.json ? std::cerr : std::cout;
   log << "mearm sort: " << scene_name << ", backend sim, seed " << a.seed << "\n";
-  Progress progress(&judge, log);
-  const control::SortingResult result = controller.Run(&progress);
-  const sim::TrialSummary summary = judge.Finish(options);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  Progress progress(log);
+  const TrialOutcome outcome = RunTrial(*twin, setup, &progress, [&](sim::SimBackend& backend, sim::RenderedCamera& camera) {
+    if (a.video.empty()) return;
+    video = std::make_unique<VideoRecorder>(&camera.renderer(), a.video, a.video_camera, a.video_fps);
+    backend.SetStepHook([&](const sim::Twin& t) { video->OnStep(t); });
+  });
+  const sim::TrialSummary& summary = outcome.summary;
+  const control::SortingResult& result = outcome.result;
+  const double wall_s = outcome.wall_s;
 
   routes << sim::RoutesCsvHeader();
-  for (const sim::RouteRow& row : judge.rows()) routes << sim::RoutesCsvLine(row);
+  for (const sim::RouteRow& row : outcome.rows) routes << sim::RoutesCsvLine(row);
   routes.close();
   Json per_color = Json::object();
   for (const auto& [color, counts] : summary.per_color) per_color[color] = {{"picked", counts[0]}, {"placed", counts[1]}};
@@ -161,7 +147,7 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   const Json trial = {{"scene", scene_name},  {"backend", "sim"},           {"seed", a.seed},
                       {"servo_profile", a.servo_profile},
                       {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
-                      {"routes", judge.rows().size()}, {"frames", result.frames}, {"per_color", per_color},
+                      {"routes", outcome.rows.size()}, {"frames", result.frames}, {"per_color", per_color},
                       {"skipped", skipped}, {"sim_s", twin->time_s()},     {"wall_s", wall_s},
                       {"warnings", twin->WarningCount()}, {"sleep", !a.no_sleep},
                       {"video", a.video.empty() ? Json(nullptr) : Json(a.video)},

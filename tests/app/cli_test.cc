@@ -346,3 +346,75 @@ TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
 
 }  // namespace
 }  // namespace mearm::testing
+
+namespace mearm::testing {
+namespace {
+
+CommandResult MonteCarlo(const std::string& args) { return Mearm("montecarlo " + args); }
+
+TEST(CliMonteCarlo, SameSeedGivesIdenticalRoutesWhateverTheJobs) {
+  const std::string one = ::testing::TempDir() + "/mc_jobs1", two = ::testing::TempDir() + "/mc_jobs2";
+  RunCommand("rm -rf " + one + " " + two);
+  ASSERT_EQ(MonteCarlo("--trials 2 --seed 11 --jobs 1 --out " + one).exit_code, 0);
+  const CommandResult r = MonteCarlo("--trials 2 --seed 11 --jobs 2 --json --out " + two);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(one + "/routes.csv"), ReadFile(two + "/routes.csv"));
+  const Json s = Json::parse(r.out);
+  EXPECT_EQ(s["trials"], 2);
+  EXPECT_EQ(s["seed"], 11);
+  EXPECT_EQ(s["profile"], "nominal");
+  EXPECT_GE(s["routes"].get<int>(), 44);  // 12 picks and 12 places a trial, less anything lost
+  for (const char* axis : {"x", "y", "z", "xy", "xyz"}) {
+    for (const char* k : {"mean", "std", "max", "min"}) EXPECT_TRUE(s["error_cm"][axis][k].is_number()) << axis << k;
+  }
+  EXPECT_GT(s["weibull"]["shape"].get<double>(), 0.5);
+  EXPECT_LT(s["weibull"]["shape_ci"][0].get<double>(), s["weibull"]["shape"].get<double>());
+  EXPECT_GT(s["pick_success"]["total"].get<double>(), 0.9);
+  EXPECT_EQ(s["error_pdf"]["bin_cm"], 0.05);
+  EXPECT_EQ(Json::parse(ReadFile(two + "/summary.json")), s);
+}
+
+// A campaign killed after writing a trial's routes but before its trials.csv
+// line, with a worker's half-written file left behind, resumes to the same
+// files as an uninterrupted one.
+TEST(CliMonteCarlo, AKilledCampaignResumedEqualsAnUninterruptedOne) {
+  const std::string whole = ::testing::TempDir() + "/mc_whole", cut = ::testing::TempDir() + "/mc_cut";
+  RunCommand("rm -rf " + whole + " " + cut);
+  ASSERT_EQ(MonteCarlo("--trials 3 --seed 4 --jobs 2 --out " + whole).exit_code, 0);
+  ASSERT_EQ(MonteCarlo("--trials 3 --seed 4 --out " + cut).exit_code, 0);
+  // Undo trial 2's trials.csv line; keep half of its routes; leave a .tmp.
+  const std::string trials = ReadFile(cut + "/trials.csv");
+  std::ofstream(cut + "/trials.csv") << trials.substr(0, trials.rfind('\n', trials.size() - 2) + 1);
+  const std::string routes = ReadFile(cut + "/routes.csv");
+  std::ofstream(cut + "/routes.csv") << routes.substr(0, routes.find("\n2,") + 1) << "2,0,red,pick,1.0,2";
+  RunCommand("mkdir -p " + cut + "/.partial && echo junk > " + cut + "/.partial/trial_000002.csv.tmp");
+  const CommandResult again = MonteCarlo("--trials 3 --seed 4 --out " + cut);
+  EXPECT_EQ(again.exit_code, 2);  // not without --resume
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+  const CommandResult other = MonteCarlo("--trials 3 --seed 5 --resume --out " + cut);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("same seed"), std::string::npos) << other.err;
+  const CommandResult resumed = MonteCarlo("--trials 3 --seed 4 --resume --out " + cut);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming at trial 2"), std::string::npos) << resumed.err;
+  EXPECT_EQ(ReadFile(cut + "/routes.csv"), ReadFile(whole + "/routes.csv"));
+  auto drop_wall = [](const std::string& csv) {  // trials.csv: all but the wall time (column 11)
+    std::string out, line;
+    std::istringstream in(csv);
+    while (std::getline(in, line)) {
+      const std::size_t a = line.rfind(','), b = line.rfind(',', a - 1);
+      out += line.substr(0, b) + line.substr(a) + "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(drop_wall(ReadFile(cut + "/trials.csv")), drop_wall(ReadFile(whole + "/trials.csv")));
+}
+
+TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {
+  ExpectOneLineError(MonteCarlo("--trials 0 --out /tmp/mc_bad"), 2, "--trials");
+  ExpectOneLineError(MonteCarlo("--jobs 0 --out /tmp/mc_bad"), 2, "--jobs");
+  ExpectOneLineError(MonteCarlo("--profile sloppy --out /tmp/mc_bad"), 2, "profiles.sloppy");
+}
+
+}  // namespace
+}  // namespace mearm::testing

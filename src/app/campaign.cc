@@ -1,0 +1,167 @@
+#include "app/campaign.h"
+
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <vector>
+
+#include "app/cli_common.h"
+#include "stats/descriptive.h"
+#include "stats/weibull.h"
+
+namespace mearm::app {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  return cells;
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int Column(const std::string& path, const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    throw UsageError(path + ": no column '" + name + "'");
+  }
+};
+
+Table ReadCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(path + ": cannot read it");
+  Table t;
+  std::string line;
+  if (!std::getline(in, line)) throw UsageError(path + ": empty (no header)");
+  t.header = SplitCsv(line);
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    t.rows.push_back(SplitCsv(line));
+    if (t.rows.back().size() != t.header.size()) {
+      throw UsageError(path + ":" + std::to_string(n) + ": " + std::to_string(t.rows.back().size()) + " cells, the header has " +
+                       std::to_string(t.header.size()));
+    }
+  }
+  return t;
+}
+
+double Number(const std::string& path, const std::string& cell) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(cell, &used);
+    if (used == cell.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw UsageError(path + ": '" + cell + "' is not a number");
+}
+
+Json SummaryJson(const stats::Summary& s) {
+  return {{"mean", s.mean}, {"std", s.std}, {"max", s.max}, {"min", s.min}};
+}
+
+}  // namespace
+
+std::string TrialsCsvHeader() {
+  return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,wall_s,warnings\n";
+}
+
+Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {
+  const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
+  const Table routes = ReadCsv(routes_path);
+  const Table trials = ReadCsv(trials_path);
+  const int c_trial = routes.Column(routes_path, "trial"), c_body = routes.Column(routes_path, "body");
+  const int c_color = routes.Column(routes_path, "color"), c_step = routes.Column(routes_path, "step");
+  const int c_success = routes.Column(routes_path, "success");
+  const char* axes[] = {"err_x_cm", "err_y_cm", "err_z_cm", "err_xy_cm", "err_xyz_cm"};
+  std::map<std::string, std::vector<double>> err;
+  std::vector<double> xyz;
+  std::vector<double> pick_err;
+  std::vector<char> pick_ok;
+  std::map<std::string, std::array<int, 4>> by_color;  // first picks, ok; places, ok
+  std::map<std::pair<int, std::string>, bool> seen_pick;  // (trial, body) → its first pick already counted
+  for (const auto& r : routes.rows) {
+    for (const char* a : axes) err[a].push_back(Number(routes_path, r[routes.Column(routes_path, a)]));
+    const bool ok = r[c_success] == "1";
+    const std::string& color = r[c_color];
+    if (r[c_step] == "pick") {
+      const auto key = std::make_pair(static_cast<int>(Number(routes_path, r[c_trial])), r[c_body]);
+      pick_err.push_back(err["err_xyz_cm"].back());
+      pick_ok.push_back(ok);
+      if (!seen_pick[key]) {
+        seen_pick[key] = true;
+        ++by_color[color][0];
+        by_color[color][1] += ok;
+        ++by_color["total"][0];
+        by_color["total"][1] += ok;
+      }
+    } else {
+      ++by_color[color][2];
+      by_color[color][3] += ok;
+      ++by_color["total"][2];
+      by_color["total"][3] += ok;
+    }
+  }
+  if (routes.rows.empty()) throw UsageError(routes_path + ": no routes yet");
+  Json error_cm = Json::object();
+  for (const char* a : axes) {
+    std::string key = a;
+    key = key.substr(4, key.size() - 7);  // err_x_cm → x
+    error_cm[key] = SummaryJson(stats::Describe(err[a]));
+  }
+  const std::vector<double>& e = err["err_xyz_cm"];
+  Json weibull = nullptr;
+  try {
+    const stats::WeibullFit w = stats::FitWeibull(e);
+    weibull = {{"shape", w.shape},
+               {"scale", w.scale},
+               {"confidence", w.confidence},
+               {"shape_ci", {w.shape_ci.lo, w.shape_ci.hi}},
+               {"scale_ci", {w.scale_ci.lo, w.scale_ci.hi}}};
+  } catch (const stats::StatsError&) {
+    // fewer than two routes or all equal: no fit
+  }
+  auto rates = [&](int n, int ok) {
+    Json j = Json::object();
+    for (const char* c : {"red", "green", "blue", "total"}) {
+      const auto it = by_color.find(c);
+      j[c] = it == by_color.end() || it->second[n] == 0 ? Json(nullptr)
+                                                         : Json(static_cast<double>(it->second[ok]) / it->second[n]);
+    }
+    return j;
+  };
+  const stats::Histogram h = stats::MakeHistogram(e, 0.05);
+  Json pdf = Json::array();
+  for (std::size_t k = 0; k < h.count.size(); ++k) {
+    pdf.push_back({{"error_cm", h.BinCentre(k)}, {"count", h.count[k]}, {"density", h.density[k]}});
+  }
+  const std::unique_ptr<bool[]> ok_arr(new bool[pick_ok.size()]);
+  for (std::size_t i = 0; i < pick_ok.size(); ++i) ok_arr[i] = pick_ok[i] != 0;
+  Json vs = Json::array();
+  if (!pick_err.empty()) {
+    for (const stats::SuccessBin& b :
+         stats::SuccessAgainstError(pick_err, std::span<const bool>(ok_arr.get(), pick_ok.size()), 0.1)) {
+      vs.push_back({{"error_lo_cm", b.error_lo}, {"error_hi_cm", b.error_hi}, {"picks", b.n}, {"success", b.rate()}});
+    }
+  }
+  return {{"routes", routes.rows.size()},
+          {"trials", trials.rows.size()},
+          {"seed", seed},
+          {"profile", profile},
+          {"error_cm", error_cm},
+          {"weibull", weibull},
+          {"pick_success", rates(0, 1)},
+          {"place_success", rates(2, 3)},
+          {"p_error_below_1_2cm", stats::FractionBelow(e, 1.2)},
+          {"pick_success_against_error", vs},
+          {"error_pdf", {{"bin_cm", 0.05}, {"bins", pdf}}}};
+}
+
+}  // namespace mearm::app

@@ -1,0 +1,21 @@
+#pragma once
+/// @file
+/// A Monte Carlo campaign's files and their statistics: DIR/routes.csv (the
+/// columns of `mearm sort`, every trial), DIR/trials.csv (one line a trial),
+/// DIR/summary.json (the paper's Tables 8 and 9, the Weibull fit, Fig. 17
+/// and 18 data).
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace mearm::app {
+
+std::string TrialsCsvHeader();
+
+/// Reads DIR/routes.csv and DIR/trials.csv and computes the summary.
+/// Throws UsageError naming the file and line of anything unreadable.
+nlohmann::ordered_json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile);
+
+}  // namespace mearm::app

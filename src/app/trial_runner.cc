@@ -1,0 +1,67 @@
+#include "app/trial_runner.h"
+
+#include <chrono>
+
+#include "sim/camera.h"
+#include "vision/detector.h"
+
+namespace mearm::app {
+
+namespace {
+
+// The judge first, then whoever reports.
+class JudgeThenReport : public control::SortingObserver {
+ public:
+  JudgeThenReport(sim::TrialJudge* judge, TrialObserver* report) : judge_(judge), report_(report) {}
+  void OnRouteEnd(const control::Route& r) override {
+    judge_->OnRouteEnd(r);
+    if (report_) report_->OnRoute(judge_->rows().back());
+  }
+  void OnGripperDone(const control::Route& r) override {
+    judge_->OnGripperDone(r);
+    if (report_ && r.step == "pick" && !judge_->rows().back().success) report_->OnMissedPick(r.object);
+  }
+  void OnSkip(const control::Skip& s) override {
+    judge_->OnSkip(s);
+    if (report_) report_->OnSkip(s);
+  }
+
+ private:
+  sim::TrialJudge* judge_;
+  TrialObserver* report_;
+};
+
+}  // namespace
+
+TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* observer,
+                      const std::function<void(sim::SimBackend&, sim::RenderedCamera&)>& prepare) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const kinematics::ArmModel& arm = setup.arm->model;
+  twin.SetSleep({.enabled = setup.sleep});
+  twin.SetArmPose(sim::HomePose(arm));
+  sim::SimBackend backend(&twin, setup.servos);
+  sim::RenderedCamera camera(&twin);
+  const vision::Detector detector(setup.profile);
+  const vision::PinholeCamera pinhole =
+      setup.calibration ? *setup.calibration : sim::CameraFromModel(twin.model(), twin.data(), "overhead", 640, 480);
+  const control::SortingOptions options;
+  control::SortingController controller(
+      backend, camera, detector,
+      [&](double u, double v, Eigen::Vector2d* xy) {
+        return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
+      },
+      arm, setup.arm->ik, options);
+  if (prepare) prepare(backend, camera);
+  sim::TrialJudge judge(&twin, setup.trial);
+  JudgeThenReport report(&judge, observer);
+  TrialOutcome out;
+  out.result = controller.Run(&report);
+  out.summary = judge.Finish(options);
+  out.rows = judge.rows();
+  out.sim_s = twin.time_s();
+  out.warnings = twin.WarningCount();
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return out;
+}
+
+}  // namespace mearm::app

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// One sorting trial on a loaded twin, judged by its physics: what
+/// `mearm sort` runs once and `mearm montecarlo` runs per trial.
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "config/arm_config.h"
+#include "control/sorting_controller.h"
+#include "sim/render/rendered_camera.h"
+#include "sim/servo_model.h"
+#include "sim/sim_backend.h"
+#include "sim/trial_judge.h"
+#include "vision/color_profile.h"
+#include "vision/projection.h"
+
+namespace mearm::app {
+
+struct TrialSetup {
+  const config::ArmConfig* arm = nullptr;
+  std::array<sim::ServoParams, backend::kServoCount> servos{};
+  vision::DetectionProfile profile;
+  std::optional<vision::PinholeCamera> calibration;  ///< default: the scene's overhead camera
+  bool sleep = true;
+  int trial = 0;
+};
+
+/// What a trial reports as it goes (the console progress).
+struct TrialObserver {
+  virtual ~TrialObserver() = default;
+  virtual void OnRoute(const sim::RouteRow&) {}
+  virtual void OnMissedPick(int /*object*/) {}
+  virtual void OnSkip(const control::Skip&) {}
+};
+
+struct TrialOutcome {
+  std::vector<sim::RouteRow> rows;
+  sim::TrialSummary summary;
+  control::SortingResult result;
+  double sim_s = 0.0, wall_s = 0.0;
+  int warnings = 0;
+};
+
+/// Runs the controller on `twin` (arm put at home first) with the sim backend
+/// and the rendered overhead camera. `prepare` runs before the controller
+/// (to hook a video recorder on the backend, say).
+TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* observer = nullptr,
+                      const std::function<void(sim::SimBackend&, sim::RenderedCamera&)>& prepare = {});
+
+}  // namespace mearm::app
