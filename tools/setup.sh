@@ -25,6 +25,7 @@ packages=(
   libglfw3-dev xvfb xauth libgl1-mesa-dri          # mearm-view (window), tested under Xvfb
   libyaml-cpp-dev                                  # config
   libcli11-dev nlohmann-json3-dev                  # app
+  gnuplot-nox                                      # app: montecarlo report plots
   libgtest-dev libgmock-dev                        # tests
   libbenchmark-dev liborocos-kdl-dev               # bench (KDL is the IK peer)
 )

@@ -12,6 +12,7 @@ mearm_add_library(cli
     trial_runner.cc
     campaign.cc
     cmd_montecarlo.cc
+    report.cc
     scene_arg.cc
   DEPS mearm::kinematics mearm::config mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control mearm::stats
        CLI11::CLI11

@@ -42,7 +42,7 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
 /// Registers `sort`.
 void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
-/// Registers `montecarlo`.
+/// Registers `montecarlo` and `report`.
 void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
 /// Parses argv and runs the chosen subcommand; returns the exit code.

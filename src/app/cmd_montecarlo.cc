@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/campaign.h"
+#include "app/report.h"
 #include "app/cli_common.h"
 #include "app/trial_runner.h"
 #include "config/servo_config.h"
@@ -120,6 +121,8 @@ void PrintProgress(int done, int total, int resumed_from, double elapsed_s) {
   std::fflush(stderr);
 }
 
+std::string ReadText(const std::string& path);
+
 int RunMonteCarlo(const GlobalOptions& global, const McArgs& a) {
   if (a.trials < 1) throw UsageError("montecarlo: --trials must be at least 1");
   if (a.jobs < 1 || a.jobs > 64) throw UsageError("montecarlo: --jobs must be in 1..64");
@@ -218,11 +221,18 @@ int RunMonteCarlo(const GlobalOptions& global, const McArgs& a) {
   trials_out.close();
   routes_out.close();
   fs::remove_all(a.out + "/.partial");
-  const Json summary = SummariseCampaign(a.out, a.seed, a.profile);
-  std::ofstream(a.out + "/summary.json") << summary.dump(2) << "\n";
-  if (a.json) std::cout << summary.dump(2) << "\n";
-  std::cerr << "results: " << routes_path << ", " << trials_path << ", " << a.out << "/summary.json\n";
+  WriteReport(a.out, cfg);
+  if (a.json) std::cout << ReadText(a.out + "/summary.json");
+  std::cerr << "results: " << routes_path << ", " << trials_path << ", " << a.out << "/summary.json, " << a.out
+            << "/report.html\n";
   return kExitOk;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 }  // namespace
@@ -239,6 +249,17 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   mc->add_flag("--resume", a->resume, "Finish a campaign in --out that was stopped");
   mc->add_flag("--json", a->json, "Print summary.json on stdout");
   mc->callback([a, &global, selected] { *selected = [a, &global] { return RunMonteCarlo(global, *a); }; });
+
+  auto dir = std::make_shared<std::string>();
+  CLI::App* report = app.add_subcommand("report", "Rebuild a campaign's summary.json, plots and report.html from its CSVs");
+  report->add_option("dir", *dir, "The montecarlo --out folder")->required();
+  report->callback([dir, &global, selected] {
+    *selected = [dir, &global] {
+      WriteReport(*dir, global.LoadConfig());
+      std::cerr << "report: " << *dir << "/report.html\n";
+      return kExitOk;
+    };
+  });
 }
 
 }  // namespace mearm::app

@@ -408,6 +408,26 @@ TEST(CliMonteCarlo, AKilledCampaignResumedEqualsAnUninterruptedOne) {
     return out;
   };
   EXPECT_EQ(drop_wall(ReadFile(cut + "/trials.csv")), drop_wall(ReadFile(whole + "/trials.csv")));
+
+  // The 3-trial campaign's report names every plot, and gnuplot drew each.
+  const char* plots[] = {"error_pdf", "success_vs_error", "error_vs_iteration", "ee_trajectory_3d", "joint_angles"};
+  auto expect_report = [&](const std::string& dir) {
+    const std::string html = ReadFile(dir + "/report.html");
+    EXPECT_NE(html.find("Table 8"), std::string::npos);
+    EXPECT_NE(html.find("0.62397"), std::string::npos);  // the paper's mean xyz error, side by side
+    for (const char* p : plots) {
+      EXPECT_NE(html.find(std::string("plots/") + p + ".png"), std::string::npos) << p;
+      EXPECT_EQ(ReadFile(dir + "/plots/" + p + ".png").substr(1, 3), "PNG") << p;
+    }
+  };
+  expect_report(cut);
+  // `mearm report` rebuilds it from the CSVs alone.
+  RunCommand("rm -rf " + cut + "/plots " + cut + "/report.html " + cut + "/summary.json");
+  const CommandResult report = Mearm("report " + cut);
+  ASSERT_EQ(report.exit_code, 0) << report.err;
+  expect_report(cut);
+  EXPECT_EQ(Json::parse(ReadFile(cut + "/summary.json"))["trials"], 3);
+  ExpectOneLineError(Mearm("report " + ::testing::TempDir() + "/no_such_campaign"), 2, "campaign.json");
 }
 
 TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {

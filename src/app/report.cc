@@ -1,0 +1,193 @@
+#include "app/report.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/campaign.h"
+#include "app/cli_common.h"
+#include "kinematics/forward_kinematics.h"
+#include "kinematics/ik_solver.h"
+#include "stats/weibull.h"
+
+namespace mearm::app {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+// The paper's hardware campaign (FACTS.md): Table 8, the Weibull fit, Table 9.
+struct PaperRow {
+  const char* axis;
+  double mean, std, max, min;
+};
+constexpr PaperRow kPaperTable8[] = {{"x", -0.0086, 0.41259, 1.40885, -1.596},
+                                     {"y", -0.0047, 0.22245, 0.76329, -0.8509},
+                                     {"z", -0.0022, 0.52336, 2.00255, -1.9053},
+                                     {"xy", 0.39882, 0.24635, 1.60043, 0.01067},
+                                     {"xyz", 0.62397, 0.32284, 2.15026, 0.02186}};
+constexpr double kPaperShape = 2.0450, kPaperScale = 0.7059;
+constexpr double kPaperPicks[] = {0.96, 0.94, 0.9275, 0.9425};  // red, green, blue, total
+
+std::string Fmt(double v, int digits = 4) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+std::string Pct(const Json& v) { return v.is_number() ? Fmt(100.0 * v.get<double>(), 2) + "%" : "–"; }
+
+void WriteDataFiles(const std::string& plots, const Json& summary, const config::ArmConfig& arm,
+                    const std::string& routes_csv) {
+  {
+    std::ofstream f(plots + "/error_pdf.dat");
+    f << "# error_cm density count\n";
+    for (const Json& b : summary["error_pdf"]["bins"]) f << b["error_cm"] << " " << b["density"] << " " << b["count"] << "\n";
+  }
+  {
+    std::ofstream f(plots + "/success_vs_error.dat");
+    f << "# error_mid_cm success picks\n";
+    for (const Json& b : summary["pick_success_against_error"]) {
+      f << 0.5 * (b["error_lo_cm"].get<double>() + b["error_hi_cm"].get<double>()) << " " << b["success"] << " "
+        << b["picks"] << "\n";
+    }
+  }
+  // One route's iterations, solved again from the paper's initial pose: the
+  // first pick target of the campaign.
+  std::ifstream in(routes_csv);
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  std::vector<double> cells;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(std::atof(c.c_str()));
+  }
+  const Eigen::Vector3d target = cells.size() > 6 ? Eigen::Vector3d(cells[4], cells[5], cells[6])
+                                                  : Eigen::Vector3d(-10.99, 49.70, 12.73);
+  const kinematics::IkResult ik = kinematics::SolveIk(arm.model, target, arm.model.initial_q_rad, arm.ik);
+  std::ofstream f(plots + "/route_iterations.dat");
+  f << "# iteration error_cm x_cm y_cm z_cm theta1_deg theta2_deg theta3_deg   target " << target.transpose() << "\n";
+  for (std::size_t k = 0; k < ik.path_rad.size(); ++k) {
+    const Eigen::Vector3d p = kinematics::EndEffectorPosition(arm.model, ik.path_rad[k]);
+    f << k << " " << (p - target).norm() << " " << p.x() << " " << p.y() << " " << p.z();
+    for (int j = 0; j < 3; ++j) f << " " << kinematics::RadToDeg(ik.path_rad[k][j]);
+    f << "\n";
+  }
+}
+
+void RunGnuplot(const std::string& plots, const Json& summary) {
+  const Json& w = summary["weibull"];
+  const double k = w.is_object() ? w["shape"].get<double>() : kPaperShape;
+  const double lam = w.is_object() ? w["scale"].get<double>() : kPaperScale;
+  std::ofstream gp(plots + "/plots.gp");
+  gp << "set terminal png size 800,500\nset grid\nset key top right\n"
+     << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
+     << "set output 'error_pdf.png'\nset title 'Final EE-to-target error (all routes)'\n"
+     << "set xlabel 'xyz error (cm)'\nset ylabel 'probability density (1/cm)'\nset style fill solid 0.5\n"
+     << "plot 'error_pdf.dat' using 1:2 with boxes title 'twin, 0.05 cm bins', weib(x," << k << "," << lam
+     << ") with lines lw 2 title 'Weibull fit (k " << Fmt(k, 3) << ", lambda " << Fmt(lam, 3) << ")', weib(x,"
+     << kPaperShape << "," << kPaperScale << ") with lines lw 2 dt 2 title 'paper (k 2.045, lambda 0.706)'\n"
+     << "set output 'success_vs_error.png'\nset title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
+     << "set ylabel 'success rate'\nset yrange [0:1.05]\n"
+     << "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\nset yrange [*:*]\n"
+     << "set output 'error_vs_iteration.png'\nset title 'One route: error against iteration'\nset xlabel 'iteration'\n"
+     << "set ylabel 'error (cm)'\nset logscale y\n"
+     << "plot 'route_iterations.dat' using 1:2 with lines lw 2 title 'PD-PIJ'\nunset logscale y\n"
+     << "set output 'ee_trajectory_3d.png'\nset title 'One route: the trajectory of s'\n"
+     << "set xlabel 'x (cm)'\nset ylabel 'y (cm)'\nset zlabel 'z (cm)'\n"
+     << "set ticslevel 0\nsplot 'route_iterations.dat' using 3:4:5 with linespoints pt 7 ps 0.5 title 's'\n"
+     << "set output 'joint_angles.png'\nset title 'One route: joint angles against iteration'\nset xlabel 'iteration'\n"
+     << "set ylabel 'angle (deg)'\n"
+     << "plot 'route_iterations.dat' using 1:6 with lines lw 2 title 'theta1', '' using 1:7 with lines lw 2 title "
+        "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\n";
+  gp.close();
+  if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
+    throw UsageError("report: gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
+  }
+  const std::string cmd = "cd '" + plots + "' && gnuplot plots.gp > gnuplot.log 2>&1";
+  if (std::system(cmd.c_str()) != 0) throw UsageError("report: gnuplot failed: see " + plots + "/gnuplot.log");
+  for (const std::string& p : ReportPlots()) {
+    if (!fs::exists(plots + "/" + p + ".png")) throw UsageError("report: gnuplot did not draw " + plots + "/" + p + ".png");
+  }
+}
+
+void WriteHtml(const std::string& dir, const Json& s) {
+  std::ofstream h(dir + "/report.html");
+  h << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>mearm-twin Monte Carlo report</title>\n"
+    << "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}table{border-collapse:collapse}"
+       "td,th{border:1px solid #bbb;padding:0.3em 0.6em;text-align:right}img{max-width:100%}</style></head><body>\n"
+    << "<h1>Monte Carlo campaign</h1>\n<p>" << s["trials"] << " trials, " << s["routes"] << " routes, seed "
+    << s["seed"] << ", profile <code>" << s["profile"].get<std::string>() << "</code>.</p>\n"
+    << "<h2>Final error, cm (paper Table 8)</h2>\n<table><tr><th></th><th colspan=4>twin</th><th colspan=4>paper</th></tr>\n"
+    << "<tr><th></th><th>mean</th><th>std</th><th>max</th><th>min</th><th>mean</th><th>std</th><th>max</th><th>min</th></tr>\n";
+  for (const PaperRow& p : kPaperTable8) {
+    const Json& t = s["error_cm"][p.axis];
+    h << "<tr><th>" << p.axis << "</th>";
+    for (const char* k : {"mean", "std", "max", "min"}) h << "<td>" << Fmt(t[k].get<double>()) << "</td>";
+    h << "<td>" << p.mean << "</td><td>" << p.std << "</td><td>" << p.max << "</td><td>" << p.min << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Weibull fit of the xyz error</h2>\n<table><tr><th></th><th>twin</th><th>95% interval</th><th>paper</th></tr>\n";
+  const Json& w = s["weibull"];
+  if (w.is_object()) {
+    h << "<tr><th>shape</th><td>" << Fmt(w["shape"].get<double>(), 3) << "</td><td>" << Fmt(w["shape_ci"][0].get<double>(), 3)
+      << " – " << Fmt(w["shape_ci"][1].get<double>(), 3) << "</td><td>" << kPaperShape << "</td></tr>\n"
+      << "<tr><th>scale (cm)</th><td>" << Fmt(w["scale"].get<double>(), 3) << "</td><td>"
+      << Fmt(w["scale_ci"][0].get<double>(), 3) << " – " << Fmt(w["scale_ci"][1].get<double>(), 3) << "</td><td>"
+      << kPaperScale << "</td></tr>\n";
+  }
+  h << "</table>\n<h2>Success (paper Table 9)</h2>\n<table><tr><th></th><th>first-attempt picks, twin</th>"
+       "<th>paper</th><th>places, twin</th><th>paper</th></tr>\n";
+  const char* colors[] = {"red", "green", "blue", "total"};
+  for (int i = 0; i < 4; ++i) {
+    h << "<tr><th>" << colors[i] << "</th><td>" << Pct(s["pick_success"][colors[i]]) << "</td><td>"
+      << Fmt(100 * kPaperPicks[i], 2) << "%</td><td>" << Pct(s["place_success"][colors[i]]) << "</td><td>100%</td></tr>\n";
+  }
+  h << "</table>\n<p>P(xyz error &lt; 1.2 cm): twin " << Pct(s["p_error_below_1_2cm"])
+    << ", paper 94.8% (from its Weibull fit).</p>\n";
+  const char* captions[] = {"Error PDF with the Weibull curves (paper Fig. 17)", "Pick success against error (Fig. 18)",
+                            "One route: error against iteration", "One route: the trajectory of s in 3D",
+                            "One route: joint angles against iteration"};
+  for (std::size_t i = 0; i < ReportPlots().size(); ++i) {
+    h << "<h2>" << captions[i] << "</h2>\n<img src=\"plots/" << ReportPlots()[i] << ".png\" alt=\"" << ReportPlots()[i]
+      << "\">\n";
+  }
+  h << "<p>Data: <a href=\"routes.csv\">routes.csv</a>, <a href=\"trials.csv\">trials.csv</a>, "
+       "<a href=\"summary.json\">summary.json</a>. Rebuild with <code>mearm report DIR</code>.</p>\n</body></html>\n";
+}
+
+}  // namespace
+
+const std::vector<std::string>& ReportPlots() {
+  static const std::vector<std::string> plots = {"error_pdf", "success_vs_error", "error_vs_iteration",
+                                                 "ee_trajectory_3d", "joint_angles"};
+  return plots;
+}
+
+void WriteReport(const std::string& dir, const config::ArmConfig& arm) {
+  const std::string campaign_path = dir + "/campaign.json";
+  std::ifstream in(campaign_path);
+  if (!in) throw UsageError("report: " + campaign_path + ": no such file: is " + dir + " a montecarlo --out folder?");
+  Json campaign;
+  try {
+    campaign = Json::parse(in);
+  } catch (const std::exception& e) {
+    throw UsageError("report: " + campaign_path + ": not JSON: " + e.what());
+  }
+  const Json summary = SummariseCampaign(dir, campaign.value("seed", std::uint64_t{0}), campaign.value("profile", ""));
+  std::ofstream(dir + "/summary.json") << summary.dump(2) << "\n";
+  const std::string plots = dir + "/plots";
+  fs::create_directories(plots);
+  WriteDataFiles(plots, summary, arm, dir + "/routes.csv");
+  RunGnuplot(plots, summary);
+  WriteHtml(dir, summary);
+}
+
+}  // namespace mearm::app
