@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -73,6 +74,10 @@ std::string RunOneTrial(const config::ArmConfig& cfg, const TrialSetup& base, st
 // Worker j of J runs trials i ≡ j (mod J) from `first`, each into its own
 // partial file (written whole, then renamed: a killed worker leaves none).
 [[noreturn]] void Worker(const config::ArmConfig& cfg, const TrialSetup& setup, const McArgs& a, int first, int j) {
+  // One rendering thread per worker (llvmpipe would start one per core in
+  // each), so that J workers do not oversubscribe the cores. A user's own
+  // setting wins.
+  if (a.jobs > 1) setenv("LP_NUM_THREADS", "1", 0);
   try {
     for (int i = first; i < a.trials; ++i) {
       if ((i - first) % a.jobs != j || fs::exists(PartialPath(a.out, i))) continue;
