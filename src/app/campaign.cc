@@ -87,8 +87,10 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
   std::vector<char> pick_ok;
   std::map<std::string, std::array<int, 4>> by_color;  // first picks, ok; places, ok
   std::map<std::pair<int, std::string>, bool> seen_pick;  // (trial, body) → its first pick already counted
+  int c_axis[5];
+  for (int k = 0; k < 5; ++k) c_axis[k] = routes.Column(routes_path, axes[k]);
   for (const auto& r : routes.rows) {
-    for (const char* a : axes) err[a].push_back(Number(routes_path, r[routes.Column(routes_path, a)]));
+    for (int k = 0; k < 5; ++k) err[axes[k]].push_back(Number(routes_path, r[c_axis[k]]));
     const bool ok = r[c_success] == "1";
     const std::string& color = r[c_color];
     if (r[c_step] == "pick") {

@@ -100,11 +100,6 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
   std::unique_ptr<sim::Twin> twin = LoadSceneArg("sort", a.scene, a.layout, a.seed, cfg.model, &scene_name);
-  std::error_code ec;
-  std::filesystem::create_directories(a.out, ec);
-  std::ofstream routes(a.out + "/routes.csv");
-  if (!routes) throw UsageError("sort: --out " + a.out + ": cannot write routes.csv there");
-
   TrialSetup setup;
   setup.arm = &cfg;
   setup.servos = config::LoadServoProfile(a.servos.empty() ? config::ShippedServoConfigPath() : a.servos, a.servo_profile);
@@ -117,6 +112,12 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
     }
     if (!(a.video_fps > 0 && a.video_fps <= 100)) throw UsageError("sort: --video-fps must be in (0, 100]");
   }
+  // Every input checked before an earlier trial's results are overwritten.
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  std::ofstream routes(a.out + "/routes.csv");
+  if (!routes) throw UsageError("sort: --out " + a.out + ": cannot write routes.csv there");
+
   std::unique_ptr<VideoRecorder> video;
   std::ostream& log = a.json ? std::cerr : std::cout;
   log << "mearm sort: " << scene_name << ", backend sim, seed " << a.seed << "\n";
@@ -148,15 +149,15 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
                       {"servo_profile", a.servo_profile},
                       {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
                       {"routes", outcome.rows.size()}, {"frames", result.frames}, {"per_color", per_color},
-                      {"skipped", skipped}, {"sim_s", twin->time_s()},     {"wall_s", wall_s},
-                      {"warnings", twin->WarningCount()}, {"sleep", !a.no_sleep},
+                      {"skipped", skipped}, {"sim_s", outcome.sim_s},     {"wall_s", wall_s},
+                      {"warnings", outcome.warnings}, {"sleep", !a.no_sleep},
                       {"video", a.video.empty() ? Json(nullptr) : Json(a.video)},
                       {"video_frames", video ? video->frames() : 0}, {"final_objects", outcomes}};
   std::ofstream(a.out + "/trial.json") << trial.dump(2) << "\n";
   if (a.json) std::cout << trial.dump(2) << "\n";
   char buf[256];
   std::snprintf(buf, sizeof buf, "picked %d, placed %d of %d objects (%zu skipped) in %.1f s simulated, %.1f s wall\n",
-                summary.picked, summary.placed, summary.objects, result.skipped.size(), twin->time_s(), wall_s);
+                summary.picked, summary.placed, summary.objects, result.skipped.size(), outcome.sim_s, wall_s);
   log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/trial.json";
   if (video) log << ", " << a.video << " (" << video->frames() << " frames)";
   log << "\n";

@@ -73,11 +73,8 @@ backend::ServoReadback SimBackend::Read() const {
   r.commanded_deg = servos_.target();
   const Eigen::Vector4d q = twin_->ArmJointsRad();
   for (int i = 0; i < 3; ++i) r.measured_deg[i] = q[i] / kDegToRad;
-  const mjModel* m = twin_->model();
-  const mjData* d = twin_->data();
-  r.measured_deg[backend::kGripperPitch] = d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "gripper_pitch")]] / kDegToRad;
-  r.measured_deg[backend::kGripper] =
-      GripperHalfGapMToDeg(d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "finger_left")]]);
+  r.measured_deg[backend::kGripperPitch] = twin_->GripperPitchRad() / kDegToRad;
+  r.measured_deg[backend::kGripper] = GripperHalfGapMToDeg(twin_->FingerHalfGapM());
   r.time_s = twin_->time_s();
   return r;
 }

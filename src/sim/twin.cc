@@ -115,18 +115,15 @@ void Twin::SetArmPose(const ArmPose& pose) {
 }
 
 void Twin::Step(int n) {
-  if (n > 1 && n == IdleStride()) {
+  for (int i = 0; i < n; ++i) {
     sleep_->BeforeStep(model_, data_);
-    if (sleep_->all_asleep()) {
+    if (i == 0 && n > 1 && n == IdleStride()) {  // still so after waking whoever came near
       model_->opt.timestep = base_dt_s_ * n;
       mj_step(model_, data_);
       model_->opt.timestep = base_dt_s_;
       sleep_->AfterStep(model_, data_, n);
       return;
     }
-  }
-  for (int i = 0; i < n; ++i) {
-    sleep_->BeforeStep(model_, data_);
     mj_step(model_, data_);
     sleep_->AfterStep(model_, data_, 1);
   }
@@ -136,7 +133,7 @@ int Twin::IdleStride() const {
   if (!sleep_->enabled() || !sleep_->all_asleep()) return 1;
   // The light, fast gripper joints (pitch and fingers) need the base step
   // while they move or are about to: their servo damping is explicit.
-  const double pitch = data_->qpos[qadr_[4]], finger = data_->qpos[qadr_[5]];
+  const double pitch = GripperPitchRad(), finger = FingerHalfGapM();
   const int pitch_dof = model_->jnt_dofadr[joint_[4]], finger_dof = model_->jnt_dofadr[joint_[5]];
   const bool gripper_still = std::abs(data_->qvel[pitch_dof]) < 0.1 && std::abs(data_->qvel[finger_dof]) < 0.002 &&
                              std::abs(data_->ctrl[actuator_[3]] - pitch) < 0.03 &&
@@ -156,6 +153,10 @@ Eigen::Vector3d Twin::SitePositionCm(const std::string& site) const {
 Eigen::Vector4d Twin::ArmJointsRad() const {
   return {data_->qpos[qadr_[0]], data_->qpos[qadr_[1]], data_->qpos[qadr_[2]], data_->qpos[qadr_[3]]};
 }
+
+double Twin::GripperPitchRad() const { return data_->qpos[qadr_[4]]; }
+
+double Twin::FingerHalfGapM() const { return data_->qpos[qadr_[5]]; }
 
 std::vector<ObjectState> Twin::Objects() const {
   std::vector<ObjectState> out;

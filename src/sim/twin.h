@@ -77,6 +77,10 @@ class Twin {
   Eigen::Vector3d SitePositionCm(const std::string& site) const;
   /// θ1..θ4 of the joints now, rad.
   Eigen::Vector4d ArmJointsRad() const;
+  /// Servo 4's joint now, rad (+30° up, −60° grip).
+  double GripperPitchRad() const;
+  /// Servo 5's fingers now: half gap between the pads, m.
+  double FingerHalfGapM() const;
   /// Every object body, in model order.
   std::vector<ObjectState> Objects() const;
   /// Sum of MuJoCo's warning counters since the last reset.

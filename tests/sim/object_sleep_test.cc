@@ -73,7 +73,7 @@ TEST(ObjectSleep, ADroppedObjectWakesTheOneBelowAndComesToRestOnIt) {
 // The pick of the grasp tests, through the sim backend and its servo model:
 // the fingers close on a sleeping cylinder, it lifts, and stays in the
 // gripper while the base swings at the controller's top speed.
-TEST(Grasp, AHeldObjectStaysInTheGripperThroughACarryAtFullSpeed) {
+TEST(Grasp, AHeldObjectStaysInTheGripperThroughTheControllersFastestCarry) {
   Layout layout;
   layout.objects = {{"green", 0.0, 45.0}, {"red", 6.0, 40.0}};
   const auto twin = LoadLayoutScene(layout, "carry test");
