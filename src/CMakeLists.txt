@@ -5,7 +5,7 @@
 #         sim (MuJoCo) ----      sim_render (GL: OSMesa | EGL)
 #              \                  /
 #   config (yaml-cpp) <- app (CLI11, nlohmann-json)
-#   stats (the standard library only)
+#   stats (the standard library only; sim draws its error model from its seeding)
 add_subdirectory(backend)
 add_subdirectory(stats)
 add_subdirectory(kinematics)

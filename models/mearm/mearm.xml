@@ -63,16 +63,18 @@
                 <site name="grip" pos="0.10 0 0" size="0.004" rgba="0 1 1 1" group="4"/>
                 <!-- Finger pads: 0.5 cm plates (the paper's gripper tip) that stand upright at the
                      gripping angle (-60 deg), 1.2 cm long, 1.1 cm tall, from 0.05 to 1.15 cm below G
-                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.4 cm half gap) their outer
-                     faces are 1.9 cm from G. -->
+                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.6 cm half gap, 0.6 cm clear
+                     of a 2 cm object each side) their outer faces are 2.1 cm from G. Capture range
+                     (tests/sim/grasp_capture_test.cc): across the jaws about +-0.9 cm, along the pads
+                     -0.4..+0.6 cm, in height -0.9..+0.4 cm. -->
                 <body name="finger_left" pos="0.10 0 0">
-                  <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.02"/>
+                  <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.025"/>
                   <inertial pos="0.0052 0.0025 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
                   <geom class="pad" name="pad_left" pos="0.0052 0.0025 -0.003" euler="0 -1.0471976 0"
                         size="0.006 0.0025 0.0055"/>
                 </body>
                 <body name="finger_right" pos="0.10 0 0">
-                  <joint name="finger_right" type="slide" axis="0 -1 0" range="0 0.02"/>
+                  <joint name="finger_right" type="slide" axis="0 -1 0" range="0 0.025"/>
                   <inertial pos="0.0052 -0.0025 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
                   <geom class="pad" name="pad_right" pos="0.0052 -0.0025 -0.003" euler="0 -1.0471976 0"
                         size="0.006 0.0025 0.0055"/>
@@ -111,10 +113,10 @@
              gainprm="15" biasprm="0 -15 -0.5" forcelimited="true" forcerange="-1.08 1.08"
              ctrllimited="true" ctrlrange="-1.2217305 0.6981317"/>
     <!-- MG996R on the fingers: 1.08 N·m on a 2.5 cm horn, halved for the linkage: 20 N.
-         ctrl = half-gap between the pads in metres (0 closed, 0.02 open). -->
+         ctrl = half-gap between the pads in metres (0 closed, 0.025 fully open). -->
     <general name="servo5" joint="finger_left" gaintype="fixed" biastype="affine"
              gainprm="1000" biasprm="0 -1000 -5" forcelimited="true" forcerange="-20 20"
-             ctrllimited="true" ctrlrange="0 0.02"/>
+             ctrllimited="true" ctrlrange="0 0.025"/>
   </actuator>
 
   <sensor>

@@ -17,10 +17,12 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 std::vector<std::string> SplitCsv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  // Every comma separates two cells: "a,b," is three, the last empty.
+  std::vector<std::string> cells(1);
+  for (const char c : line) {
+    if (c == ',') cells.emplace_back();
+    else cells.back() += c;
+  }
   return cells;
 }
 
@@ -70,7 +72,8 @@ Json SummaryJson(const stats::Summary& s) {
 }  // namespace
 
 std::string TrialsCsvHeader() {
-  return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,wall_s,warnings\n";
+  return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,wall_s,warnings,error_seed,lux,"
+         "offset_base_deg,offset_shoulder_deg,offset_elbow_deg\n";
 }
 
 Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {

@@ -19,6 +19,7 @@
 #include "app/report.h"
 #include "app/cli_common.h"
 #include "app/trial_runner.h"
+#include "config/error_config.h"
 #include "config/servo_config.h"
 #include "config/vision_config.h"
 #include "sim/scene.h"
@@ -35,7 +36,8 @@ struct McArgs {
   int trials = 100;
   std::uint64_t seed = 1;
   int jobs = 1;
-  std::string profile = "nominal";
+  std::string profile = "paper";
+  std::string errors_file;  // default: the shipped models/mearm/errors.yaml
   std::string out = "montecarlo_out";
   bool resume = false;
   bool json = false;
@@ -53,6 +55,7 @@ std::string RunOneTrial(const config::ArmConfig& cfg, const TrialSetup& base, st
   const auto twin = sim::LoadLayoutScene(sim::RandomLayout(seed, cfg.model), "trial " + std::to_string(trial));
   TrialSetup setup = base;
   setup.trial = trial;
+  setup.error_seed = stats::DeriveSeed(seed, 1);
   const TrialOutcome o = RunTrial(*twin, setup);
   int first = 0, first_ok = 0;
   std::vector<std::string> seen;
@@ -62,10 +65,12 @@ std::string RunOneTrial(const config::ArmConfig& cfg, const TrialSetup& base, st
     ++first;
     first_ok += r.success ? 1 : 0;
   }
-  char line[256];
-  std::snprintf(line, sizeof line, "%d,%llu,%d,%d,%d,%d,%d,%d,%zu,%.3f,%.3f,%d\n", trial,
+  char line[384];
+  const auto& off = o.errors.joint_offset_deg;
+  std::snprintf(line, sizeof line, "%d,%llu,%d,%d,%d,%d,%d,%d,%zu,%.3f,%.3f,%d,%llu,%.1f,%.4f,%.4f,%.4f\n", trial,
                 static_cast<unsigned long long>(seed), o.summary.objects, o.summary.picked, o.summary.placed, first,
-                first_ok, o.summary.skipped, o.rows.size(), o.sim_s, o.wall_s, o.warnings);
+                first_ok, o.summary.skipped, o.rows.size(), o.sim_s, o.wall_s, o.warnings,
+                static_cast<unsigned long long>(o.errors.seed), o.errors.lux, off[0], off[1], off[2]);
   std::string text = line;
   for (const sim::RouteRow& r : o.rows) text += sim::RoutesCsvLine(r);
   return text;
@@ -134,12 +139,14 @@ int RunMonteCarlo(const GlobalOptions& global, const McArgs& a) {
   const config::ArmConfig cfg = global.LoadConfig();
   TrialSetup setup;
   setup.arm = &cfg;
-  setup.servos = config::LoadServoProfile(config::ShippedServoConfigPath(), a.profile);
+  const std::string errors_file = a.errors_file.empty() ? config::ShippedErrorConfigPath() : a.errors_file;
+  setup.errors = config::LoadErrorProfile(errors_file, a.profile);
+  setup.servos = config::LoadServoProfile(config::ShippedServoConfigPath(), setup.errors.servo_profile);
   setup.profile = config::ResolveDetectionProfile("default");
 
   const std::string trials_path = a.out + "/trials.csv", routes_path = a.out + "/routes.csv";
   const std::string campaign_path = a.out + "/campaign.json";
-  const Json campaign = {{"seed", a.seed}, {"profile", a.profile}};
+  const Json campaign = {{"seed", a.seed}, {"profile", a.profile}, {"errors_file", errors_file}};
   int done = 0;
   if (fs::exists(trials_path)) {
     if (!a.resume) {
@@ -152,9 +159,10 @@ int RunMonteCarlo(const GlobalOptions& global, const McArgs& a) {
     } catch (const std::exception&) {
       throw UsageError("montecarlo: " + campaign_path + ": missing or unreadable: cannot resume");
     }
-    if (before["seed"] != a.seed || before["profile"] != a.profile) {
-      throw UsageError("montecarlo: --resume with --seed " + std::to_string(a.seed) + " --profile " + a.profile + ", but " +
-                       a.out + " was started with " + before.dump() + ": give the same seed and profile");
+    if (before["seed"] != a.seed || before["profile"] != a.profile || before.value("errors_file", "") != errors_file) {
+      throw UsageError("montecarlo: --resume with --seed " + std::to_string(a.seed) + " --profile " + a.profile +
+                       " --errors-file " + errors_file + ", but " + a.out + " was started with " + before.dump() +
+                       ": give the same seed, profile and errors file");
     }
     done = std::max(0, CountLines(trials_path) - 1);
     TruncateRoutes(routes_path, done);
@@ -249,7 +257,9 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   mc->add_option("--trials", a->trials, "Number of trials (default 100)");
   mc->add_option("--seed", a->seed, "Campaign seed: trial i draws from its own stream of it (recorded)");
   mc->add_option("--jobs", a->jobs, "Worker processes (default 1); the results do not depend on it");
-  mc->add_option("--profile", a->profile, "Servo profile from models/mearm/servos.yaml (default nominal)");
+  mc->add_option("--profile", a->profile,
+                 "Error-model profile: paper (default, calibrated to the paper's hardware) or nominal (no errors)");
+  mc->add_option("--errors-file", a->errors_file, "Error-model file (default models/mearm/errors.yaml)");
   mc->add_option("--out", a->out, "Folder for routes.csv, trials.csv, summary.json (default montecarlo_out)");
   mc->add_flag("--resume", a->resume, "Finish a campaign in --out that was stopped");
   mc->add_flag("--json", a->json, "Print summary.json on stdout");

@@ -10,6 +10,7 @@
 #include "app/cli_common.h"
 #include "app/scene_arg.h"
 #include "app/trial_runner.h"
+#include "config/error_config.h"
 #include "config/servo_config.h"
 #include "config/vision_config.h"
 #include "control/sorting_controller.h"
@@ -18,6 +19,7 @@
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "sim/trial_judge.h"
+#include "stats/seeding.h"
 
 namespace mearm::app {
 
@@ -32,7 +34,9 @@ struct SortArgs {
   std::string profile = "default";
   std::string out = "sort_out";
   std::string servos;
-  std::string servo_profile = "nominal";
+  std::string servo_profile;  // default: the error profile's
+  std::string errors = "nominal";
+  std::string errors_file;
   std::string calibration;
   std::string video;
   std::string video_camera = "perspective";
@@ -102,7 +106,13 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   std::unique_ptr<sim::Twin> twin = LoadSceneArg("sort", a.scene, a.layout, a.seed, cfg.model, &scene_name);
   TrialSetup setup;
   setup.arm = &cfg;
-  setup.servos = config::LoadServoProfile(a.servos.empty() ? config::ShippedServoConfigPath() : a.servos, a.servo_profile);
+  setup.errors = config::LoadErrorProfile(a.errors_file.empty() ? config::ShippedErrorConfigPath() : a.errors_file,
+                                          a.errors);
+  // The seed's stream 1, as trial i of `mearm montecarlo` (whose trials.csv
+  // lists each trial's seed): `--scene random --seed <it>` replays that trial.
+  setup.error_seed = stats::DeriveSeed(a.seed, 1);
+  const std::string servo_profile = a.servo_profile.empty() ? setup.errors.servo_profile : a.servo_profile;
+  setup.servos = config::LoadServoProfile(a.servos.empty() ? config::ShippedServoConfigPath() : a.servos, servo_profile);
   setup.profile = config::ResolveDetectionProfile(a.profile);
   if (!a.calibration.empty()) setup.calibration = config::LoadCameraCalibration(a.calibration);
   setup.sleep = !a.no_sleep;
@@ -146,7 +156,7 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
                         {"z_cm", o.p_B_cm.z()}, {"in_bin", o.in_bin}});
   }
   const Json trial = {{"scene", scene_name},  {"backend", "sim"},           {"seed", a.seed},
-                      {"servo_profile", a.servo_profile},
+                      {"servo_profile", servo_profile}, {"errors", a.errors},
                       {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
                       {"routes", outcome.rows.size()}, {"frames", result.frames}, {"per_color", per_color},
                       {"skipped", skipped}, {"sim_s", outcome.sim_s},     {"wall_s", wall_s},
@@ -175,7 +185,10 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--backend", a->backend, "sim (default)");
   sort->add_option("--profile", a->profile, "Detection profile: default, paper, or a YAML file");
   sort->add_option("--servos", a->servos, "Servo model file (default models/mearm/servos.yaml)");
-  sort->add_option("--servo-profile", a->servo_profile, "Profile in the servo file: nominal (default) or arduino");
+  sort->add_option("--servo-profile", a->servo_profile,
+                   "Profile in the servo file: nominal or arduino (default: the error profile's)");
+  sort->add_option("--errors", a->errors, "Error-model profile: nominal (default, no errors) or paper");
+  sort->add_option("--errors-file", a->errors_file, "Error-model file (default models/mearm/errors.yaml)");
   sort->add_option("--seed", a->seed, "Seed of the trial's random processes (recorded; picks the random layout)");
   sort->add_option("--out", a->out, "Folder for routes.csv and trial.json (default sort_out)");
   sort->add_option("--calibration", a->calibration,

@@ -36,14 +36,21 @@ class JudgeThenReport : public control::SortingObserver {
 TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* observer,
                       const std::function<void(sim::SimBackend&, sim::RenderedCamera&)>& prepare) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const kinematics::ArmModel& arm = setup.arm->model;
+  const kinematics::ArmModel& true_arm = setup.arm->model;
+  const sim::ErrorDraw errors = sim::DrawErrors(setup.errors, setup.error_seed);
+  sim::ApplyToScene(setup.errors, errors, &twin);
+  // The controller solves with the DH table it believes in; the physics moves the true arm.
+  const kinematics::ArmModel arm = sim::BelievedArm(true_arm, errors);
   twin.SetSleep({.enabled = setup.sleep});
-  twin.SetArmPose(sim::HomePose(arm));
+  twin.SetArmPose(sim::HomePose(true_arm));
   sim::SimBackend backend(&twin, setup.servos);
+  backend.SetMountingOffsets(errors.joint_offset_deg);
   sim::RenderedCamera camera(&twin);
+  camera.SetPixelNoise(errors.pixel_noise_std, errors.pixel_noise_seed);
   const vision::Detector detector(setup.profile);
-  const vision::PinholeCamera pinhole =
-      setup.calibration ? *setup.calibration : sim::CameraFromModel(twin.model(), twin.data(), "overhead", 640, 480);
+  const vision::PinholeCamera pinhole = sim::BelievedCamera(
+      setup.calibration ? *setup.calibration : sim::CameraFromModel(twin.model(), twin.data(), "overhead", 640, 480),
+      errors);
   const control::SortingOptions options;
   control::SortingController controller(
       backend, camera, detector,
@@ -55,6 +62,7 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
   sim::TrialJudge judge(&twin, setup.trial);
   JudgeThenReport report(&judge, observer);
   TrialOutcome out;
+  out.errors = errors;
   out.result = controller.Run(&report);
   out.summary = judge.Finish(options);
   out.rows = judge.rows();

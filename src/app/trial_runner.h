@@ -10,6 +10,7 @@
 
 #include "config/arm_config.h"
 #include "control/sorting_controller.h"
+#include "sim/error_model.h"
 #include "sim/render/rendered_camera.h"
 #include "sim/servo_model.h"
 #include "sim/sim_backend.h"
@@ -26,6 +27,10 @@ struct TrialSetup {
   std::optional<vision::PinholeCamera> calibration;  ///< default: the scene's overhead camera
   bool sleep = true;
   int trial = 0;
+  /// The error model (servos come from `servos`: load its servo_profile) and
+  /// the seed this trial draws its errors from.
+  sim::ErrorModel errors;
+  std::uint64_t error_seed = 0;
 };
 
 /// What a trial reports as it goes (the console progress).
@@ -42,10 +47,12 @@ struct TrialOutcome {
   control::SortingResult result;
   double sim_s = 0.0, wall_s = 0.0;
   int warnings = 0;
+  sim::ErrorDraw errors;  ///< what this trial drew
 };
 
 /// Runs the controller on `twin` (arm put at home first) with the sim backend
-/// and the rendered overhead camera. `prepare` runs before the controller
+/// and the rendered overhead camera, after drawing the trial's errors and
+/// applying them (to the twin's lights and colours too: one trial a twin). `prepare` runs before the controller
 /// (to hook a video recorder on the backend, say).
 TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* observer = nullptr,
                       const std::function<void(sim::SimBackend&, sim::RenderedCamera&)>& prepare = {});

@@ -7,7 +7,7 @@ namespace mearm::sim {
 
 namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-constexpr double kOpenHalfGapM = 0.014, kOpenDeg = 60.0;
+constexpr double kOpenHalfGapM = 0.016, kOpenDeg = 60.0;
 }  // namespace
 
 double GripperDegToHalfGapM(double deg) { return kOpenHalfGapM * std::clamp(deg, 0.0, kOpenDeg) / kOpenDeg; }
@@ -44,7 +44,8 @@ backend::ServoDegrees SimBackend::Send(const backend::ServoDegrees& target_deg) 
 }
 
 void SimBackend::ApplyOutputs() {
-  const backend::ServoDegrees& out = servos_.output();
+  backend::ServoDegrees out = servos_.output();
+  for (int i = 0; i < backend::kServoCount; ++i) out[i] += offset_deg_[i];
   ArmPose pose;
   pose.q_rad = {out[backend::kBase] * kDegToRad, out[backend::kShoulder] * kDegToRad, out[backend::kElbow] * kDegToRad};
   pose.gripper_pitch_rad = out[backend::kGripperPitch] * kDegToRad;
@@ -75,6 +76,7 @@ backend::ServoReadback SimBackend::Read() const {
   for (int i = 0; i < 3; ++i) r.measured_deg[i] = q[i] / kDegToRad;
   r.measured_deg[backend::kGripperPitch] = twin_->GripperPitchRad() / kDegToRad;
   r.measured_deg[backend::kGripper] = GripperHalfGapMToDeg(twin_->FingerHalfGapM());
+  for (int i = 0; i < backend::kServoCount; ++i) r.measured_deg[i] -= offset_deg_[i];
   r.time_s = twin_->time_s();
   return r;
 }

@@ -13,9 +13,10 @@
 namespace mearm::sim {
 
 /// Gripper servo degrees ↔ half gap between the pads: 0° closed, 60° open
-/// (the paper's initial gripper angle) = 1.4 cm half gap (0.4 cm clear of a
-/// 2 cm object on each side; the 0.5 cm pads then fit the paper's 1 cm gap
-/// between objects), linear in between.
+/// (the paper's initial gripper angle) = 1.6 cm half gap (0.6 cm clear of a
+/// 2 cm object on each side, so that a pick up to about 0.9 cm off across the
+/// jaws still lifts it; the pads' outer faces, 2.1 cm out, just touch a
+/// neighbour at the paper's 1 cm gap), linear in between.
 double GripperDegToHalfGapM(double deg);
 double GripperHalfGapMToDeg(double half_gap_m);
 
@@ -40,6 +41,10 @@ class SimBackend : public backend::ArmBackend {
 
   Twin& twin() { return *twin_; }
   const ServoModel& servos() const { return servos_; }
+  /// Each servo horn's mounting error: the joint sits at the servo's angle
+  /// plus this (the real arm's calibration offsets; zero by default). The
+  /// servo's own readback does not see it.
+  void SetMountingOffsets(const backend::ServoDegrees& offset_deg) { offset_deg_ = offset_deg; }
   /// Called after every physics step of Wait (a video recorder, a logger).
   void SetStepHook(std::function<void(const Twin&)> hook) { step_hook_ = std::move(hook); }
 
@@ -47,6 +52,7 @@ class SimBackend : public backend::ArmBackend {
   void ApplyOutputs();
   Twin* twin_;
   ServoModel servos_;
+  backend::ServoDegrees offset_deg_{};
   bool connected_ = false;
   bool armed_ = false;
   std::function<void(const Twin&)> step_hook_;

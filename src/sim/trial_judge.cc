@@ -24,13 +24,14 @@ void TrialJudge::OnRouteEnd(const control::Route& route) {
   row.trial = trial_;
   row.route = route;
   row.ee_cm = twin_->SitePositionCm("s");
+  row.cmd_err_xyz_cm = (row.ee_cm - route.target_cm).norm();
   row.err_cm = row.ee_cm - route.target_cm;
   if (route.step == "pick") {
     const int i = NearestObject(route.target_cm.head<2>());
     if (i >= 0) {
       const ObjectState o = twin_->Objects()[i];
       row.object_name = o.name;
-      row.true_err_xyz_cm = (row.ee_cm - Eigen::Vector3d(o.p_B_cm.x(), o.p_B_cm.y(), route.target_cm.z())).norm();
+      row.err_cm = row.ee_cm - Eigen::Vector3d(o.p_B_cm.x(), o.p_B_cm.y(), route.target_cm.z());
     }
   }
   rows_.push_back(row);
@@ -39,13 +40,13 @@ void TrialJudge::OnRouteEnd(const control::Route& route) {
 void TrialJudge::OnGripperDone(const control::Route& route) {
   RouteRow& row = rows_.back();
   if (route.step == "pick") {
-    // Lifted with the gripper: off the table (centre above 3 cm) and under the grip point.
+    // Lifted with the gripper: off the table (centre 1 cm above its resting 0.5 cm) and under the grip point.
     const Eigen::Vector3d grip = twin_->SitePositionCm("grip");
     const auto objects = twin_->Objects();
     held_ = -1;
     for (std::size_t i = 0; i < objects.size(); ++i) {
       const Eigen::Vector3d& p = objects[i].p_B_cm;
-      if (p.z() > 3.0 && (p.head<2>() - grip.head<2>()).norm() < 3.0) held_ = static_cast<int>(i);
+      if (p.z() > 1.5 && (p.head<2>() - grip.head<2>()).norm() < 3.0) held_ = static_cast<int>(i);
     }
     row.success = held_ >= 0;
     if (held_ >= 0) row.object_name = objects[held_].name;
@@ -87,7 +88,7 @@ TrialSummary TrialJudge::Finish(const control::SortingOptions& options) {
 
 std::string RoutesCsvHeader() {
   return "trial,object,color,step,target_x_cm,target_y_cm,target_z_cm,ee_x_cm,ee_y_cm,ee_z_cm,err_x_cm,err_y_cm,"
-         "err_z_cm,err_xy_cm,err_xyz_cm,true_err_xyz_cm,iterations,duration_s,success,body\n";
+         "err_z_cm,err_xy_cm,err_xyz_cm,cmd_err_xyz_cm,iterations,duration_s,success,body\n";
 }
 
 std::string RoutesCsvLine(const RouteRow& r) {
@@ -96,7 +97,7 @@ std::string RoutesCsvLine(const RouteRow& r) {
                 "%d,%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3f,%d,%s\n", r.trial,
                 r.route.object, r.route.color.c_str(), r.route.step.c_str(), r.route.target_cm.x(), r.route.target_cm.y(),
                 r.route.target_cm.z(), r.ee_cm.x(), r.ee_cm.y(), r.ee_cm.z(), r.err_cm.x(), r.err_cm.y(), r.err_cm.z(),
-                r.err_cm.head<2>().norm(), r.err_cm.norm(), r.route.step == "pick" ? r.true_err_xyz_cm : 0.0,
+                r.err_cm.head<2>().norm(), r.err_cm.norm(), r.cmd_err_xyz_cm,
                 r.route.iterations, r.route.end_s - r.route.start_s, r.success ? 1 : 0, r.object_name.c_str());
   return buf;
 }

@@ -17,8 +17,11 @@ struct RouteRow {
   int trial = 0;
   control::Route route;
   Eigen::Vector3d ee_cm = Eigen::Vector3d::Zero();       ///< `s` from the physics at the route's end
-  Eigen::Vector3d err_cm = Eigen::Vector3d::Zero();      ///< ee − target
-  double true_err_xyz_cm = 0.0;                          ///< picks: |ee − (object's true x, y, pick z)|
+  /// ee − the true target: for a pick the object's true (x, y) at the pick
+  /// height, for a place the bin's point (what a tape measure on the real cell
+  /// gives; the paper's Table 8).
+  Eigen::Vector3d err_cm = Eigen::Vector3d::Zero();
+  double cmd_err_xyz_cm = 0.0;  ///< |ee − the target the controller was given| (IK and servos alone)
   std::string object_name;                               ///< the body handled
   bool success = false;                                  ///< pick lifted / place landed in the right bin
 };

@@ -239,7 +239,7 @@ TEST(CliSort, Paper12IsSortedTwelveOfTwelveByThePhysics) {
   for (char ch : csv) lines += ch == '\n';
   EXPECT_EQ(lines, 25);
   EXPECT_EQ(csv.rfind("trial,object,color,step,target_x_cm,target_y_cm,target_z_cm,ee_x_cm,ee_y_cm,ee_z_cm,err_x_cm,"
-                      "err_y_cm,err_z_cm,err_xy_cm,err_xyz_cm,true_err_xyz_cm,iterations,duration_s,success", 0),
+                      "err_y_cm,err_z_cm,err_xy_cm,err_xyz_cm,cmd_err_xyz_cm,iterations,duration_s,success", 0),
             0u);
   EXPECT_EQ(Json::parse(ReadFile(out + "/trial.json"))["placed"], 12);
 }
@@ -362,14 +362,14 @@ TEST(CliMonteCarlo, SameSeedGivesIdenticalRoutesWhateverTheJobs) {
   const Json s = Json::parse(r.out);
   EXPECT_EQ(s["trials"], 2);
   EXPECT_EQ(s["seed"], 11);
-  EXPECT_EQ(s["profile"], "nominal");
+  EXPECT_EQ(s["profile"], "paper");  // the default: every error source on, pixel noise included
   EXPECT_GE(s["routes"].get<int>(), 44);  // 12 picks and 12 places a trial, less anything lost
   for (const char* axis : {"x", "y", "z", "xy", "xyz"}) {
     for (const char* k : {"mean", "std", "max", "min"}) EXPECT_TRUE(s["error_cm"][axis][k].is_number()) << axis << k;
   }
   EXPECT_GT(s["weibull"]["shape"].get<double>(), 0.5);
   EXPECT_LT(s["weibull"]["shape_ci"][0].get<double>(), s["weibull"]["shape"].get<double>());
-  EXPECT_GT(s["pick_success"]["total"].get<double>(), 0.9);
+  EXPECT_GT(s["pick_success"]["total"].get<double>(), 0.75);
   EXPECT_EQ(s["error_pdf"]["bin_cm"], 0.05);
   EXPECT_EQ(Json::parse(ReadFile(two + "/summary.json")), s);
 }
@@ -402,8 +402,9 @@ TEST(CliMonteCarlo, AKilledCampaignResumedEqualsAnUninterruptedOne) {
     std::string out, line;
     std::istringstream in(csv);
     while (std::getline(in, line)) {
-      const std::size_t a = line.rfind(','), b = line.rfind(',', a - 1);
-      out += line.substr(0, b) + line.substr(a) + "\n";
+      std::size_t b = 0;
+      for (int k = 0; k < 10; ++k) b = line.find(',', b) + 1;
+      out += line.substr(0, b) + line.substr(line.find(',', b) + 1) + "\n";
     }
     return out;
   };

@@ -1,0 +1,89 @@
+// The gripper's capture range: how far off an object the grip point may come
+// down and still lift it and drop it into its bin (what the error model's
+// pick success rests on; models/mearm/ERRORS.md).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <gtest/gtest.h>
+
+#include "kinematics/analytic_ik.h"
+#include "sim/scene.h"
+#include "sim/sim_backend.h"
+#include "sim/twin.h"
+
+namespace mearm::sim {
+namespace {
+
+using kinematics::DegToRad;
+using kinematics::RadToDeg;
+
+struct Result { bool lifted; double land_x, land_y, land_z; };
+
+Result PickPlace(double dx, double dy, double dz) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}};
+  const auto twin = LoadLayoutScene(layout, "sweep");
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  const kinematics::IkOptions o;
+  auto solve = [&](Eigen::Vector3d p, const Eigen::Vector3d& seed) { return kinematics::SolveAnalytic(arm, p, seed, o).q_rad; };
+  const Eigen::Vector3d q_pick = solve({dx, 45.0 + dy, 12.73 + dz}, arm.initial_q_rad);
+  const Eigen::Vector3d q_bin = solve({-20, 45, 20}, q_pick);
+  auto deg = [](const Eigen::Vector3d& q, double pitch, double g) {
+    return backend::ServoDegrees{RadToDeg(q[0]), RadToDeg(q[1]), RadToDeg(q[2]), pitch, g};
+  };
+  ArmPose up = HomePose(arm);
+  up.q_rad = q_pick;
+  twin->SetArmPose(up);
+  SimBackend b(twin.get(), NominalServos(arm));
+  b.Connect();
+  b.Arm(deg(q_pick, 30, 60));
+  b.Wait(0.5);
+  b.Send(deg(q_pick, -60, 60)); b.Wait(0.6);
+  b.Send(deg(q_pick, -60, 0)); b.Wait(0.6);
+  b.Send(deg(q_pick, 30, 0)); b.Wait(0.6);
+  Result r{};
+  r.lifted = twin->Objects()[0].p_B_cm.z() > 1.5;  // the trial judge's rule
+  for (int k = 1; k <= 40; ++k) { b.Send(deg(q_pick + (q_bin - q_pick) * (k / 40.0), 30, 0)); b.Wait(0.072); }
+  b.Wait(0.5);
+  b.Send(deg(q_bin, -60, 0)); b.Wait(0.6);
+  b.Send(deg(q_bin, -60, 60)); b.Wait(0.6);
+  b.Send(deg(q_bin, 30, 60)); b.Wait(2.0);
+  const Eigen::Vector3d p = twin->Objects()[0].p_B_cm;
+  r.land_x = p.x(); r.land_y = p.y(); r.land_z = p.z();
+  return r;
+}
+
+bool InGreenBin(const Result& r) { return std::abs(r.land_x + 20.0) < 4.5 && std::abs(r.land_y - 45.0) < 4.5; }
+
+// The arm points along +y, so x is across the jaws (1.6 cm half gap open:
+// 0.6 cm clear of the object each side), y along the 1.2 cm pads, z down the
+// 1.1 cm pads (their lower edge 0.35 cm above the table at the pick height).
+TEST(Grasp, CapturesAnObjectWithinItsToleranceAndDropsItInTheBin) {
+  const double within[][3] = {{-0.6, 0, 0}, {0.6, 0, 0}, {0, -0.4, 0}, {0, 0.6, 0}, {0, 0, -0.6}, {0, 0, 0.4}};
+  for (const auto& d : within) {
+    const Result r = PickPlace(d[0], d[1], d[2]);
+    EXPECT_TRUE(r.lifted) << d[0] << " " << d[1] << " " << d[2];
+    EXPECT_TRUE(InGreenBin(r)) << d[0] << " " << d[1] << " " << d[2] << ": landed at " << r.land_x << ", " << r.land_y;
+  }
+  const double beyond[][3] = {{-1.2, 0, 0}, {1.2, 0, 0}, {0, -0.9, 0}, {0, 0, 0.9}};
+  for (const auto& d : beyond) {
+    EXPECT_FALSE(PickPlace(d[0], d[1], d[2]).lifted) << d[0] << " " << d[1] << " " << d[2];
+  }
+}
+
+// Prints the whole sweep (MEARM_SWEEP=1), for recalibrating after a change
+// to the gripper.
+TEST(Grasp, SweepOfTheCaptureRange) {
+  if (!std::getenv("MEARM_SWEEP")) GTEST_SKIP() << "set MEARM_SWEEP=1 to print the sweep";
+  for (const char* axis : {"x", "y", "z"}) {
+    for (double d : {-1.2, -0.9, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.9, 1.2}) {
+      const double dx = axis[0] == 'x' ? d : 0, dy = axis[0] == 'y' ? d : 0, dz = axis[0] == 'z' ? d : 0;
+      const Result r = PickPlace(dx, dy, dz);
+      std::printf("%s %+.1f lifted %d landed (%.2f, %.2f, %.2f)\n", axis, d, r.lifted, r.land_x, r.land_y, r.land_z);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mearm::sim
