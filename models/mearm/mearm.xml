@@ -63,10 +63,10 @@
                 <site name="grip" pos="0.10 0 0" size="0.004" rgba="0 1 1 1" group="4"/>
                 <!-- Finger pads: 0.5 cm plates (the paper's gripper tip) that stand upright at the
                      gripping angle (-60 deg), 1.2 cm long, 1.1 cm tall, from 0.05 to 1.15 cm below G
-                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.6 cm half gap, 0.6 cm clear
-                     of a 2 cm object each side) their outer faces are 2.1 cm from G. Capture range
-                     (tests/sim/grasp_capture_test.cc): across the jaws about +-0.9 cm, along the pads
-                     -0.4..+0.6 cm, in height -0.9..+0.4 cm. -->
+                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.4 cm half gap) their outer
+                     faces are 1.9 cm from G. Closed on an object at servo 5 = 30 deg (0.8 cm half
+                     gap, 2 N a pad), the capture range (tests/sim/grasp_capture_test.cc) is about
+                     +-0.9 cm across the jaws, -0.6..+0.9 cm along the pads, -0.9..+0.6 cm in height. -->
                 <body name="finger_left" pos="0.10 0 0">
                   <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.025"/>
                   <inertial pos="0.0052 0.0025 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>

@@ -107,7 +107,7 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
         ++by_color["total"][0];
         by_color["total"][1] += ok;
       }
-    } else {
+    } else if (!r[c_body].empty()) {  // a place after a missed pick carried nothing: not a place attempt
       ++by_color[color][2];
       by_color[color][3] += ok;
       ++by_color["total"][2];

@@ -33,7 +33,11 @@ struct SortingOptions {
   double object_height_cm = 1.0;     ///< for the pixel → table projection
   double control_period_s = 0.072;   ///< one PD-PIJ iteration per period (paper: 72 ms)
   double pitch_travel_deg = 30, pitch_grip_deg = -60;
-  double gripper_open_deg = 60, gripper_closed_deg = 0;
+  /// Open: the paper's 60° (1.6 cm half gap). Closed: 30° (0.8 cm half gap,
+  /// 2 mm inside the 2 cm object: the servo squeezes with about 2 N a pad).
+  /// Fully closed (0°) it stalls at 10 N, and an object held off-centre is
+  /// thrown out of its bin by the grip's release.
+  double gripper_open_deg = 60, gripper_closed_deg = 30;
   double pitch_move_s = 0.5;         ///< wait for the gripper arm to swing
   double grip_move_s = 0.4;          ///< wait for the fingers
   int max_routes = 200;              ///< a guard against a scene that never empties

@@ -7,7 +7,7 @@ namespace mearm::sim {
 
 namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-constexpr double kOpenHalfGapM = 0.016, kOpenDeg = 60.0;
+constexpr double kOpenHalfGapM = 0.014, kOpenDeg = 60.0;
 }  // namespace
 
 double GripperDegToHalfGapM(double deg) { return kOpenHalfGapM * std::clamp(deg, 0.0, kOpenDeg) / kOpenDeg; }

@@ -13,10 +13,9 @@
 namespace mearm::sim {
 
 /// Gripper servo degrees ↔ half gap between the pads: 0° closed, 60° open
-/// (the paper's initial gripper angle) = 1.6 cm half gap (0.6 cm clear of a
-/// 2 cm object on each side, so that a pick up to about 0.9 cm off across the
-/// jaws still lifts it; the pads' outer faces, 2.1 cm out, just touch a
-/// neighbour at the paper's 1 cm gap), linear in between.
+/// (the paper's initial gripper angle) = 1.4 cm half gap (0.4 cm clear of a
+/// 2 cm object on each side; the 0.5 cm pads then fit the paper's 1 cm gap
+/// between objects), linear in between.
 double GripperDegToHalfGapM(double deg);
 double GripperHalfGapMToDeg(double half_gap_m);
 

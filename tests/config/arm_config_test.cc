@@ -215,7 +215,7 @@ TEST(ServoConfigFile, ErrorsNameTheProfileServoAndField) {
     return std::string();
   };
   const std::string shipped = ReadAll(ShippedServoConfigPath());
-  EXPECT_NE(error(shipped, "fast").find("profiles.fast: no such profile (have: nominal, arduino)"), std::string::npos);
+  EXPECT_NE(error(shipped, "fast").find("profiles.fast: no such profile (have: nominal, arduino, paper)"), std::string::npos);
   EXPECT_NE(error("profiles:\n  p:\n    base: {min_deg: 1}\n", "p").find("profiles.p.base.max_deg: is required"),
             std::string::npos);
   EXPECT_NE(error("profiles: {p: {base: {min_deg: 10, max_deg: 0, max_speed_deg_s: 1, resolution_deg: 0, deadband_deg: 0, "

@@ -35,7 +35,7 @@ class RecordingBackend : public backend::ArmBackend {
   bool armed() const override { return armed_; }
   backend::ServoDegrees Send(const backend::ServoDegrees& t) override {
     if (!armed_) throw backend::BackendError("not armed");
-    if (t[backend::kGripper] < 10 && last[backend::kGripper] >= 10 && t[backend::kGripperPitch] < -50) {
+    if (t[backend::kGripper] < 45 && last[backend::kGripper] >= 45 && t[backend::kGripperPitch] < -50) {
       const kinematics::JointVector q(kinematics::DegToRad(t[0]), kinematics::DegToRad(t[1]), kinematics::DegToRad(t[2]));
       const Eigen::Vector3d s = kinematics::EndEffectorPosition(kinematics::PaperArm(), q);
       for (FakeObject& o : *world_) {
@@ -150,7 +150,7 @@ TEST(SortingController, StreamsOneIkIterationPerControlPeriod) {
   }
   // Then: lower, close, lift.
   EXPECT_EQ(rig.backend.sends[pick.iterations][backend::kGripperPitch], -60);
-  EXPECT_EQ(rig.backend.sends[pick.iterations + 1][backend::kGripper], 0);
+  EXPECT_EQ(rig.backend.sends[pick.iterations + 1][backend::kGripper], 30);
   EXPECT_EQ(rig.backend.sends[pick.iterations + 2][backend::kGripperPitch], 30);
 }
 

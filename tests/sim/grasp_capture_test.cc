@@ -20,7 +20,11 @@ using kinematics::RadToDeg;
 
 struct Result { bool lifted; double land_x, land_y, land_z; };
 
+// The controller's closed gripper (SortingOptions::gripper_closed_deg).
+constexpr double kClosedDeg = 30.0;
+
 Result PickPlace(double dx, double dy, double dz) {
+  const double c = kClosedDeg;
   Layout layout;
   layout.objects = {{"red", 0.0, 45.0}};
   const auto twin = LoadLayoutScene(layout, "sweep");
@@ -40,13 +44,13 @@ Result PickPlace(double dx, double dy, double dz) {
   b.Arm(deg(q_pick, 30, 60));
   b.Wait(0.5);
   b.Send(deg(q_pick, -60, 60)); b.Wait(0.6);
-  b.Send(deg(q_pick, -60, 0)); b.Wait(0.6);
-  b.Send(deg(q_pick, 30, 0)); b.Wait(0.6);
+  b.Send(deg(q_pick, -60, c)); b.Wait(0.6);
+  b.Send(deg(q_pick, 30, c)); b.Wait(0.6);
   Result r{};
   r.lifted = twin->Objects()[0].p_B_cm.z() > 1.5;  // the trial judge's rule
-  for (int k = 1; k <= 40; ++k) { b.Send(deg(q_pick + (q_bin - q_pick) * (k / 40.0), 30, 0)); b.Wait(0.072); }
+  for (int k = 1; k <= 40; ++k) { b.Send(deg(q_pick + (q_bin - q_pick) * (k / 40.0), 30, c)); b.Wait(0.072); }
   b.Wait(0.5);
-  b.Send(deg(q_bin, -60, 0)); b.Wait(0.6);
+  b.Send(deg(q_bin, -60, c)); b.Wait(0.6);
   b.Send(deg(q_bin, -60, 60)); b.Wait(0.6);
   b.Send(deg(q_bin, 30, 60)); b.Wait(2.0);
   const Eigen::Vector3d p = twin->Objects()[0].p_B_cm;
@@ -59,14 +63,15 @@ bool InGreenBin(const Result& r) { return std::abs(r.land_x + 20.0) < 4.5 && std
 // The arm points along +y, so x is across the jaws (1.6 cm half gap open:
 // 0.6 cm clear of the object each side), y along the 1.2 cm pads, z down the
 // 1.1 cm pads (their lower edge 0.35 cm above the table at the pick height).
+// Closed is 30° (0.8 cm half gap, 2 mm inside the object: about 2 N a pad).
 TEST(Grasp, CapturesAnObjectWithinItsToleranceAndDropsItInTheBin) {
-  const double within[][3] = {{-0.6, 0, 0}, {0.6, 0, 0}, {0, -0.4, 0}, {0, 0.6, 0}, {0, 0, -0.6}, {0, 0, 0.4}};
+  const double within[][3] = {{-0.9, 0, 0}, {0.9, 0, 0}, {0, -0.6, 0}, {0, 0.9, 0}, {0, 0, -0.9}, {0, 0, 0.6}};
   for (const auto& d : within) {
     const Result r = PickPlace(d[0], d[1], d[2]);
     EXPECT_TRUE(r.lifted) << d[0] << " " << d[1] << " " << d[2];
     EXPECT_TRUE(InGreenBin(r)) << d[0] << " " << d[1] << " " << d[2] << ": landed at " << r.land_x << ", " << r.land_y;
   }
-  const double beyond[][3] = {{-1.2, 0, 0}, {1.2, 0, 0}, {0, -0.9, 0}, {0, 0, 0.9}};
+  const double beyond[][3] = {{0, -1.2, 0}, {0, 0, 0.9}, {0, 0, 1.2}};
   for (const auto& d : beyond) {
     EXPECT_FALSE(PickPlace(d[0], d[1], d[2]).lifted) << d[0] << " " << d[1] << " " << d[2];
   }

@@ -1,0 +1,174 @@
+// The error model: seeded draws of the configured size, each applied where it
+// arises (the servo horns, the believed DH table and camera, lights, colours).
+#include "sim/error_model.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "kinematics/forward_kinematics.h"
+#include "sim/camera.h"
+#include "sim/scene.h"
+#include "sim/sim_backend.h"
+
+namespace mearm::sim {
+namespace {
+
+ErrorModel Paperish() {
+  ErrorModel m;
+  m.name = "test";
+  m.joint_offset_std_deg = {0.4, 0.5, 0.6, 1.0, 1.0};
+  m.link_length_std_cm = 0.05;
+  m.camera_position_std_cm = 0.2;
+  m.camera_rotation_std_deg = 0.2;
+  m.camera_focal_std_pct = 0.3;
+  m.camera_principal_std_px = 1.0;
+  m.pixel_noise_std = 3.0;
+  m.lux_min = 500;
+  m.lux_max = 1000;
+  m.hue_std_deg = 4;
+  m.saturation_std = 0.05;
+  m.value_std = 0.05;
+  return m;
+}
+
+TEST(ErrorModel, NominalChangesNothing) {
+  const ErrorModel nominal;
+  const ErrorDraw d = DrawErrors(nominal, 42);
+  for (double v : d.joint_offset_deg) EXPECT_EQ(v, 0.0);
+  for (double v : d.link_delta_cm) EXPECT_EQ(v, 0.0);
+  EXPECT_EQ(d.camera_offset_cm.norm() + d.camera_rotation_deg.norm() + d.camera_principal_offset_px.norm(), 0.0);
+  EXPECT_EQ(d.camera_focal_scale, 1.0);
+  EXPECT_EQ(d.lux, 750.0);
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  const kinematics::ArmModel believed = BelievedArm(arm, d);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(believed.dh[i].a_cm, arm.dh[i].a_cm);
+  const vision::PinholeCamera cam = vision::OverheadCamera({-0.5, 44, 52}, 32.2, 640, 480);
+  const vision::PinholeCamera same = BelievedCamera(cam, d);
+  EXPECT_EQ(same.fx_px, cam.fx_px);
+  EXPECT_TRUE(same.X_BC.isApprox(cam.X_BC, 0.0));
+}
+
+TEST(ErrorModel, SameSeedSameDrawAndEachSourceHasItsConfiguredSize) {
+  const ErrorModel m = Paperish();
+  const ErrorDraw a = DrawErrors(m, 7), b = DrawErrors(m, 7), c = DrawErrors(m, 8);
+  EXPECT_EQ(a.joint_offset_deg, b.joint_offset_deg);
+  EXPECT_EQ(a.lux, b.lux);
+  EXPECT_EQ(a.pixel_noise_seed, b.pixel_noise_seed);
+  EXPECT_NE(a.joint_offset_deg, c.joint_offset_deg);
+  // Sample standard deviations over 4000 trials' draws (within 5%).
+  const int n = 4000;
+  double off[3] = {0, 0, 0}, link = 0, cam = 0, focal = 0, lux_lo = 1e9, lux_hi = 0;
+  for (int s = 0; s < n; ++s) {
+    const ErrorDraw d = DrawErrors(m, static_cast<std::uint64_t>(s));
+    for (int i = 0; i < 3; ++i) off[i] += d.joint_offset_deg[i] * d.joint_offset_deg[i];
+    link += d.link_delta_cm[2] * d.link_delta_cm[2];
+    cam += d.camera_offset_cm.x() * d.camera_offset_cm.x();
+    focal += (d.camera_focal_scale - 1) * (d.camera_focal_scale - 1);
+    lux_lo = std::min(lux_lo, d.lux);
+    lux_hi = std::max(lux_hi, d.lux);
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::sqrt(off[i] / n), m.joint_offset_std_deg[i], 0.05 * m.joint_offset_std_deg[i]);
+  EXPECT_NEAR(std::sqrt(link / n), 0.05, 0.0025);
+  EXPECT_NEAR(std::sqrt(cam / n), 0.2, 0.01);
+  EXPECT_NEAR(std::sqrt(focal / n), 0.003, 0.00015);
+  EXPECT_GE(lux_lo, 500.0);
+  EXPECT_LE(lux_hi, 1000.0);
+  EXPECT_LT(lux_lo, 510.0);
+  EXPECT_GT(lux_hi, 990.0);
+}
+
+TEST(ErrorModel, BelievedArmAndCameraAreOffByTheDraw) {
+  ErrorDraw d;
+  d.link_delta_cm = {0.1, 0, 0.2, 0, 0};  // the true d1 0.1 cm and a2 0.2 cm longer than the table
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  const kinematics::ArmModel believed = BelievedArm(arm, d);
+  EXPECT_DOUBLE_EQ(believed.dh[0].d_cm, arm.dh[0].d_cm - 0.1);
+  EXPECT_DOUBLE_EQ(believed.dh[1].a_cm, arm.dh[1].a_cm - 0.2);
+  // The truth reaches further than the controller believes, at the initial pose.
+  const Eigen::Vector3d p_true = kinematics::EndEffectorPosition(arm, arm.initial_q_rad);
+  const Eigen::Vector3d p_believed = kinematics::EndEffectorPosition(believed, arm.initial_q_rad);
+  EXPECT_NEAR((p_true - p_believed).norm(), 0.2, 0.11);
+
+  // A calibration 0.5 cm off in x maps every pixel 0.5 cm off in x.
+  d = ErrorDraw{};
+  d.camera_offset_cm = {0.5, 0, 0};
+  const vision::PinholeCamera truth = vision::OverheadCamera({-0.5, 44, 52}, 32.2, 640, 480);
+  const vision::PinholeCamera belief = BelievedCamera(truth, d);
+  Eigen::Vector2d uv;
+  ASSERT_TRUE(truth.PointToPixel({3.0, 45.0, 0.0}, &uv));
+  Eigen::Vector3d p;
+  ASSERT_TRUE(belief.PixelToPlane(uv.x(), uv.y(), 0.0, &p));
+  EXPECT_NEAR(p.x(), 3.5, 1e-9);
+  EXPECT_NEAR(p.y(), 45.0, 1e-9);
+  // 0.2° about the camera's x axis moves the table point by about 52 cm · 0.2° = 0.18 cm.
+  d = ErrorDraw{};
+  d.camera_rotation_deg = {0.2, 0, 0};
+  ASSERT_TRUE(BelievedCamera(truth, d).PixelToPlane(uv.x(), uv.y(), 0.0, &p));
+  EXPECT_NEAR((p - Eigen::Vector3d(3.0, 45.0, 0.0)).norm(), 52.0 * 0.2 * kinematics::kPi / 180, 0.01);
+}
+
+TEST(ErrorModel, AMountingOffsetMovesTheJointButNotTheServosReadback) {
+  Layout layout;
+  const auto twin = LoadLayoutScene(layout, "offset test");
+  const kinematics::ArmModel arm = kinematics::PaperArm();
+  twin->SetArmPose(HomePose(arm));
+  SimBackend b(twin.get(), NominalServos(arm));
+  b.SetMountingOffsets({1.5, 0, -1.0, 0, 0});
+  b.Connect();
+  const backend::ServoDegrees hold = {100, 90, -120, 30, 60};
+  b.Arm(hold);
+  b.Send(hold);
+  b.Wait(1.0);
+  const Eigen::Vector4d q = twin->ArmJointsRad();
+  EXPECT_NEAR(kinematics::RadToDeg(q[0]), 101.5, 0.1);
+  EXPECT_NEAR(kinematics::RadToDeg(q[2]), -121.0, 0.3);  // θ3 sags a little under gravity
+  const backend::ServoReadback r = b.Read();
+  EXPECT_NEAR(r.measured_deg[0], 100.0, 0.1);
+}
+
+TEST(ErrorModel, LightLevelAndObjectColoursOnTheScene) {
+  Layout layout;
+  layout.objects = {{"red", 0, 45}, {"green", 5, 45}, {"blue", -5, 45}};
+  const ErrorModel m = Paperish();
+  auto colours = [&](std::uint64_t seed, float* key_diffuse) {
+    const auto twin = LoadLayoutScene(layout, "colour test");
+    ErrorDraw d = DrawErrors(m, seed);
+    d.lux = 500;
+    ApplyToScene(m, d, twin.get());
+    const mjModel* model = twin->model();
+    *key_diffuse = model->light_diffuse[3 * mj_name2id(model, mjOBJ_LIGHT, "key")];
+    std::vector<float> rgb;
+    for (const ObjectState& o : twin->Objects()) {
+      const int g = model->body_geomadr[o.body_id];
+      for (int k = 0; k < 3; ++k) rgb.push_back(model->geom_rgba[4 * g + k]);
+    }
+    return rgb;
+  };
+  float key = 0, key2 = 0;
+  const std::vector<float> a = colours(3, &key), b = colours(3, &key2), c = colours(4, &key2);
+  EXPECT_NEAR(key, 0.5f * 500 / 750, 1e-6);  // the shipped key light is 750 lux
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_GT(a[0], 0.5f);  // red stays red
+  EXPECT_LT(a[1], 0.3f);
+  EXPECT_GT(a[4], 0.35f);  // green stays green
+  EXPECT_GT(a[8], 0.5f);  // blue stays blue
+}
+
+TEST(ErrorModel, UnusableParametersAreNamed) {
+  ErrorModel m = Paperish();
+  m.camera_position_std_cm = -1;
+  try {
+    m.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("camera.position_std_cm"), std::string::npos) << e.what();
+  }
+  m = Paperish();
+  m.lux_min = 1200;
+  EXPECT_THROW(m.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace mearm::sim
