@@ -18,7 +18,7 @@
         <geom group="3" contype="1" conaffinity="1"/>
       </default>
       <default class="pad">
-        <geom group="3" type="box" condim="4" friction="1.5 0.005 0.0001" solref="0.004 1"
+        <geom group="3" type="box" condim="4" friction="1.5 0.02 0.0001" solref="0.004 1"
               solimp="0.95 0.99 0.001" priority="1" rgba="0.2 0.2 0.2 1"/>
       </default>
       <!-- RDS3135 coreless servo: 35 kg·cm = 3.43 N·m stall torque. -->
@@ -62,22 +62,26 @@
                 <!-- Grip point G: 10 cm along the gripper arm, between the finger pads. -->
                 <site name="grip" pos="0.10 0 0" size="0.004" rgba="0 1 1 1" group="4"/>
                 <!-- Finger pads: 0.5 cm plates (the paper's gripper tip) that stand upright at the
-                     gripping angle (-60 deg), 1.2 cm long, 1.1 cm tall, from 0.05 to 1.15 cm below G
-                     (0.35 cm above the table). Open (servo 5 at 60 deg: 1.4 cm half gap) their outer
-                     faces are 1.9 cm from G. Closed on an object at servo 5 = 30 deg (0.8 cm half
-                     gap, 2 N a pad), the capture range (tests/sim/grasp_capture_test.cc) is about
-                     +-0.9 cm across the jaws, -0.6..+0.9 cm along the pads, -0.9..+0.6 cm in height. -->
+                     gripping angle (-60 deg), 1.6 cm long (1 cm behind G toward the base, 0.6 cm
+                     ahead: longer ahead, they sweep onto neighbours while the gripper arm swings
+                     down), 1.1 cm tall, from 0.05 to 1.15 cm below G (0.35 cm above the table).
+                     Open (servo 5 at 60 deg: 1.4 cm half gap) their outer faces are 1.9 cm from G.
+                     Closed on an object at servo 5 = 30 deg (0.8 cm half gap, 2 N a pad), the
+                     capture range (tests/sim/grasp_capture_test.cc) is about +-0.6 cm across the
+                     jaws, -0.6..+0.9 cm along the pads, -0.9..+0.6 cm in height. Torsional
+                     friction 0.02 m (a 1 cm contact patch at friction 1.5): at 0.005 an object
+                     held off-centre turned about the jaws' axis and fell out during the carry. -->
                 <body name="finger_left" pos="0.10 0 0">
-                  <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.025"/>
-                  <inertial pos="0.0052 0.0025 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
-                  <geom class="pad" name="pad_left" pos="0.0052 0.0025 -0.003" euler="0 -1.0471976 0"
-                        size="0.006 0.0025 0.0055"/>
+                  <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.02"/>
+                  <inertial pos="0.0042 0.0025 -0.00473" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
+                  <geom class="pad" name="pad_left" pos="0.0042 0.0025 -0.00473" euler="0 -1.0471976 0"
+                        size="0.008 0.0025 0.0055"/>
                 </body>
                 <body name="finger_right" pos="0.10 0 0">
-                  <joint name="finger_right" type="slide" axis="0 -1 0" range="0 0.025"/>
-                  <inertial pos="0.0052 -0.0025 -0.003" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
-                  <geom class="pad" name="pad_right" pos="0.0052 -0.0025 -0.003" euler="0 -1.0471976 0"
-                        size="0.006 0.0025 0.0055"/>
+                  <joint name="finger_right" type="slide" axis="0 -1 0" range="0 0.02"/>
+                  <inertial pos="0.0042 -0.0025 -0.00473" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
+                  <geom class="pad" name="pad_right" pos="0.0042 -0.0025 -0.00473" euler="0 -1.0471976 0"
+                        size="0.008 0.0025 0.0055"/>
                 </body>
               </body>
             </body>
@@ -113,10 +117,10 @@
              gainprm="15" biasprm="0 -15 -0.5" forcelimited="true" forcerange="-1.08 1.08"
              ctrllimited="true" ctrlrange="-1.2217305 0.6981317"/>
     <!-- MG996R on the fingers: 1.08 N·m on a 2.5 cm horn, halved for the linkage: 20 N.
-         ctrl = half-gap between the pads in metres (0 closed, 0.025 fully open). -->
+         ctrl = half-gap between the pads in metres (0 closed, 0.02 open). -->
     <general name="servo5" joint="finger_left" gaintype="fixed" biastype="affine"
              gainprm="1000" biasprm="0 -1000 -5" forcelimited="true" forcerange="-20 20"
-             ctrllimited="true" ctrlrange="0 0.025"/>
+             ctrllimited="true" ctrlrange="0 0.02"/>
   </actuator>
 
   <sensor>

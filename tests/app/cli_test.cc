@@ -267,13 +267,16 @@ std::string WriteOneObjectLayout(const std::string& name) {
   return path;
 }
 
-// A camera calibration 1.5 cm off along the arm: every pick closes 1.5 cm
-// past the object, on nothing; the run says so, tries three times, skips it.
+// A camera calibration 3.5 cm off across the jaws: every pick comes down beside
+// the object (the open pads reach 1.9 cm from the grip point, the object
+// starts at 2.5 cm) and closes on nothing; the run says so, tries three times,
+// skips it. (1–1.5 cm off, the pads land on the object and push it away or
+// into the grip: tests/sim/grasp_capture_test.cc.)
 TEST(CliSort, AMissedPickIsReportedAndSkippedAfterThreeTries) {
-  const std::string calib = ::testing::TempDir() + "/camera_off_1_5cm.yaml";
+  const std::string calib = ::testing::TempDir() + "/camera_off_3_5cm.yaml";
   std::ofstream(calib) << (
             "width_px: 640\nheight_px: 480\nfx_px: 831.45\nfy_px: 831.45\ncx_px: 319.5\ncy_px: 239.5\n"
-            "position_cm: [-0.5, 45.5, 52]\nlook_down: true\n");
+            "position_cm: [3.0, 44, 52]\nlook_down: true\n");  // 3.5 cm off in x, beside the open jaws
   const std::string out = ::testing::TempDir() + "/sort_missed";
   const CommandResult r = Mearm("sort --layout " + WriteOneObjectLayout("one_red") + " --calibration " + calib +
                                 " --json --out " + out);
@@ -286,8 +289,8 @@ TEST(CliSort, AMissedPickIsReportedAndSkippedAfterThreeTries) {
   EXPECT_NE(t["skipped"][0]["reason"].get<std::string>().find("3 picks"), std::string::npos) << t.dump();
   EXPECT_LT(t["final_objects"][0]["z_cm"].get<double>(), 1.2);  // still on the table (the pads may nudge it)
   const std::string csv = ReadFile(out + "/routes.csv");
-  EXPECT_NE(csv.find(",pick,0.0"), std::string::npos) << csv;  // target x 0.0 cm ...
-  EXPECT_NE(csv.find(",46.5"), std::string::npos) << csv;      // ... and y 1.5 cm past the object
+  EXPECT_NE(csv.find(",pick,3.50"), std::string::npos) << csv;  // target x 3.5 cm beside the object ...
+  EXPECT_NE(csv.find(",45.0"), std::string::npos) << csv;      // ... at its y
   EXPECT_EQ(csv.find(",1,obj"), std::string::npos) << csv;     // no route succeeded
 }
 

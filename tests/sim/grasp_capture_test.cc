@@ -61,17 +61,18 @@ Result PickPlace(double dx, double dy, double dz) {
 bool InGreenBin(const Result& r) { return std::abs(r.land_x + 20.0) < 4.5 && std::abs(r.land_y - 45.0) < 4.5; }
 
 // The arm points along +y, so x is across the jaws (1.6 cm half gap open:
-// 0.6 cm clear of the object each side), y along the 1.2 cm pads, z down the
-// 1.1 cm pads (their lower edge 0.35 cm above the table at the pick height).
+// 0.4 cm clear of the object each side), y along the 1.6 cm pads (1 cm behind
+// the grip point, 0.6 cm ahead), z down the 1.1 cm pads (their lower edge
+// 0.35 cm above the table at the pick height).
 // Closed is 30° (0.8 cm half gap, 2 mm inside the object: about 2 N a pad).
 TEST(Grasp, CapturesAnObjectWithinItsToleranceAndDropsItInTheBin) {
-  const double within[][3] = {{-0.9, 0, 0}, {0.9, 0, 0}, {0, -0.6, 0}, {0, 0.9, 0}, {0, 0, -0.9}, {0, 0, 0.6}};
+  const double within[][3] = {{-0.6, 0, 0}, {0.6, 0, 0}, {0, -0.6, 0}, {0, 0.9, 0}, {0, 0, -0.9}, {0, 0, 0.6}};
   for (const auto& d : within) {
     const Result r = PickPlace(d[0], d[1], d[2]);
     EXPECT_TRUE(r.lifted) << d[0] << " " << d[1] << " " << d[2];
     EXPECT_TRUE(InGreenBin(r)) << d[0] << " " << d[1] << " " << d[2] << ": landed at " << r.land_x << ", " << r.land_y;
   }
-  const double beyond[][3] = {{0, -1.2, 0}, {0, 0, 0.9}, {0, 0, 1.2}};
+  const double beyond[][3] = {{-0.9, 0, 0}, {0.9, 0, 0}, {0, -1.2, 0}, {0, 0, 0.9}};
   for (const auto& d : beyond) {
     EXPECT_FALSE(PickPlace(d[0], d[1], d[2]).lifted) << d[0] << " " << d[1] << " " << d[2];
   }
