@@ -18,9 +18,9 @@ profiles:
   # a laser-cut arm): see ERRORS.md for each value's source.
   paper:
     servo_profile: paper
-    joint_offset_std_deg: [0.4, 0.4, 0.4, 1.0, 1.0]
+    joint_offset_std_deg: [0.3, 0.55, 0.55, 1.0, 1.0]
     link_length_std_cm: 0.05
-    camera: {position_std_cm: 0.2, rotation_std_deg: 0.2, focal_std_pct: 0.3, principal_point_std_px: 1}
+    camera: {position_std_cm: 0.25, rotation_std_deg: 0.25, focal_std_pct: 0.3, principal_point_std_px: 1}
     pixel_noise_std: 3
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}

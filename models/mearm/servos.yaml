@@ -24,12 +24,12 @@ profiles:
     gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
   # The paper's setup: MATLAB's Arduino support package sets servos with
   # writePosition(s, 0..1), sent as microseconds: about 0.1 deg steps (not
-  # Servo.write's whole degrees). Deadband 3-5 us (0.4 deg) as any hobby
-  # servo; coreless RDS3135 gear play about 0.3 deg (an assumption until
+  # Servo.write's whole degrees). Deadband 3 us (0.3 deg), the RDS3135's
+  # class; coreless RDS3135 gear play about 0.2 deg (an assumption until
   # measured; calibrated with the rest of the paper profile, see ERRORS.md).
   paper:
-    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.3}
-    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.3}
-    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.3}
+    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
+    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
+    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
     gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
     gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
