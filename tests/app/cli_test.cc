@@ -377,6 +377,23 @@ TEST(CliMonteCarlo, SameSeedGivesIdenticalRoutesWhateverTheJobs) {
   EXPECT_EQ(Json::parse(ReadFile(two + "/summary.json")), s);
 }
 
+// trials.csv records each trial's seed; `mearm sort --scene random --seed it
+// --errors paper` replays that trial, errors and all, route for route.
+TEST(CliMonteCarlo, SortReplaysACampaignTrialFromItsSeed) {
+  const std::string mc = ::testing::TempDir() + "/mc_replay", one = ::testing::TempDir() + "/mc_replay_sort";
+  RunCommand("rm -rf " + mc + " " + one);
+  ASSERT_EQ(MonteCarlo("--trials 1 --seed 3 --out " + mc).exit_code, 0);
+  std::istringstream trials(ReadFile(mc + "/trials.csv"));
+  std::string header, line;
+  std::getline(trials, header);
+  std::getline(trials, line);
+  const std::string seed = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1);
+  const CommandResult r = Mearm("sort --scene random --seed " + seed + " --errors paper --out " + one);
+  ASSERT_LE(r.exit_code, 1) << r.err;  // 1: an object left unsorted, which the errors may cause
+  EXPECT_EQ(ReadFile(one + "/routes.csv"), ReadFile(mc + "/routes.csv"));
+  EXPECT_EQ(Json::parse(ReadFile(one + "/trial.json"))["errors"], "paper");
+}
+
 // A campaign killed after writing a trial's routes but before its trials.csv
 // line, with a worker's half-written file left behind, resumes to the same
 // files as an uninterrupted one.
