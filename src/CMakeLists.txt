@@ -6,7 +6,9 @@
 #              \                  /
 #   config (yaml-cpp) <- app (CLI11, nlohmann-json)
 #   stats (the standard library only; sim draws its error model from its seeding)
+#   protocol (one C99 header, shared with firmware/)
 add_subdirectory(backend)
+add_subdirectory(protocol)
 add_subdirectory(stats)
 add_subdirectory(kinematics)
 add_subdirectory(vision)

@@ -28,6 +28,7 @@ packages=(
   gnuplot-nox                                      # app: montecarlo report plots
   libgtest-dev libgmock-dev                        # tests
   libbenchmark-dev liborocos-kdl-dev               # bench (KDL is the IK peer)
+  clang libclang-rt-14-dev                         # protocol: libFuzzer on the frame decoder
 )
 
 install_packages() {
@@ -75,6 +76,12 @@ case "$mode" in
     install_packages
     configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEARM_SANITIZE=ON
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
+    echo
+    echo "== libFuzzer on the serial frame decoder (clang, ${MEARM_FUZZ_SECONDS:-30} s) =="
+    cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+      -DCMAKE_CXX_COMPILER=clang++ -DMEARM_FUZZ=ON -DMEARM_FUZZ_SECONDS="${MEARM_FUZZ_SECONDS:-30}" > /dev/null
+    cmake --build build-fuzz -j "$jobs" --target protocol_fuzz
+    ctest --test-dir build-fuzz -R protocol_fuzz --output-on-failure
     ;;
   *)
     echo "usage: bash tools/setup.sh [run|test|build|deps]" >&2
