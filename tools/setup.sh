@@ -29,6 +29,8 @@ packages=(
   libgtest-dev libgmock-dev                        # tests
   libbenchmark-dev liborocos-kdl-dev               # bench (KDL is the IK peer)
   clang libclang-rt-14-dev                         # protocol: libFuzzer on the frame decoder
+  gcc-avr avr-libc binutils-avr avrdude            # firmware (avrdude flashes the Uno)
+  simavr libsimavr-dev                             # hil: the firmware in simavr
 )
 
 install_packages() {
@@ -76,6 +78,11 @@ case "$mode" in
     install_packages
     configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEARM_SANITIZE=ON
     ctest --test-dir build-asan --output-on-failure -j "$jobs"
+    if [ -f build-asan/firmware/mearm_fw.elf ]; then
+      echo
+      echo "== firmware size (avr-size) =="
+      sh tools/check_avr_size.sh avr-size build-asan/firmware/mearm_fw.elf 16384 1024
+    fi
     echo
     echo "== libFuzzer on the serial frame decoder (clang, ${MEARM_FUZZ_SECONDS:-30} s) =="
     cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \

@@ -192,7 +192,8 @@ enum {
   MEARM_STATUS_NOT_ARMED = 2,    /* SET_JOINTS stored, no pulses until ARM */
   MEARM_STATUS_ESTOPPED = 3,     /* refused: ESTOP holds until reset */
   MEARM_STATUS_BAD_PAYLOAD = 4,  /* the payload size is wrong for the type */
-  MEARM_STATUS_UNKNOWN_TYPE = 5
+  MEARM_STATUS_UNKNOWN_TYPE = 5,
+  MEARM_STATUS_NO_TARGET = 6     /* ARM refused: no SET_JOINTS yet, so nowhere to start the pulses */
 };
 typedef struct {
   uint8_t seq, status, clamped_mask;

@@ -1,0 +1,11 @@
+# The firmware in simavr (hardware-in-the-loop without hardware).
+find_library(SIMAVR_LIB simavr)
+find_path(SIMAVR_INCLUDE simavr/sim_avr.h)
+if(NOT SIMAVR_LIB OR NOT SIMAVR_INCLUDE)
+  message(STATUS "hil: libsimavr not found (apt-get install libsimavr-dev simavr): not built")
+  return()
+endif()
+mearm_add_library(hil SOURCES avr_sim.cc)
+# simavr's headers include each other as "sim_irq.h": its folder on the path.
+target_include_directories(mearm_hil PRIVATE ${SIMAVR_INCLUDE}/simavr)
+target_link_libraries(mearm_hil PRIVATE ${SIMAVR_LIB} pthread)

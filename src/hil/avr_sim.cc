@@ -1,0 +1,117 @@
+#include "hil/avr_sim.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+extern "C" {
+#include <simavr/avr_ioport.h>
+#include <simavr/avr_uart.h>
+#include <simavr/sim_avr.h>
+#include <simavr/sim_elf.h>
+#include <simavr/sim_io.h>
+}
+
+namespace mearm::hil {
+
+AvrSim::AvrSim(const std::string& elf_path) {
+  if (!std::filesystem::exists(elf_path)) {
+    throw HilError(elf_path + ": no firmware ELF there (build the project with gcc-avr installed)");
+  }
+  elf_firmware_t fw{};
+  if (elf_read_firmware(elf_path.c_str(), &fw) != 0) throw HilError(elf_path + ": simavr cannot read this ELF");
+  avr_ = avr_make_mcu_by_name("atmega328p");
+  if (!avr_) throw HilError("simavr has no atmega328p core");
+  avr_init(avr_);
+  avr_->frequency = 16000000;
+  avr_->log = 0;  // simavr's console chatter off
+  avr_load_firmware(avr_, &fw);  // copies the image: ours to free
+  free(fw.flash);
+  free(fw.eeprom);
+  free(fw.fuse);
+  free(fw.lockbits);
+
+  // The UART as bytes, not console lines.
+  uint32_t flags = 0;
+  avr_ioctl(avr_, AVR_IOCTL_UART_GET_FLAGS('0'), &flags);
+  flags &= ~AVR_UART_FLAG_STDIO;
+  avr_ioctl(avr_, AVR_IOCTL_UART_SET_FLAGS('0'), &flags);
+  uart_in_ = avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT);
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), &AvrSim::OnUartOut, this);
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XON), &AvrSim::OnXon, this);
+  avr_irq_register_notify(avr_io_getirq(avr_, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUT_XOFF), &AvrSim::OnXoff, this);
+
+  pulses_.resize(kServoPins);
+  rise_s_.assign(kServoPins, -1.0);
+  for (int j = 0; j < kServoPins; ++j) {
+    avr_irq_t* irq = avr_io_getirq(avr_, AVR_IOCTL_IOPORT_GETIRQ('D'), 2 + j);
+    pin_irq_.push_back(irq);
+    avr_irq_register_notify(irq, &AvrSim::OnPin, this);
+  }
+}
+
+AvrSim::~AvrSim() {
+  if (avr_) {
+    avr_terminate(avr_);
+    free(avr_);
+  }
+}
+
+double AvrSim::time_s() const { return static_cast<double>(avr_->cycle) / avr_->frequency; }
+
+bool AvrSim::stopped() const { return avr_->state == cpu_Done || avr_->state == cpu_Crashed; }
+
+void AvrSim::RunFor(double seconds) {
+  const avr_cycle_count_t end = avr_->cycle + static_cast<avr_cycle_count_t>(seconds * avr_->frequency);
+  while (avr_->cycle < end && !stopped()) {
+    Feed();
+    avr_run(avr_);
+  }
+}
+
+void AvrSim::Send(const std::vector<uint8_t>& bytes) {
+  to_mcu_.insert(to_mcu_.end(), bytes.begin(), bytes.end());
+  Feed();
+}
+
+void AvrSim::Feed() {
+  while (xon_ && !to_mcu_.empty()) {
+    const uint8_t b = to_mcu_.front();
+    to_mcu_.pop_front();
+    avr_raise_irq(uart_in_, b);
+  }
+}
+
+std::vector<uint8_t> AvrSim::TakeOutput() {
+  std::vector<uint8_t> out;
+  out.swap(from_mcu_);
+  return out;
+}
+
+void AvrSim::ClearPulses() {
+  for (auto& p : pulses_) p.clear();
+}
+
+void AvrSim::OnUartOut(avr_irq_t*, uint32_t value, void* self) {
+  static_cast<AvrSim*>(self)->from_mcu_.push_back(static_cast<uint8_t>(value));
+}
+void AvrSim::OnXon(avr_irq_t*, uint32_t, void* self) { static_cast<AvrSim*>(self)->xon_ = true; }
+void AvrSim::OnXoff(avr_irq_t*, uint32_t, void* self) { static_cast<AvrSim*>(self)->xon_ = false; }
+
+void AvrSim::OnPin(avr_irq_t* irq, uint32_t value, void* self) {
+  AvrSim* s = static_cast<AvrSim*>(self);
+  for (int j = 0; j < kServoPins; ++j) {
+    if (s->pin_irq_[static_cast<std::size_t>(j)] != irq) continue;
+    const double t = s->time_s();
+    s->last_edge_s_ = t;
+    if (value) {
+      s->rise_s_[static_cast<std::size_t>(j)] = t;
+    } else if (s->rise_s_[static_cast<std::size_t>(j)] >= 0) {
+      const double rise = s->rise_s_[static_cast<std::size_t>(j)];
+      s->pulses_[static_cast<std::size_t>(j)].push_back({rise, (t - rise) * 1e6});
+      s->rise_s_[static_cast<std::size_t>(j)] = -1.0;
+    }
+  }
+}
+
+}  // namespace mearm::hil
