@@ -22,8 +22,8 @@ set(MEARM_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-add_subdirectory(src)
 add_subdirectory(firmware)
+add_subdirectory(src)
 
 # Every test (and every program it starts) runs with these.
 set(MEARM_TEST_ENV "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")

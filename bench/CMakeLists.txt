@@ -23,3 +23,10 @@ mearm_add_bench(mearm_vision_bench vision_bench.cc DEPS mearm::sim mearm::sim_re
 # The whole trial takes minutes under the sanitizers: the smoke run covers the physics.
 mearm_add_bench(mearm_trial_bench trial_bench.cc DEPS mearm::sim_trial mearm::sim_render mearm::control
                 SMOKE --benchmark_filter=BM_Physics)
+
+# The serial link under hardware-in-the-loop (when the firmware and simavr are there).
+if(TARGET mearm_hil AND TARGET firmware)
+  mearm_add_bench(mearm_link_bench link_bench.cc DEPS mearm::hil mearm::serial mearm::protocol
+                  SMOKE --benchmark_filter=BM_Protocol|BM_Hil_SetJointsRoundTrip)
+  add_dependencies(mearm_link_bench firmware)
+endif()

@@ -14,6 +14,7 @@
  * chip last reset (MCUSR). */
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <avr/sleep.h>
 #include <avr/wdt.h>
 #include <stdint.h>
 
@@ -293,8 +294,19 @@ int main(void) {
 
   uint16_t last_frame = frames_now();
   uint8_t state_countdown = MEARM_STATE_EVERY_FRAMES;
+  set_sleep_mode(SLEEP_MODE_IDLE); /* timers and the UART run on; any interrupt wakes */
   for (;;) {
     wdt_reset();
+    /* Nothing to do: idle until the next interrupt (a servo edge at least
+     * every 17 ms, well inside the 250 ms watchdog). sei; sleep is atomic. */
+    cli();
+    if (!rx_full[rx_r] && frames == last_frame) {
+      sleep_enable();
+      sei();
+      sleep_cpu();
+      sleep_disable();
+    }
+    sei();
     if (rx_full[rx_r]) {
       mearm_packet p;
       mearm_decode_status s;

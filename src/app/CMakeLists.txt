@@ -18,6 +18,13 @@ mearm_add_library(cli
        CLI11::CLI11
        nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
 
+# `--backend hil`: when the firmware and simavr are there.
+if(TARGET mearm_hil AND TARGET firmware)
+  target_link_libraries(mearm_cli PUBLIC mearm::hil)
+  target_compile_definitions(mearm_cli PRIVATE MEARM_HAVE_HIL)
+  add_dependencies(mearm_cli firmware)
+endif()
+
 add_executable(mearm main.cc)
 target_link_libraries(mearm PRIVATE mearm::cli mearm::warnings)
 set_target_properties(mearm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -38,6 +38,7 @@ struct SortArgs {
   std::string errors = "nominal";
   std::string errors_file;
   std::string calibration;
+  std::string firmware;
   std::string video;
   std::string video_camera = "perspective";
   double video_fps = 10.0;
@@ -98,8 +99,11 @@ class Progress : public TrialObserver {
 };
 
 int RunSort(const GlobalOptions& global, const SortArgs& a) {
-  if (a.backend != "sim") {
-    throw UsageError("sort: --backend '" + a.backend + "' is not available yet (sim; hil and serial come with the hardware path)");
+  if (a.backend == "hil" && !HaveHilBackend()) {
+    throw UsageError("sort: --backend hil is not in this build: install gcc-avr, avr-libc and libsimavr-dev, then rebuild");
+  }
+  if (a.backend != "sim" && a.backend != "hil") {
+    throw UsageError("sort: --backend '" + a.backend + "' is not available yet (sim, hil; serial comes with the camera input)");
   }
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
@@ -116,6 +120,8 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   setup.profile = config::ResolveDetectionProfile(a.profile);
   if (!a.calibration.empty()) setup.calibration = config::LoadCameraCalibration(a.calibration);
   setup.sleep = !a.no_sleep;
+  setup.backend = a.backend;
+  setup.firmware_elf = a.firmware;
   if (!a.video.empty()) {
     if (mj_name2id(twin->model(), mjOBJ_CAMERA, a.video_camera.c_str()) < 0) {
       throw UsageError("sort: --video-camera '" + a.video_camera + "': the scene has no such camera");
@@ -130,7 +136,7 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
 
   std::unique_ptr<VideoRecorder> video;
   std::ostream& log = a.json ? std::cerr : std::cout;
-  log << "mearm sort: " << scene_name << ", backend sim, seed " << a.seed << "\n";
+  log << "mearm sort: " << scene_name << ", backend " << a.backend << ", seed " << a.seed << "\n";
   Progress progress(log);
   const TrialOutcome outcome = RunTrial(*twin, setup, &progress, [&](sim::SimBackend& backend, sim::RenderedCamera& camera) {
     if (a.video.empty()) return;
@@ -155,7 +161,13 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
     outcomes.push_back({{"name", o.name}, {"color", o.color}, {"x_cm", o.p_B_cm.x()}, {"y_cm", o.p_B_cm.y()},
                         {"z_cm", o.p_B_cm.z()}, {"in_bin", o.in_bin}});
   }
-  const Json trial = {{"scene", scene_name},  {"backend", "sim"},           {"seed", a.seed},
+  Json link = nullptr;
+  if (a.backend == "hil") {
+    link = {{"round_trips", outcome.link_round_trips}, {"retries", outcome.link_retries}, {"nacks", outcome.link_nacks},
+            {"mean_round_trip_ms", 1e3 * outcome.link_mean_round_trip_s},
+            {"max_round_trip_ms", 1e3 * outcome.link_max_round_trip_s}};
+  }
+  const Json trial = {{"scene", scene_name},  {"backend", a.backend}, {"link", link},           {"seed", a.seed},
                       {"servo_profile", servo_profile}, {"errors", a.errors},
                       {"objects", summary.objects}, {"picked", summary.picked}, {"placed", summary.placed},
                       {"routes", outcome.rows.size()}, {"frames", result.frames}, {"per_color", per_color},
@@ -182,7 +194,9 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
                                               "Exit 1 when an object is left unsorted.");
   sort->add_option("--scene", a->scene, "paper12 (default), random (from --seed), or an MJCF file");
   sort->add_option("--layout", a->layout, "A layout JSON instead of a scene");
-  sort->add_option("--backend", a->backend, "sim (default)");
+  sort->add_option("--backend", a->backend,
+                   "sim (default): the servo model drives the twin; hil: the firmware ELF in simavr over a pty drives it");
+  sort->add_option("--firmware", a->firmware, "--backend hil: the firmware ELF (default: the build's firmware/mearm_fw.elf)");
   sort->add_option("--profile", a->profile, "Detection profile: default, paper, or a YAML file");
   sort->add_option("--servos", a->servos, "Servo model file (default models/mearm/servos.yaml)");
   sort->add_option("--servo-profile", a->servo_profile,

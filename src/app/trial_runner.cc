@@ -3,6 +3,9 @@
 #include <chrono>
 
 #include "sim/camera.h"
+#ifdef MEARM_HAVE_HIL
+#include "hil/hil_backend.h"
+#endif
 #include "vision/detector.h"
 
 namespace mearm::app {
@@ -43,8 +46,22 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
   const kinematics::ArmModel arm = sim::BelievedArm(true_arm, errors);
   twin.SetSleep({.enabled = setup.sleep});
   twin.SetArmPose(sim::HomePose(true_arm));
-  sim::SimBackend backend(&twin, setup.servos);
-  backend.SetMountingOffsets(errors.joint_offset_deg);
+  sim::SimBackend sim_backend(&twin, setup.servos);
+  backend::ArmBackend* arm_backend = &sim_backend;
+  sim::SimBackend* twin_servos = &sim_backend;
+#ifdef MEARM_HAVE_HIL
+  std::unique_ptr<hil::HilBackend> hil;
+  if (setup.backend == "hil") {
+    hil = std::make_unique<hil::HilBackend>(
+        setup.firmware_elf.empty() ? hil::DefaultFirmwareElf() : setup.firmware_elf, &twin, setup.servos);
+    arm_backend = hil.get();
+    twin_servos = hil->rig().twin_backend();
+  }
+#endif
+  if (setup.backend != "sim" && arm_backend == &sim_backend) {
+    throw backend::BackendError("backend '" + setup.backend + "' is not in this build (hil needs gcc-avr and libsimavr-dev)");
+  }
+  twin_servos->SetMountingOffsets(errors.joint_offset_deg);
   sim::RenderedCamera camera(&twin);
   camera.SetPixelNoise(errors.pixel_noise_std, errors.pixel_noise_seed);
   const vision::Detector detector(setup.profile);
@@ -53,12 +70,12 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
       errors);
   const control::SortingOptions options;
   control::SortingController controller(
-      backend, camera, detector,
+      *arm_backend, camera, detector,
       [&](double u, double v, Eigen::Vector2d* xy) {
         return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
       },
       arm, setup.arm->ik, options);
-  if (prepare) prepare(backend, camera);
+  if (prepare) prepare(*twin_servos, camera);
   sim::TrialJudge judge(&twin, setup.trial);
   JudgeThenReport report(&judge, observer);
   TrialOutcome out;
@@ -69,7 +86,25 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
   out.sim_s = twin.time_s();
   out.warnings = twin.WarningCount();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+#ifdef MEARM_HAVE_HIL
+  if (hil) {
+    const serial::LinkStats& st = hil->link().stats();
+    out.link_round_trips = st.round_trips;
+    out.link_retries = st.retries;
+    out.link_nacks = st.nacks;
+    out.link_max_round_trip_s = st.max_round_trip_s;
+    out.link_mean_round_trip_s = st.round_trips ? st.sum_round_trip_s / st.round_trips : 0.0;
+  }
+#endif
   return out;
+}
+
+bool HaveHilBackend() {
+#ifdef MEARM_HAVE_HIL
+  return true;
+#else
+  return false;
+#endif
 }
 
 }  // namespace mearm::app

@@ -31,7 +31,14 @@ struct TrialSetup {
   /// the seed this trial draws its errors from.
   sim::ErrorModel errors;
   std::uint64_t error_seed = 0;
+  /// "sim": the servo model drives the twin. "hil": the controller talks to
+  /// the firmware ELF in simavr over a pty, and its pulses drive the twin.
+  std::string backend = "sim";
+  std::string firmware_elf;  ///< "hil": default the build's firmware/mearm_fw.elf
 };
+
+/// True when this build has `--backend hil` (the firmware and simavr were found).
+bool HaveHilBackend();
 
 /// What a trial reports as it goes (the console progress).
 struct TrialObserver {
@@ -48,6 +55,9 @@ struct TrialOutcome {
   double sim_s = 0.0, wall_s = 0.0;
   int warnings = 0;
   sim::ErrorDraw errors;  ///< what this trial drew
+  /// hil: the link's figures (SET_JOINTS round trips in simulated time).
+  int link_round_trips = 0, link_retries = 0, link_nacks = 0;
+  double link_mean_round_trip_s = 0.0, link_max_round_trip_s = 0.0;
 };
 
 /// Runs the controller on `twin` (arm put at home first) with the sim backend

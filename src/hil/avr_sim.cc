@@ -1,10 +1,12 @@
 #include "hil/avr_sim.h"
 
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
 extern "C" {
+#include <simavr/avr_extint.h>
 #include <simavr/avr_ioport.h>
 #include <simavr/avr_uart.h>
 #include <simavr/sim_avr.h>
@@ -18,6 +20,12 @@ AvrSim::AvrSim(const std::string& elf_path) {
   if (!std::filesystem::exists(elf_path)) {
     throw HilError(elf_path + ": no firmware ELF there (build the project with gcc-avr installed)");
   }
+  // simavr logs to stdout, before any core exists too ("Loaded ... .text"):
+  // its errors and warnings go to stderr, the rest nowhere (stdout may be
+  // the --json a program prints).
+  avr_global_logger_set([](avr_t*, const int level, const char* format, va_list ap) {
+    if (level <= LOG_WARNING) std::vfprintf(stderr, format, ap);
+  });
   elf_firmware_t fw{};
   if (elf_read_firmware(elf_path.c_str(), &fw) != 0) throw HilError(elf_path + ": simavr cannot read this ELF");
   avr_ = avr_make_mcu_by_name("atmega328p");
@@ -25,6 +33,14 @@ AvrSim::AvrSim(const std::string& elf_path) {
   avr_init(avr_);
   avr_->frequency = 16000000;
   avr_->log = 0;  // simavr's console chatter off
+  // simavr's default sleep callback waits out a sleeping core in wall time
+  // (to run in real time); here simulated time is all that counts.
+  avr_->sleep = [](avr_t*, avr_cycle_count_t) {};
+  // simavr polls INT0/INT1 (PD2, PD3: two servo pins) every cycle for their
+  // low-level trigger, which the firmware never enables (EIMSK = 0): a 60x
+  // slowdown for nothing. Edge-only checking keeps every interrupt it uses.
+  avr_extint_set_strict_lvl_trig(avr_, 0, 0);
+  avr_extint_set_strict_lvl_trig(avr_, 1, 0);
   avr_load_firmware(avr_, &fw);  // copies the image: ours to free
   free(fw.flash);
   free(fw.eeprom);
@@ -62,7 +78,12 @@ double AvrSim::time_s() const { return static_cast<double>(avr_->cycle) / avr_->
 bool AvrSim::stopped() const { return avr_->state == cpu_Done || avr_->state == cpu_Crashed; }
 
 void AvrSim::RunFor(double seconds) {
-  const avr_cycle_count_t end = avr_->cycle + static_cast<avr_cycle_count_t>(seconds * avr_->frequency);
+  const avr_cycle_count_t n = static_cast<avr_cycle_count_t>(seconds * avr_->frequency);
+  const avr_cycle_count_t end = avr_->cycle + n;
+  // A sleeping core jumps to its next timer; this one-shot timer makes the
+  // jump stop at `end`, so that the caller's clock and the MCU's agree.
+  avr_cycle_timer_register(
+      avr_, n, [](avr_t*, avr_cycle_count_t, void*) -> avr_cycle_count_t { return 0; }, nullptr);
   while (avr_->cycle < end && !stopped()) {
     Feed();
     avr_run(avr_);

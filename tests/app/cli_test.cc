@@ -294,6 +294,24 @@ TEST(CliSort, AMissedPickIsReportedAndSkippedAfterThreeTries) {
   EXPECT_EQ(csv.find(",1,obj"), std::string::npos) << csv;     // no route succeeded
 }
 
+// The hardware path without hardware: the real controller, the real serial
+// backend over a pty, the real firmware ELF in simavr, the twin moved by the
+// pulses the firmware's pins give.
+TEST(CliSort, Paper12IsSortedThroughTheFirmwareInSimavr) {
+  const std::string out = ::testing::TempDir() + "/sort_hil";
+  const CommandResult r = Mearm("sort --backend hil --json --out " + out);
+  if (r.exit_code == 2 && r.err.find("not in this build") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json t = Json::parse(r.out);
+  EXPECT_EQ(t["backend"], "hil");
+  EXPECT_EQ(t["picked"], 12);
+  EXPECT_EQ(t["placed"], 12);
+  EXPECT_GT(t["link"]["round_trips"].get<int>(), 1000);  // every streamed command acknowledged
+  EXPECT_EQ(t["link"]["nacks"], 0);
+  EXPECT_EQ(t["link"]["retries"], 0);
+  EXPECT_LT(t["link"]["max_round_trip_ms"].get<double>(), 20.0);
+}
+
 TEST(CliSort, VideoIsAnMp4OfTheTrial) {
   const std::string out = ::testing::TempDir() + "/sort_video";
   const Json t = SortTrial("--layout " + WriteOneObjectLayout("one_red_video") + " --video " + out + "/trial.mp4", out);

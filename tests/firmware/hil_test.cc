@@ -1,0 +1,66 @@
+// The unchanged serial backend over a real pty to the real firmware in
+// simavr: handshake, arming, commands and their pulses, and the errors a
+// user meets (a missing port, a silent board).
+#include "hil/hil_backend.h"
+
+#include <gtest/gtest.h>
+
+#include "serial/serial_port.h"
+
+namespace mearm::hil {
+namespace {
+
+TEST(Hil, TheSerialBackendDrivesTheFirmwareOverAPty) {
+  HilRig rig(MEARM_FIRMWARE_ELF, nullptr, {}, serial::DefaultCalibration());
+  serial::SerialBackend link(rig.port(), serial::DefaultCalibration(), {}, &rig);
+  link.Connect();
+  EXPECT_EQ(link.hello().firmware_version, 0x0100);
+  EXPECT_LT(rig.Now(), 0.1);  // HELLO within 100 ms of reset
+  const backend::ServoDegrees home = {120, 93, -132, 30, 60};
+  link.Arm(home);
+  EXPECT_TRUE(link.armed());
+  link.Wait(0.1);
+  // θ1 120° → 1500 + 10·30 = 1800 µs; θ3 −132° → 1500 − 420 = 1080 µs; gripper 60° → 1800 µs.
+  EXPECT_NEAR(rig.last_pulse_us()[0], 1800, 1.0);
+  EXPECT_NEAR(rig.last_pulse_us()[2], 1080, 1.0);
+  EXPECT_NEAR(rig.last_pulse_us()[4], 1800, 1.0);
+  const backend::ServoDegrees applied = link.Send({100, 93, -132, 30, 200});  // the gripper far out of range
+  EXPECT_NEAR(applied[0], 100, 0.05);
+  EXPECT_NEAR(applied[4], 90, 0.05);  // clamped to the firmware's 2100 µs, reported back in degrees
+  link.Wait(0.5);
+  EXPECT_NEAR(rig.last_pulse_us()[0], 1600, 1.0);
+  const backend::ServoReadback r = link.Read();
+  EXPECT_NEAR(r.measured_deg[0], 100, 0.05);  // from the firmware's STATE
+  EXPECT_GT(link.stats().states, 3);
+  EXPECT_EQ(link.stats().nacks, 0);
+  EXPECT_EQ(link.stats().timeouts, 0);
+  // A SET_JOINTS round trip over the pty at 115200 baud: 17 bytes out, 10 back.
+  EXPECT_GT(link.stats().last_round_trip_s, 0.0015);
+  EXPECT_LT(link.stats().max_round_trip_s, 0.01);
+  link.Disarm();
+  EXPECT_FALSE(link.armed());
+}
+
+TEST(Hil, AMissingPortAndASilentBoardAreNamed) {
+  try {
+    serial::SerialBackend link("/dev/ttyNOPE0", serial::DefaultCalibration());
+    link.Connect();
+    FAIL();
+  } catch (const serial::SerialError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/ttyNOPE0: no such port"), std::string::npos) << e.what();
+  }
+  serial::Pty silent;  // a port with nothing behind it
+  serial::SerialOptions o;
+  o.hello_timeout_s = 0.3;
+  serial::SerialBackend link(silent.slave_path(), serial::DefaultCalibration(), o);
+  try {
+    link.Connect();
+    FAIL();
+  } catch (const serial::SerialError& e) {
+    EXPECT_NE(std::string(e.what()).find("said nothing"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(link.Arm({90, 90, -90, 0, 30}), backend::BackendError);
+}
+
+}  // namespace
+}  // namespace mearm::hil
