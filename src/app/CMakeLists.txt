@@ -9,6 +9,7 @@ mearm_add_library(cli
     cmd_kinematics.cc
     cmd_vision.cc
     cmd_sort.cc
+    cmd_calibrate.cc
     trial_runner.cc
     campaign.cc
     cmd_montecarlo.cc

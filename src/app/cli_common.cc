@@ -23,6 +23,7 @@ int RunCli(int argc, const char* const* argv) {
   RegisterVisionCommands(app, global, &selected);
   RegisterSortCommands(app, global, &selected);
   RegisterMonteCarloCommands(app, global, &selected);
+  RegisterCalibrateCommands(app, global, &selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -42,6 +42,9 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
 /// Registers `sort`.
 void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
+/// Registers `calibrate`.
+void RegisterCalibrateCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
 /// Registers `montecarlo` and `report`.
 void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 

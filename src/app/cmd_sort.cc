@@ -11,6 +11,7 @@
 #include "app/scene_arg.h"
 #include "app/trial_runner.h"
 #include "config/error_config.h"
+#include "config/servo_calibration.h"
 #include "config/servo_config.h"
 #include "config/vision_config.h"
 #include "control/sorting_controller.h"
@@ -39,6 +40,7 @@ struct SortArgs {
   std::string errors_file;
   std::string calibration;
   std::string firmware;
+  std::string servo_calibration;
   std::string video;
   std::string video_camera = "perspective";
   double video_fps = 10.0;
@@ -122,6 +124,8 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   setup.sleep = !a.no_sleep;
   setup.backend = a.backend;
   setup.firmware_elf = a.firmware;
+  setup.servo_calibration = config::LoadServoCalibration(
+      a.servo_calibration.empty() ? config::ShippedServoCalibrationPath() : a.servo_calibration);
   if (!a.video.empty()) {
     if (mj_name2id(twin->model(), mjOBJ_CAMERA, a.video_camera.c_str()) < 0) {
       throw UsageError("sort: --video-camera '" + a.video_camera + "': the scene has no such camera");
@@ -196,6 +200,8 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--layout", a->layout, "A layout JSON instead of a scene");
   sort->add_option("--backend", a->backend,
                    "sim (default): the servo model drives the twin; hil: the firmware ELF in simavr over a pty drives it");
+  sort->add_option("--servo-calibration", a->servo_calibration,
+                   "--backend hil: degrees <-> pulse per joint (default models/mearm/servo_calibration.yaml)");
   sort->add_option("--firmware", a->firmware, "--backend hil: the firmware ELF (default: the build's firmware/mearm_fw.elf)");
   sort->add_option("--profile", a->profile, "Detection profile: default, paper, or a YAML file");
   sort->add_option("--servos", a->servos, "Servo model file (default models/mearm/servos.yaml)");

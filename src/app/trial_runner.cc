@@ -53,7 +53,8 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
   std::unique_ptr<hil::HilBackend> hil;
   if (setup.backend == "hil") {
     hil = std::make_unique<hil::HilBackend>(
-        setup.firmware_elf.empty() ? hil::DefaultFirmwareElf() : setup.firmware_elf, &twin, setup.servos);
+        setup.firmware_elf.empty() ? hil::DefaultFirmwareElf() : setup.firmware_elf, &twin, setup.servos,
+        setup.servo_calibration);
     arm_backend = hil.get();
     twin_servos = hil->rig().twin_backend();
   }

@@ -10,6 +10,7 @@
 
 #include "config/arm_config.h"
 #include "control/sorting_controller.h"
+#include "serial/serial_backend.h"
 #include "sim/error_model.h"
 #include "sim/render/rendered_camera.h"
 #include "sim/servo_model.h"
@@ -35,6 +36,8 @@ struct TrialSetup {
   /// the firmware ELF in simavr over a pty, and its pulses drive the twin.
   std::string backend = "sim";
   std::string firmware_elf;  ///< "hil": default the build's firmware/mearm_fw.elf
+  /// "hil": degrees ↔ pulse per joint (models/mearm/servo_calibration.yaml).
+  std::array<serial::JointCalibration, backend::kServoCount> servo_calibration = serial::DefaultCalibration();
 };
 
 /// True when this build has `--backend hil` (the firmware and simavr were found).

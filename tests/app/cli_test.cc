@@ -1,4 +1,5 @@
 // End-to-end tests of the `mearm` executable: output, JSON, files and exit codes.
+#include <cstdio>
 #include <sstream>
 #include <vector>
 
@@ -310,6 +311,30 @@ TEST(CliSort, Paper12IsSortedThroughTheFirmwareInSimavr) {
   EXPECT_EQ(t["link"]["nacks"], 0);
   EXPECT_EQ(t["link"]["retries"], 0);
   EXPECT_LT(t["link"]["max_round_trip_ms"].get<double>(), 20.0);
+}
+
+// `mearm calibrate` moves one joint through angles; under hil the twin's joint
+// follows the firmware's pulses to the angle commanded.
+TEST(CliCalibrate, MovesOneJointAndTheTwinFollowsThePulses) {
+  const std::string csv = ::testing::TempDir() + "/calibrate.csv";
+  const CommandResult r = Mearm("calibrate --joint elbow --from -130 --to -70 --step 30 --dwell 0.6 --out " + csv);
+  if (r.exit_code == 2 && r.err.find("not in this build") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(ReadFile(csv));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "joint,command_deg,pulse_us,applied_deg,measured_deg");
+  int rows = 0;
+  while (std::getline(in, line)) {
+    double cmd = 0, us = 0, applied = 0, measured = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "elbow,%lf,%lf,%lf,%lf", &cmd, &us, &applied, &measured), 4) << line;
+    EXPECT_NEAR(us, 1500 + 10 * (cmd + 90), 0.5);  // the shipped table: −90° at 1500 µs, 10 µs a degree
+    EXPECT_NEAR(measured, cmd, 0.6) << line;       // the twin's elbow, moved by the measured pulses
+    ++rows;
+  }
+  EXPECT_EQ(rows, 3);
+  ExpectOneLineError(Mearm("calibrate --joint wrist"), 2, "--joint 'wrist'");
+  ExpectOneLineError(Mearm("calibrate --backend serial"), 2, "needs --port");
 }
 
 TEST(CliSort, VideoIsAnMp4OfTheTrial) {

@@ -62,5 +62,54 @@ TEST(Hil, AMissingPortAndASilentBoardAreNamed) {
   EXPECT_THROW(link.Arm({90, 90, -90, 0, 30}), backend::BackendError);
 }
 
+// A scripted board for the backend's own error paths: its clock answers with
+// a HELLO of another protocol version the first time the backend waits.
+class OtherVersionBoard : public serial::LinkClock {
+ public:
+  double Now() override { return t_; }
+  void Sleep(double dt_s) override {
+    t_ += dt_s;
+    if (said_) return;
+    said_ = true;
+    mearm_hello h{};
+    h.protocol_version = MEARM_PROTOCOL_VERSION + 1;
+    h.joint_count = 5;
+    uint8_t payload[MEARM_MAX_PAYLOAD], frame[MEARM_MAX_FRAME];
+    const uint8_t n = mearm_hello_pack(&h, payload);
+    // The frame's own version byte stays ours: only HELLO's field differs.
+    const size_t len = mearm_frame_encode(MEARM_MSG_HELLO, 0, payload, n, frame, sizeof frame);
+    pty.Write(std::vector<uint8_t>(frame, frame + len));
+  }
+  serial::Pty pty;
+
+ private:
+  double t_ = 0;
+  bool said_ = false;
+};
+
+TEST(Hil, ABusyPortIsNamed) {
+  OtherVersionBoard board;
+  serial::SerialPort first(board.pty.slave_path(), 115200);
+  try {
+    serial::SerialPort second(board.pty.slave_path(), 115200);
+    FAIL();
+  } catch (const serial::SerialError& e) {
+    EXPECT_NE(std::string(e.what()).find("busy"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Hil, AnotherProtocolVersionIsRefusedWithTheFix) {
+  OtherVersionBoard board;
+  serial::SerialBackend link(board.pty.slave_path(), serial::DefaultCalibration(), {}, &board);
+  try {
+    link.Connect();
+    FAIL();
+  } catch (const serial::SerialError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("speaks protocol 2, this host 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("avrdude"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace mearm::hil
