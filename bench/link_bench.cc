@@ -27,7 +27,7 @@ void BM_Hil_SetJointsRoundTrip(benchmark::State& state) {
     link.Send({deg, 93, -132, 30, 60});
   }
   const serial::LinkStats& s = link.stats();
-  const double mean_s = s.sum_round_trip_s / s.round_trips;
+  const double mean_s = s.MeanRoundTripS();
   state.counters["sim_round_trip_ms"] = 1e3 * mean_s;
   state.counters["sim_max_round_trip_ms"] = 1e3 * s.max_round_trip_s;
   state.counters["servo_frames_per_round_trip"] = mean_s / kServoFrameS;

@@ -166,10 +166,13 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
                         {"z_cm", o.p_B_cm.z()}, {"in_bin", o.in_bin}});
   }
   Json link = nullptr;
-  if (a.backend == "hil") {
-    link = {{"round_trips", outcome.link_round_trips}, {"retries", outcome.link_retries}, {"nacks", outcome.link_nacks},
-            {"mean_round_trip_ms", 1e3 * outcome.link_mean_round_trip_s},
-            {"max_round_trip_ms", 1e3 * outcome.link_max_round_trip_s}};
+  if (outcome.link) {
+    const serial::LinkStats& s = *outcome.link;
+    link = {{"round_trips", s.round_trips},
+            {"retries", s.retries},
+            {"nacks", s.nacks},
+            {"mean_round_trip_ms", 1e3 * s.MeanRoundTripS()},
+            {"max_round_trip_ms", 1e3 * s.max_round_trip_s}};
   }
   const Json trial = {{"scene", scene_name},  {"backend", a.backend}, {"link", link},           {"seed", a.seed},
                       {"servo_profile", servo_profile}, {"errors", a.errors},

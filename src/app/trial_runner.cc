@@ -88,14 +88,7 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
   out.warnings = twin.WarningCount();
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 #ifdef MEARM_HAVE_HIL
-  if (hil) {
-    const serial::LinkStats& st = hil->link().stats();
-    out.link_round_trips = st.round_trips;
-    out.link_retries = st.retries;
-    out.link_nacks = st.nacks;
-    out.link_max_round_trip_s = st.max_round_trip_s;
-    out.link_mean_round_trip_s = st.round_trips ? st.sum_round_trip_s / st.round_trips : 0.0;
-  }
+  if (hil) out.link = hil->link().stats();
 #endif
   return out;
 }

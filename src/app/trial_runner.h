@@ -58,9 +58,8 @@ struct TrialOutcome {
   double sim_s = 0.0, wall_s = 0.0;
   int warnings = 0;
   sim::ErrorDraw errors;  ///< what this trial drew
-  /// hil: the link's figures (SET_JOINTS round trips in simulated time).
-  int link_round_trips = 0, link_retries = 0, link_nacks = 0;
-  double link_mean_round_trip_s = 0.0, link_max_round_trip_s = 0.0;
+  /// hil: what the serial link saw (round trips in simulated time).
+  std::optional<serial::LinkStats> link;
 };
 
 /// Runs the controller on `twin` (arm put at home first) with the sim backend

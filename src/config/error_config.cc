@@ -7,16 +7,8 @@ namespace mearm::config {
 sim::ErrorModel LoadErrorProfile(const std::string& path, const std::string& profile) {
   const YamlReader r(path);
   const YAML::Node root = r.LoadFile();
-  r.RequireMap(root, "", {"profiles"});
-  const YAML::Node profiles = root["profiles"];
-  if (!profiles || !profiles.IsMap()) r.Fail(root, "profiles", "must map profile names to error models");
-  if (!profiles[profile]) {
-    std::string names;
-    for (const auto& kv : profiles) names += (names.empty() ? "" : ", ") + kv.first.as<std::string>();
-    r.Fail(profiles, "profiles." + profile, "no such profile (have: " + names + ")");
-  }
+  const YAML::Node n = r.Profile(root, profile, "error models");
   const std::string p = "profiles." + profile;
-  const YAML::Node n = profiles[profile];
   const std::set<std::string> keys = {"servo_profile", "joint_offset_std_deg", "link_length_std_cm", "camera",
                                       "pixel_noise_std", "lux", "color"};
   r.RequireMap(n, p, keys);

@@ -7,16 +7,8 @@ namespace mearm::config {
 std::array<sim::ServoParams, backend::kServoCount> LoadServoProfile(const std::string& path, const std::string& profile) {
   const YamlReader r(path);
   const YAML::Node root = r.LoadFile();
-  r.RequireMap(root, "", {"profiles"});
-  const YAML::Node profiles = root["profiles"];
-  if (!profiles || !profiles.IsMap()) r.Fail(root, "profiles", "must map profile names to servos");
-  if (!profiles[profile]) {
-    std::string names;
-    for (const auto& kv : profiles) names += (names.empty() ? "" : ", ") + kv.first.as<std::string>();
-    r.Fail(profiles, "profiles." + profile, "no such profile (have: " + names + ")");
-  }
+  const YAML::Node servos = r.Profile(root, profile, "servos");
   const std::string prefix = "profiles." + profile;
-  const YAML::Node servos = profiles[profile];
   static const char* kNames[backend::kServoCount] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
   r.RequireMap(servos, prefix, {kNames[0], kNames[1], kNames[2], kNames[3], kNames[4]});
   std::array<sim::ServoParams, backend::kServoCount> out;

@@ -83,4 +83,16 @@ kinematics::Interval YamlReader::Range(const YAML::Node& node, const std::string
   return {Number(node[0], field + "[0]") * scale, Number(node[1], field + "[1]") * scale};
 }
 
+YAML::Node YamlReader::Profile(const YAML::Node& root, const std::string& profile, const std::string& what) const {
+  RequireMap(root, "", {"profiles"});
+  const YAML::Node profiles = root["profiles"];
+  if (!profiles || !profiles.IsMap()) Fail(root, "profiles", "must map profile names to " + what);
+  if (!profiles[profile]) {
+    std::string names;
+    for (const auto& kv : profiles) names += (names.empty() ? "" : ", ") + kv.first.as<std::string>();
+    Fail(profiles, "profiles." + profile, "no such profile (have: " + names + ")");
+  }
+  return profiles[profile];
+}
+
 }  // namespace mearm::config

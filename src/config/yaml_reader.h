@@ -32,6 +32,9 @@ class YamlReader {
   /// `*out = parent[key] * scale` when the key is present.
   void MaybeNumber(const YAML::Node& parent, const char* key, const std::string& prefix, double* out,
                    double scale = 1.0) const;
+  /// root["profiles"][profile] of a profiles file; a missing profile is an
+  /// error that lists the ones there are.
+  YAML::Node Profile(const YAML::Node& root, const std::string& profile, const std::string& what) const;
   /// [min, max] times scale.
   kinematics::Interval Range(const YAML::Node& node, const std::string& field, double scale) const;
 

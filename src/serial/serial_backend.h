@@ -55,6 +55,7 @@ struct LinkStats {
   int frames_sent = 0, acks = 0, nacks = 0, retries = 0, timeouts = 0, bad_frames = 0, states = 0;
   double last_round_trip_s = 0.0, max_round_trip_s = 0.0, sum_round_trip_s = 0.0;
   int round_trips = 0;
+  double MeanRoundTripS() const { return round_trips ? sum_round_trip_s / round_trips : 0.0; }
 };
 
 class SerialBackend : public backend::ArmBackend {

@@ -40,6 +40,22 @@ void MakeRaw(int fd, speed_t speed, const std::string& path) {
   if (tcsetattr(fd, TCSANOW, &t) != 0) throw SerialError(path + ": cannot configure it (" + std::strerror(errno) + ")");
 }
 
+// Writes every byte to a non-blocking fd, waiting for room; `what` names it in errors.
+void WriteAll(int fd, const std::vector<uint8_t>& bytes, const std::string& what) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = write(fd, bytes.data() + done, bytes.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
+      throw SerialError(what + ": write failed (" + std::strerror(errno) + "): was the board unplugged?");
+    } else {
+      pollfd p{fd, POLLOUT, 0};
+      poll(&p, 1, 10);
+    }
+  }
+}
+
 }  // namespace
 
 SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
@@ -71,20 +87,7 @@ SerialPort::~SerialPort() {
   if (fd_ >= 0) close(fd_);
 }
 
-void SerialPort::Write(const std::vector<uint8_t>& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = write(fd_, bytes.data() + done, bytes.size() - done);
-    if (n > 0) {
-      done += static_cast<std::size_t>(n);
-    } else if (n < 0 && errno != EAGAIN && errno != EINTR) {
-      throw SerialError(path_ + ": write failed (" + std::strerror(errno) + "): was the board unplugged?");
-    } else {
-      pollfd p{fd_, POLLOUT, 0};
-      poll(&p, 1, 10);
-    }
-  }
-}
+void SerialPort::Write(const std::vector<uint8_t>& bytes) { WriteAll(fd_, bytes, path_); }
 
 std::vector<uint8_t> SerialPort::Read(int timeout_ms) {
   std::vector<uint8_t> out;
@@ -122,14 +125,7 @@ Pty::~Pty() {
   if (master_ >= 0) close(master_);
 }
 
-void Pty::Write(const std::vector<uint8_t>& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = write(master_, bytes.data() + done, bytes.size() - done);
-    if (n > 0) done += static_cast<std::size_t>(n);
-    else if (n < 0 && errno != EAGAIN && errno != EINTR) throw SerialError(std::string("pty write failed: ") + std::strerror(errno));
-  }
-}
+void Pty::Write(const std::vector<uint8_t>& bytes) { WriteAll(master_, bytes, "pty " + slave_path_); }
 
 std::vector<uint8_t> Pty::Read() {
   std::vector<uint8_t> out;

@@ -88,10 +88,10 @@ class OtherVersionBoard : public serial::LinkClock {
 };
 
 TEST(Hil, ABusyPortIsNamed) {
-  OtherVersionBoard board;
-  serial::SerialPort first(board.pty.slave_path(), 115200);
+  serial::Pty pty;
+  serial::SerialPort first(pty.slave_path(), 115200);
   try {
-    serial::SerialPort second(board.pty.slave_path(), 115200);
+    serial::SerialPort second(pty.slave_path(), 115200);
     FAIL();
   } catch (const serial::SerialError& e) {
     EXPECT_NE(std::string(e.what()).find("busy"), std::string::npos) << e.what();
