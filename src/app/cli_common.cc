@@ -8,6 +8,10 @@ config::ArmConfig GlobalOptions::LoadConfig() const {
   return config_path.empty() ? config::ArmConfig{} : config::LoadArmConfig(config_path);
 }
 
+vision::PinholeCamera ShippedOverheadCamera(int width_px, int height_px) {
+  return vision::OverheadCamera({-0.5, 44.0, 52.0}, 32.2, width_px, height_px);
+}
+
 int RunCli(int argc, const char* const* argv) {
   CLI::App app{
       "mearm: a digital twin of a MeArm-class colour-sorting robot arm.\n"
@@ -24,6 +28,8 @@ int RunCli(int argc, const char* const* argv) {
   RegisterSortCommands(app, global, &selected);
   RegisterMonteCarloCommands(app, global, &selected);
   RegisterCalibrateCommands(app, global, &selected);
+  RegisterCameraCalibrationCommands(app, global, &selected);
+  RegisterBoardCommands(app, global, &selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include "config/arm_config.h"
+#include "vision/projection.h"
 
 namespace mearm::app {
 
@@ -44,6 +45,15 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
 
 /// Registers `calibrate`.
 void RegisterCalibrateCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
+/// The shipped overhead camera (scenes/table.xml), for frames without a scene.
+vision::PinholeCamera ShippedOverheadCamera(int width_px, int height_px);
+
+/// Registers `calibrate-camera`.
+void RegisterCameraCalibrationCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
+/// Registers `board` (the virtual Uno).
+void RegisterBoardCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
 /// Registers `montecarlo` and `report`.
 void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);

@@ -8,6 +8,8 @@
 #include <opencv2/videoio.hpp>
 
 #include "app/cli_common.h"
+#include "app/hardware_trial.h"
+#include "capture/frame_sources.h"
 #include "app/scene_arg.h"
 #include "app/trial_runner.h"
 #include "config/error_config.h"
@@ -41,6 +43,9 @@ struct SortArgs {
   std::string calibration;
   std::string firmware;
   std::string servo_calibration;
+  std::string port;
+  std::string camera;
+  std::string record_frames;
   std::string video;
   std::string video_camera = "perspective";
   double video_fps = 10.0;
@@ -100,12 +105,152 @@ class Progress : public TrialObserver {
   std::ostream& out_;
 };
 
+// Progress of a trial on the real arm (or a virtual board).
+class HardwareProgress : public HardwareObserver {
+ public:
+  explicit HardwareProgress(std::ostream& out) : out_(out) {}
+  void OnRoute(const HardwareRouteRow& row) override {
+    const control::Route& r = row.route;
+    char buf[220];
+    std::snprintf(buf, sizeof buf,
+                  "  object %2d %-5s %-5s -> (%6.2f, %6.2f, %5.2f) cm  %2d it  commanded |e| %.3f cm, applied |e| %.3f cm\n",
+                  r.object, r.color.c_str(), r.step.c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(),
+                  r.iterations, (row.commanded_cm - r.target_cm).norm(), (row.applied_cm - r.target_cm).norm());
+    out_ << buf << std::flush;
+  }
+  void OnCleared(const HardwareRouteRow& row) override {
+    if (!row.cleared) out_ << "  object " << row.route.object << ": still on the table in the next frame\n";
+  }
+  void OnSkip(const control::Skip& s) override {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "  skipped %s at (%.2f, %.2f) cm: ", s.color.c_str(), s.xy_cm.x(), s.xy_cm.y());
+    out_ << buf << s.reason << "\n";
+  }
+
+ private:
+  std::ostream& out_;
+};
+
+// `--backend serial`: the Uno over --port, the table through --camera.
+int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
+  if (a.port.empty()) throw UsageError("sort: --backend serial needs --port (the Uno's, e.g. /dev/ttyACM0, or a `mearm board` pty)");
+  if (a.camera.empty()) {
+    throw UsageError("sort: --backend serial needs --camera (a camera index like 0, a video, an image, or a folder of frames)");
+  }
+  if (!a.video.empty()) throw UsageError("sort: --video records the twin's physics: not with --backend serial (mirror.csv has the twin's poses)");
+  if (a.errors != "nominal" || !a.errors_file.empty()) {
+    throw UsageError("sort: --errors draws the twin's errors: the real arm brings its own (not with --backend serial)");
+  }
+  const config::ArmConfig cfg = global.LoadConfig();
+  // The camera's calibration: given, or the one a recorded folder carries.
+  std::string calibration_path = a.calibration;
+  if (calibration_path.empty() && std::filesystem::is_directory(a.camera) &&
+      std::filesystem::exists(a.camera + "/calibration.yaml")) {
+    calibration_path = a.camera + "/calibration.yaml";
+  }
+  if (calibration_path.empty()) {
+    throw UsageError("sort: --camera " + a.camera + " needs --calibration FILE (the camera's intrinsics and its pose "
+                     "over the table; README: the camera calibration file)");
+  }
+  HardwareSetup setup;
+  setup.arm = &cfg;
+  setup.port = a.port;
+  setup.calibration = config::LoadCameraCalibration(calibration_path);
+  setup.profile = config::ResolveDetectionProfile(a.profile);
+  setup.servo_calibration = config::LoadServoCalibration(
+      a.servo_calibration.empty() ? config::ShippedServoCalibrationPath() : a.servo_calibration);
+  capture::CameraOptions camera_options;
+  camera_options.width_px = setup.calibration.width_px;
+  camera_options.height_px = setup.calibration.height_px;
+  std::unique_ptr<backend::FrameSource> camera = capture::OpenCamera(a.camera, camera_options);
+  auto* replay = dynamic_cast<capture::ReplaySource*>(camera.get());
+  std::unique_ptr<capture::RecordingSource> recorder;
+  setup.camera = camera.get();
+  if (!a.record_frames.empty()) {
+    recorder = std::make_unique<capture::RecordingSource>(camera.get(), a.record_frames);
+    config::SaveCameraCalibration(setup.calibration, a.record_frames + "/calibration.yaml");
+    setup.camera = recorder.get();
+  }
+  // The twin mirrors the arm: posed from every STATE the firmware sends.
+  std::string scene_name;
+  std::unique_ptr<sim::Twin> mirror = LoadSceneArg("sort", a.scene, a.layout, a.seed, cfg.model, &scene_name);
+  mirror->SetArmPose(sim::HomePose(cfg.model));
+  setup.mirror = mirror.get();
+
+  // --out checked now, written after the trial: a board that is not there
+  // leaves an earlier trial's results as they were.
+  std::error_code ec;
+  std::filesystem::create_directories(a.out, ec);
+  const std::string probe = a.out + "/.mearm_write_check";
+  if (!std::ofstream(probe)) throw UsageError("sort: --out " + a.out + ": cannot write there");
+  std::filesystem::remove(probe, ec);
+  std::ostream& log = a.json ? std::cerr : std::cout;
+  log << "mearm sort: backend serial on " << a.port << ", camera " << camera->name() << "\n";
+  HardwareProgress progress(log);
+  const HardwareOutcome o = RunHardwareTrial(setup, &progress);
+
+  std::ofstream routes(a.out + "/routes.csv");
+  routes << HardwareRoutesCsvHeader();
+  for (const HardwareRouteRow& row : o.rows) routes << HardwareRoutesCsvLine(row);
+  routes.close();
+  std::ofstream mirror_csv(a.out + "/mirror.csv");
+  mirror_csv << "time_s,theta1_deg,theta2_deg,theta3_deg,pitch_deg,gripper_deg,flags,s_x_cm,s_y_cm,s_z_cm\n";
+  for (const MirrorSample& m : o.mirror) {
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "%.3f,%.2f,%.2f,%.2f,%.2f,%.2f,%u,%.4f,%.4f,%.4f\n", m.time_s, m.applied_deg[0],
+                  m.applied_deg[1], m.applied_deg[2], m.applied_deg[3], m.applied_deg[4], m.flags, m.s_cm.x(),
+                  m.s_cm.y(), m.s_cm.z());
+    mirror_csv << buf;
+  }
+  mirror_csv.close();
+  Json skipped = Json::array();
+  for (const control::Skip& s : o.result.skipped) {
+    skipped.push_back({{"color", s.color}, {"x_cm", s.xy_cm.x()}, {"y_cm", s.xy_cm.y()}, {"reason", s.reason}});
+  }
+  int picks = 0;
+  for (const HardwareRouteRow& r : o.rows) picks += r.route.step == "pick";
+  const serial::LinkStats& s = o.link;
+  const Json trial = {
+      {"backend", "serial"}, {"port", a.port}, {"camera", camera->name()}, {"calibration", calibration_path},
+      {"board", {{"protocol", o.hello.protocol_version}, {"firmware", o.hello.firmware_version},
+                 {"reset_cause", o.hello.reset_cause}}},
+      {"link", {{"round_trips", s.round_trips}, {"retries", s.retries}, {"timeouts", s.timeouts}, {"nacks", s.nacks},
+                {"bad_frames", s.bad_frames}, {"states", s.states},
+                {"mean_round_trip_ms", 1e3 * s.MeanRoundTripS()}, {"max_round_trip_ms", 1e3 * s.max_round_trip_s},
+                {"board_crc_errors", o.last_state.crc_errors}, {"board_overruns", o.last_state.overrun_errors},
+                {"board_framing_errors", o.last_state.framing_errors}}},
+      {"seen_first", o.seen_first}, {"picks", picks}, {"cleared", o.cleared}, {"left_on_table", o.left_on_table},
+      {"skipped", skipped}, {"routes", o.rows.size()}, {"frames", o.result.frames},
+      {"frames_recorded", recorder ? recorder->saved() : 0},
+      {"replayed", replay ? Json(replay->recorded()) : Json(nullptr)},
+      {"replay_repeats", replay ? replay->repeats_past_end() : 0},
+      {"mirror_states", o.mirror.size()}, {"interrupted", o.interrupted}, {"wall_s", o.wall_s}};
+  std::ofstream(a.out + "/trial.json") << trial.dump(2) << "\n";
+  if (a.json) std::cout << trial.dump(2) << "\n";
+  if (o.interrupted) log << "interrupted: ESTOP sent, the servos are off until the board is reset\n";
+  if (replay && replay->repeats_past_end() > 0) {
+    log << "camera: all " << replay->recorded() << " recorded frames used; the last one was shown "
+        << replay->repeats_past_end() << " more times\n";
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "%d objects seen, %d picks, %d cleared from the table by the camera's account, %d left, %zu skipped, "
+                "%.1f s\n",
+                o.seen_first, picks, o.cleared, o.left_on_table, o.result.skipped.size(), o.wall_s);
+  log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/mirror.csv, " << a.out << "/trial.json\n";
+  return !o.interrupted && o.left_on_table == 0 && o.result.skipped.empty() ? kExitOk : kExitFailed;
+}
+
 int RunSort(const GlobalOptions& global, const SortArgs& a) {
   if (a.backend == "hil" && !HaveHilBackend()) {
     throw UsageError("sort: --backend hil is not in this build: install gcc-avr, avr-libc and libsimavr-dev, then rebuild");
   }
+  if (a.backend == "serial") return RunSerialSort(global, a);
   if (a.backend != "sim" && a.backend != "hil") {
-    throw UsageError("sort: --backend '" + a.backend + "' is not available yet (sim, hil; serial comes with the camera input)");
+    throw UsageError("sort: --backend '" + a.backend + "': sim, hil or serial");
+  }
+  if (!a.camera.empty() || !a.port.empty()) {
+    throw UsageError("sort: --camera and --port are for --backend serial (the twin renders its own camera)");
   }
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
@@ -126,6 +271,7 @@ int RunSort(const GlobalOptions& global, const SortArgs& a) {
   setup.firmware_elf = a.firmware;
   setup.servo_calibration = config::LoadServoCalibration(
       a.servo_calibration.empty() ? config::ShippedServoCalibrationPath() : a.servo_calibration);
+  setup.record_frames_dir = a.record_frames;
   if (!a.video.empty()) {
     if (mj_name2id(twin->model(), mjOBJ_CAMERA, a.video_camera.c_str()) < 0) {
       throw UsageError("sort: --video-camera '" + a.video_camera + "': the scene has no such camera");
@@ -202,9 +348,15 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--scene", a->scene, "paper12 (default), random (from --seed), or an MJCF file");
   sort->add_option("--layout", a->layout, "A layout JSON instead of a scene");
   sort->add_option("--backend", a->backend,
-                   "sim (default): the servo model drives the twin; hil: the firmware ELF in simavr over a pty drives it");
+                   "sim (default): the servo model drives the twin; hil: the firmware ELF in simavr over a pty drives it; "
+                   "serial: the Uno on --port, the table seen by --camera");
+  sort->add_option("--port", a->port, "--backend serial: the board's port (/dev/ttyACM0, or a `mearm board` pty)");
+  sort->add_option("--camera", a->camera,
+                   "--backend serial: a V4L2 camera (0, /dev/video2), a video, an image, or a folder of recorded frames");
+  sort->add_option("--record-frames", a->record_frames,
+                   "Save every frame the controller sees there (frame_NNNN.png + calibration.yaml: what --camera replays)");
   sort->add_option("--servo-calibration", a->servo_calibration,
-                   "--backend hil: degrees <-> pulse per joint (default models/mearm/servo_calibration.yaml)");
+                   "--backend hil|serial: degrees <-> pulse per joint (default models/mearm/servo_calibration.yaml)");
   sort->add_option("--firmware", a->firmware, "--backend hil: the firmware ELF (default: the build's firmware/mearm_fw.elf)");
   sort->add_option("--profile", a->profile, "Detection profile: default, paper, or a YAML file");
   sort->add_option("--servos", a->servos, "Servo model file (default models/mearm/servos.yaml)");

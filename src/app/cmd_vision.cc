@@ -22,11 +22,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// The shipped overhead camera (scenes/table.xml), for frames without a scene.
-vision::PinholeCamera ShippedCamera(int width_px, int height_px) {
-  return vision::OverheadCamera({-0.5, 44.0, 52.0}, 32.2, width_px, height_px);
-}
-
 struct RenderArgs {
   std::string scene;
   std::string layout;
@@ -105,7 +100,7 @@ int RunDetect(const DetectArgs& a) {
   const std::vector<vision::Detection> found = detector.Detect(frame);
 
   vision::LinearMapping linear;
-  vision::PinholeCamera camera = a.calibration.empty() ? ShippedCamera(frame.cols, frame.rows)
+  vision::PinholeCamera camera = a.calibration.empty() ? ShippedOverheadCamera(frame.cols, frame.rows)
                                                        : config::LoadCameraCalibration(a.calibration);
   if (a.mapping != "pinhole" && a.mapping != "linear") {
     throw UsageError("detect: --mapping '" + a.mapping + "' is not pinhole or linear");

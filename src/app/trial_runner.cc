@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "capture/frame_sources.h"
+#include "config/vision_config.h"
 #include "sim/camera.h"
 #ifdef MEARM_HAVE_HIL
 #include "hil/hil_backend.h"
@@ -70,8 +72,15 @@ TrialOutcome RunTrial(sim::Twin& twin, const TrialSetup& setup, TrialObserver* o
       setup.calibration ? *setup.calibration : sim::CameraFromModel(twin.model(), twin.data(), "overhead", 640, 480),
       errors);
   const control::SortingOptions options;
+  backend::FrameSource* frames = &camera;
+  std::unique_ptr<capture::RecordingSource> recorder;
+  if (!setup.record_frames_dir.empty()) {
+    recorder = std::make_unique<capture::RecordingSource>(&camera, setup.record_frames_dir);
+    config::SaveCameraCalibration(pinhole, setup.record_frames_dir + "/calibration.yaml");
+    frames = recorder.get();
+  }
   control::SortingController controller(
-      *arm_backend, camera, detector,
+      *arm_backend, *frames, detector,
       [&](double u, double v, Eigen::Vector2d* xy) {
         return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
       },

@@ -38,6 +38,10 @@ struct TrialSetup {
   std::string firmware_elf;  ///< "hil": default the build's firmware/mearm_fw.elf
   /// "hil": degrees ↔ pulse per joint (models/mearm/servo_calibration.yaml).
   std::array<serial::JointCalibration, backend::kServoCount> servo_calibration = serial::DefaultCalibration();
+  /// When set: every frame the controller sees saved there (frame_NNNN.png)
+  /// with the calibration it projected with (calibration.yaml), a folder
+  /// that `--camera` replays.
+  std::string record_frames_dir;
 };
 
 /// True when this build has `--backend hil` (the firmware and simavr were found).

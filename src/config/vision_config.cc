@@ -108,4 +108,19 @@ vision::PinholeCamera LoadCameraCalibration(const std::string& path) {
   return c;
 }
 
+void SaveCameraCalibration(const vision::PinholeCamera& c, const std::string& path) {
+  std::ofstream out(path);
+  out.precision(17);
+  out << "# Camera calibration: intrinsics (px) and the camera's pose in the robot base frame (cm).\n"
+      << "width_px: " << c.width_px << "\nheight_px: " << c.height_px << "\nfx_px: " << c.fx_px
+      << "\nfy_px: " << c.fy_px << "\ncx_px: " << c.cx_px << "\ncy_px: " << c.cy_px << "\ndistortion: [";
+  for (std::size_t i = 0; i < c.distortion.size(); ++i) out << (i ? ", " : "") << c.distortion[i];
+  const Eigen::Vector3d p = c.X_BC.translation();
+  out << "]\nposition_cm: [" << p.x() << ", " << p.y() << ", " << p.z() << "]\nrotation_B_C:\n";
+  const Eigen::Matrix3d R = c.X_BC.linear();
+  for (int i = 0; i < 3; ++i) out << "  - [" << R(i, 0) << ", " << R(i, 1) << ", " << R(i, 2) << "]\n";
+  out.close();
+  if (!out) throw ConfigError(path + ": cannot write the camera calibration there");
+}
+
 }  // namespace mearm::config

@@ -36,4 +36,8 @@ vision::DetectionProfile ResolveDetectionProfile(const std::string& name_or_file
 /// Throws ConfigError naming the file, line and field.
 vision::PinholeCamera LoadCameraCalibration(const std::string& path);
 
+/// Writes `camera` in the format LoadCameraCalibration reads (full
+/// precision). Throws ConfigError when the file cannot be written.
+void SaveCameraCalibration(const vision::PinholeCamera& camera, const std::string& path);
+
 }  // namespace mearm::config

@@ -11,8 +11,6 @@ namespace mearm::control {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
-// A detection this close (cm) to a skipped object is that object again.
-constexpr double kSameObjectCm = 1.5;
 
 }  // namespace
 

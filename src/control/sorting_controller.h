@@ -24,6 +24,10 @@
 
 namespace mearm::control {
 
+/// Two detections of one colour closer than this on the table are one object
+/// (a retried pick, a skipped object seen again).
+inline constexpr double kSameObjectCm = 1.5;
+
 struct SortingOptions {
   std::vector<std::string> color_order = {"red", "green", "blue"};
   /// Placement positions of `s` per colour (paper Table 2), cm, base frame.

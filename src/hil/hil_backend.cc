@@ -23,7 +23,7 @@ void HilRig::Step(double dt_s) {
   if (!to_mcu.empty()) avr_.Send(to_mcu);
   avr_.RunFor(dt_s);
   const std::vector<uint8_t> from_mcu = avr_.TakeOutput();
-  if (!from_mcu.empty()) pty_.Write(from_mcu);
+  if (!from_mcu.empty()) dropped_ += from_mcu.size() - pty_.Offer(from_mcu);
   bool fresh = false;
   for (int j = 0; j < backend::kServoCount; ++j) {
     const auto& p = avr_.pulses(j);

@@ -32,6 +32,8 @@ class HilRig : public serial::LinkClock {
   sim::SimBackend* twin_backend() { return twin_.get(); }
   /// The last pulse measured on each pin, µs (0 before the first).
   const std::array<double, backend::kServoCount>& last_pulse_us() const { return last_us_; }
+  /// Bytes from the MCU lost because nobody read the pty (no host attached).
+  std::size_t dropped_bytes() const { return dropped_; }
 
  private:
   void Step(double dt_s);
@@ -41,6 +43,7 @@ class HilRig : public serial::LinkClock {
   std::array<serial::JointCalibration, backend::kServoCount> cal_;
   std::array<double, backend::kServoCount> last_us_{};
   double step_s_ = 0.002;
+  std::size_t dropped_ = 0;
 };
 
 /// `mearm sort --backend hil`: the serial backend over the rig's pty.

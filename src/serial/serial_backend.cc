@@ -80,6 +80,7 @@ void SerialBackend::Pump(double wait_s) {
         if (p.type == MEARM_MSG_STATE && mearm_state_unpack(&p, &state_)) {
           have_state_ = true;
           ++stats_.states;
+          if (state_hook_) state_hook_(state_, clock_->Now() - t0_);
         } else {
           packets_.push_back(p);
         }
@@ -104,14 +105,21 @@ void SerialBackend::Connect() {
   port_ = std::make_unique<SerialPort>(port_path_, options_.baud);  // opening resets an Uno
   t0_ = clock_->Now();
   const double deadline = t0_ + options_.hello_timeout_s;
+  const double request_at = t0_ + options_.hello_request_s;
+  bool requested = false;
   mearm_packet p;
   for (;;) {
-    Pump(std::max(0.0, deadline - clock_->Now()));
+    const double until = requested ? deadline : std::min(deadline, request_at);
+    Pump(std::max(0.0, until - clock_->Now()));
     bool got = false;
     while (NextPacket(&p)) {
       if (mearm_hello_unpack(&p, &hello_)) got = true;
     }
     if (got) break;
+    if (!requested && clock_->Now() >= request_at) {
+      SendFrame(MEARM_MSG_HELLO, nullptr, 0);
+      requested = true;
+    }
     if (clock_->Now() >= deadline) {
       port_.reset();
       throw SerialError(port_path_ + ": the board said nothing within " + std::to_string(options_.hello_timeout_s).substr(0, 3) +
@@ -213,12 +221,16 @@ void SerialBackend::Wait(double dt_s) {
   }
 }
 
+backend::ServoDegrees SerialBackend::AppliedDegrees(const mearm_state& state) const {
+  backend::ServoDegrees deg{};
+  for (int i = 0; i < backend::kServoCount; ++i) deg[i] = cal_[i].ToDeg(state.applied_us[i]);
+  return deg;
+}
+
 backend::ServoReadback SerialBackend::Read() const {
   backend::ServoReadback r;
   r.commanded_deg = commanded_deg_;
-  for (int i = 0; i < backend::kServoCount; ++i) {
-    r.measured_deg[i] = have_state_ ? cal_[i].ToDeg(state_.applied_us[i]) : commanded_deg_[i];
-  }
+  r.measured_deg = have_state_ ? AppliedDegrees(state_) : commanded_deg_;
   r.time_s = clock_->Now() - t0_;
   return r;
 }

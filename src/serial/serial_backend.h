@@ -45,6 +45,10 @@ std::unique_ptr<LinkClock> MakeWallClock();
 struct SerialOptions {
   int baud = 115200;
   double hello_timeout_s = 3.0;  ///< the Uno resets when the port opens, then says HELLO
+  /// Still silent this long after opening (a board that did not reset: a
+  /// clone without auto-reset, or the virtual board of `mearm board`), the
+  /// host asks for HELLO. After the bootloader's ~1 s, so that it goes to the firmware.
+  double hello_request_s = 1.5;
   double ack_timeout_s = 0.1;
   int retries = 3;
   double poll_s = 0.001;         ///< how often the link is read while waiting
@@ -81,6 +85,12 @@ class SerialBackend : public backend::ArmBackend {
   const LinkStats& stats() const { return stats_; }
   /// Sends ESTOP (pulses off until the board resets).
   void EmergencyStop();
+  /// Called with every STATE as it arrives and the backend time it came
+  /// (the twin mirroring the real arm hangs here).
+  using StateHook = std::function<void(const mearm_state&, double time_s)>;
+  void SetStateHook(StateHook hook) { state_hook_ = std::move(hook); }
+  /// Degrees of each servo in a STATE's applied pulses (this backend's calibration).
+  backend::ServoDegrees AppliedDegrees(const mearm_state& state) const;
 
  private:
   void Pump(double wait_s);
@@ -104,6 +114,7 @@ class SerialBackend : public backend::ArmBackend {
   double t0_ = 0.0;
   backend::ServoDegrees commanded_deg_{};
   LinkStats stats_;
+  StateHook state_hook_;
 };
 
 /// "ok", "clamped", "not armed", … for a status byte.

@@ -127,6 +127,21 @@ Pty::~Pty() {
 
 void Pty::Write(const std::vector<uint8_t>& bytes) { WriteAll(master_, bytes, "pty " + slave_path_); }
 
+std::size_t Pty::Offer(const std::vector<uint8_t>& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = write(master_, bytes.data() + done, bytes.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;  // full (EAGAIN) or gone: the rest is lost
+    }
+  }
+  return done;
+}
+
 std::vector<uint8_t> Pty::Read() {
   std::vector<uint8_t> out;
   uint8_t buf[256];

@@ -3,6 +3,7 @@
 /// A serial port through termios (raw 8N1), and a pseudo-terminal pair for
 /// bridging a simulated UART to it. Errors name the port and the fix.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -48,6 +49,9 @@ class Pty {
   Pty& operator=(const Pty&) = delete;
   const std::string& slave_path() const { return slave_path_; }
   void Write(const std::vector<uint8_t>& bytes);
+  /// Writes what fits now and drops the rest, as a UART's bytes are lost
+  /// with nobody listening; returns how many were written.
+  std::size_t Offer(const std::vector<uint8_t>& bytes);
   std::vector<uint8_t> Read();  ///< whatever is there, never waits
 
  private:

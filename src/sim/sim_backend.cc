@@ -13,6 +13,14 @@ constexpr double kOpenHalfGapM = 0.014, kOpenDeg = 60.0;
 double GripperDegToHalfGapM(double deg) { return kOpenHalfGapM * std::clamp(deg, 0.0, kOpenDeg) / kOpenDeg; }
 double GripperHalfGapMToDeg(double half_gap_m) { return kOpenDeg * half_gap_m / kOpenHalfGapM; }
 
+ArmPose PoseFromServoDegrees(const backend::ServoDegrees& deg) {
+  ArmPose pose;
+  pose.q_rad = {deg[backend::kBase] * kDegToRad, deg[backend::kShoulder] * kDegToRad, deg[backend::kElbow] * kDegToRad};
+  pose.gripper_pitch_rad = deg[backend::kGripperPitch] * kDegToRad;
+  pose.finger_half_gap_m = GripperDegToHalfGapM(deg[backend::kGripper]);
+  return pose;
+}
+
 ArmPose HomePose(const kinematics::ArmModel& arm) {
   ArmPose p;
   p.q_rad = arm.initial_q_rad;
@@ -46,11 +54,7 @@ backend::ServoDegrees SimBackend::Send(const backend::ServoDegrees& target_deg) 
 void SimBackend::ApplyOutputs() {
   backend::ServoDegrees out = servos_.output();
   for (int i = 0; i < backend::kServoCount; ++i) out[i] += offset_deg_[i];
-  ArmPose pose;
-  pose.q_rad = {out[backend::kBase] * kDegToRad, out[backend::kShoulder] * kDegToRad, out[backend::kElbow] * kDegToRad};
-  pose.gripper_pitch_rad = out[backend::kGripperPitch] * kDegToRad;
-  pose.finger_half_gap_m = GripperDegToHalfGapM(out[backend::kGripper]);
-  twin_->SetServoTargets(pose);
+  twin_->SetServoTargets(PoseFromServoDegrees(out));
 }
 
 void SimBackend::Wait(double dt_s) {

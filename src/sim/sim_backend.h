@@ -19,6 +19,9 @@ namespace mearm::sim {
 double GripperDegToHalfGapM(double deg);
 double GripperHalfGapMToDeg(double half_gap_m);
 
+/// The twin's pose for five servo angles (θ1..θ3 DH, pitch, gripper), deg.
+ArmPose PoseFromServoDegrees(const backend::ServoDegrees& deg);
+
 /// The paper's initial pose: θ at the model's initial pose, the gripper arm
 /// up (+30°), the gripper open (60°).
 ArmPose HomePose(const kinematics::ArmModel& arm);

@@ -1,5 +1,9 @@
 // End-to-end tests of the `mearm` executable: output, JSON, files and exit codes.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -386,7 +390,7 @@ TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
 }
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
-  ExpectOneLineError(Mearm("sort --backend serial --out /tmp/x"), 2, "--backend 'serial'");
+  ExpectOneLineError(Mearm("sort --backend uno --out /tmp/x"), 2, "--backend 'uno': sim, hil or serial");
   ExpectOneLineError(Mearm("sort --servo-profile fast --out /tmp/x"), 2, "profiles.fast: no such profile");
 }
 
@@ -498,6 +502,217 @@ TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {
   ExpectOneLineError(MonteCarlo("--trials 0 --out /tmp/mc_bad"), 2, "--trials");
   ExpectOneLineError(MonteCarlo("--jobs 0 --out /tmp/mc_bad"), 2, "--jobs");
   ExpectOneLineError(MonteCarlo("--profile sloppy --out /tmp/mc_bad"), 2, "profiles.sloppy");
+}
+
+}  // namespace
+}  // namespace mearm::testing
+
+// The real-hardware path without hardware: `mearm board` (the firmware in
+// simavr on the wall clock, its UART on a pty) stands in for the Uno, and
+// frames the twin recorded stand in for the USB camera.
+namespace mearm::testing {
+namespace {
+
+// Runs `command` in a shell with a virtual board linked at `link`.
+CommandResult WithBoard(const std::string& link, const std::string& command) {
+  return RunCommand("(" + kMearm + " board --link " + link + " --seconds 150 >/dev/null 2>&1 & B=$!; " +
+                    "for i in $(seq 200); do [ -e " + link + " ] && break; sleep 0.05; done; " + command +
+                    "; rc=$?; kill $B; wait $B; exit $rc)");
+}
+
+bool HaveBoard() { return Mearm("board --seconds 0.01").exit_code == 0; }
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  double Num(std::size_t row, const std::string& column) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == column) return std::stod(rows.at(row).at(i));
+    }
+    ADD_FAILURE() << "no column " << column;
+    return 0;
+  }
+  std::string Str(std::size_t row, const std::string& column) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == column) return rows.at(row).at(i);
+    }
+    ADD_FAILURE() << "no column " << column;
+    return "";
+  }
+};
+
+Csv ReadCsv(const std::string& path) {
+  Csv csv;
+  std::istringstream in(ReadFile(path));
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream l(line);
+    while (std::getline(l, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    if (first) {
+      csv.header = cells;
+      first = false;
+    } else {
+      csv.rows.push_back(cells);
+    }
+  }
+  return csv;
+}
+
+// Two objects sorted by the twin, every frame its controller saw recorded.
+std::string RecordTwoObjectTrial(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  const std::string layout = dir + ".json";
+  std::ofstream(layout) << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
+  const CommandResult r = Mearm("sort --layout " + layout + " --record-frames " + dir + "/frames --out " + dir + "/sim");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir;
+}
+
+TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoard) {
+  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  const std::string dir = RecordTwoObjectTrial("serial_replay");
+  const std::string link = dir + "/uno";
+  const CommandResult r = WithBoard(link, kMearm + " sort --backend serial --port " + link + " --camera " + dir +
+                                              "/frames --json --out " + dir + "/hw");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json t = Json::parse(r.out);
+  EXPECT_EQ(t["backend"], "serial");
+  EXPECT_EQ(t["board"]["protocol"], 1);
+  EXPECT_EQ(t["seen_first"], 2);
+  EXPECT_EQ(t["picks"], 2);
+  EXPECT_EQ(t["cleared"], 2);  // the next frame shows each object gone
+  EXPECT_EQ(t["left_on_table"], 0);
+  EXPECT_EQ(t["routes"], 4);
+  EXPECT_EQ(t["frames"], 3);
+  EXPECT_EQ(t["replayed"], 3);
+  EXPECT_EQ(t["replay_repeats"], 0);
+  EXPECT_EQ(t["interrupted"], false);
+  EXPECT_GT(t["link"]["round_trips"].get<int>(), 250);  // the PD-PIJ path streamed, every frame acknowledged
+  EXPECT_EQ(t["link"]["nacks"], 0);
+  EXPECT_EQ(t["link"]["board_crc_errors"], 0);
+  // The same frames, the same detections: the same pick targets as the twin's trial.
+  const Csv sim = ReadCsv(dir + "/sim/routes.csv"), hw = ReadCsv(dir + "/hw/routes.csv");
+  ASSERT_EQ(sim.rows.size(), 4u);
+  ASSERT_EQ(hw.rows.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(hw.Str(i, "step"), sim.Str(i, "step"));
+    EXPECT_EQ(hw.Str(i, "color"), sim.Str(i, "color"));
+    EXPECT_NEAR(hw.Num(i, "target_x_cm"), sim.Num(i, "target_x_cm"), 1e-3);
+    EXPECT_NEAR(hw.Num(i, "target_y_cm"), sim.Num(i, "target_y_cm"), 1e-3);
+    EXPECT_LT(hw.Num(i, "cmd_err_xyz_cm"), 0.1);  // IK converged, 0.1° servo steps
+    // At each route's end the firmware applies what was commanded (the slew has caught up) ...
+    EXPECT_NEAR(hw.Num(i, "applied_theta1_deg"), hw.Num(i, "cmd_theta1_deg"), 0.15);
+    EXPECT_NEAR(hw.Num(i, "applied_theta3_deg"), hw.Num(i, "cmd_theta3_deg"), 0.15);
+    // ... and the twin, mirroring STATE, has `s` there too.
+    EXPECT_NEAR(hw.Num(i, "twin_x_cm"), hw.Num(i, "cmd_x_cm"), 0.1);
+    EXPECT_NEAR(hw.Num(i, "twin_z_cm"), hw.Num(i, "cmd_z_cm"), 0.1);
+  }
+  EXPECT_EQ(hw.Str(0, "cleared"), "1");
+  EXPECT_EQ(hw.Str(1, "cleared"), "");  // a place
+  const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
+  EXPECT_EQ(static_cast<int>(mirror.rows.size()), t["mirror_states"].get<int>());
+  EXPECT_GT(mirror.rows.size(), 200u);  // a STATE every 100 ms through a ~30 s trial
+}
+
+TEST(CliSortSerial, CtrlCSendsEmergencyStop) {
+  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  const std::string dir = RecordTwoObjectTrial("serial_estop");
+  const std::string link = dir + "/uno";
+  const CommandResult r = WithBoard(link, kMearm + " sort --backend serial --port " + link + " --camera " + dir +
+                                              "/frames --out " + dir + "/hw & S=$!; sleep 5; kill -INT $S; wait $S");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.out.find("interrupted: ESTOP sent"), std::string::npos) << r.out;
+  const Json t = Json::parse(ReadFile(dir + "/hw/trial.json"));
+  EXPECT_EQ(t["interrupted"], true);
+  EXPECT_LT(t["routes"].get<int>(), 4);
+  const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
+  ASSERT_FALSE(mirror.rows.empty());
+  EXPECT_EQ(static_cast<int>(mirror.Num(mirror.rows.size() - 1, "flags")) & 8, 8);  // the board reports ESTOP
+}
+
+TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
+  ExpectOneLineError(Mearm("sort --backend serial --camera 0"), 2, "--backend serial needs --port");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyACM0"), 2, "--backend serial needs --camera");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera 0"), 2, "needs --calibration FILE");
+  const std::string cam = ::testing::TempDir() + "/serial_cam.yaml";
+  std::ofstream(cam) << "width_px: 640\nheight_px: 480\nfx_px: 831.5\nfy_px: 831.5\ncx_px: 319.5\ncy_px: 239.5\n"
+                        "position_cm: [-0.5, 44, 52]\nlook_down: true\n";
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera 93 --calibration " + cam), 1,
+                     "/dev/video93: no such device");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera /nonexistent/frames --calibration " + cam),
+                     1, "/nonexistent/frames: no such file or folder");
+  // A 320x240 recording for a 640x480 calibration.
+  const std::string small = ::testing::TempDir() + "/serial_small";
+  std::filesystem::create_directories(small);
+  {
+    std::ofstream ppm(small + "/frame_0000.ppm", std::ios::binary);
+    ppm << "P6\n320 240\n255\n" << std::string(320 * 240 * 3, '\x60');
+  }
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + small + " --calibration " + cam), 1,
+                     "frames are 320x240, the camera calibration is for 640x480");
+  const std::string one = ::testing::TempDir() + "/serial_one";
+  std::filesystem::create_directories(one);
+  ASSERT_EQ(Mearm("render --out " + one + "/frame_0000.png").exit_code, 0);
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam), 1,
+                     "/dev/ttyNOPE9: no such port");
+  ExpectOneLineError(Mearm("sort --camera 0"), 2, "--camera and --port are for --backend serial");
+  ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --errors paper"), 2, "--errors");
+}
+
+}  // namespace
+}  // namespace mearm::testing
+
+namespace mearm::testing {
+namespace {
+
+// The pose of the twin's overhead camera, recovered from a rendered frame of
+// paper12 and a guess 4 cm off, as a user would with their own camera.
+TEST(CliCalibrateCamera, ThePoseOfTheOverheadCameraIsFoundFromAFrameOfPaper12) {
+  const std::string dir = ::testing::TempDir() + "/calibrate_camera";
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(Mearm("render --scene paper12 --out " + dir + "/table.png").exit_code, 0);
+  std::ofstream(dir + "/guess.yaml") << "width_px: 640\nheight_px: 480\nfx_px: 831.5\nfy_px: 831.5\ncx_px: 319.5\n"
+                                        "cy_px: 239.5\nposition_cm: [2.5, 41.0, 54]\nlook_down: true\n";
+  const CommandResult r = Mearm("calibrate-camera --camera " + dir + "/table.png --guess " + dir +
+                                "/guess.yaml --json --out " + dir + "/camera.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["pose"]["matched"], 12);
+  EXPECT_LT(j["pose"]["max_table_error_cm"].get<double>(), 0.05);
+  EXPECT_NEAR(j["pose"]["position_cm"][0].get<double>(), -0.5, 0.2);  // scenes/table.xml's camera
+  EXPECT_NEAR(j["pose"]["position_cm"][1].get<double>(), 44.0, 0.2);
+  EXPECT_NEAR(j["pose"]["position_cm"][2].get<double>(), 52.0, 0.3);
+  // The file it wrote projects the frame's objects onto their places.
+  const Json d = Json::parse(Mearm("detect " + dir + "/table.png --json --calibration " + dir + "/camera.yaml").out);
+  const Json layout = Json::parse(ReadFile(kSource + "/scenes/paper12.json"));
+  ASSERT_EQ(d["objects"].size(), 12u);
+  for (const Json& o : d["objects"]) {
+    double nearest = 1e9;
+    for (const Json& k : layout["objects"]) {
+      if (k["color"] != o["color"]) continue;
+      nearest = std::min(nearest, std::hypot(k["x_cm"].get<double>() - o["x_cm"].get<double>(),
+                                             k["y_cm"].get<double>() - o["y_cm"].get<double>()));
+    }
+    EXPECT_LT(nearest, 0.1) << o.dump();
+  }
+}
+
+TEST(CliCalibrateCamera, BadInputIsNamed) {
+  ExpectOneLineError(Mearm("calibrate-camera --out /tmp/x.yaml"), 2, "give --chessboard DIR");
+  ExpectOneLineError(Mearm("calibrate-camera --chessboard /tmp --corners 9by6 --out /tmp/x.yaml"), 2, "--corners '9by6'");
+  const std::string dir = ::testing::TempDir() + "/calibrate_camera_bad";
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(Mearm("render --scene paper12 --out " + dir + "/table.png").exit_code, 0);
+  std::ofstream(dir + "/elsewhere.json") << R"({"objects": [{"color": "red", "x_cm": 30, "y_cm": 20},
+    {"color": "green", "x_cm": 32, "y_cm": 22}, {"color": "blue", "x_cm": 34, "y_cm": 20}, {"color": "red", "x_cm": 30, "y_cm": 25}]})";
+  ExpectOneLineError(Mearm("calibrate-camera --camera " + dir + "/table.png --layout " + dir + "/elsewhere.json --out " +
+                           dir + "/x.yaml"),
+                     2, "0 of 4 known objects matched");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.yaml"));
 }
 
 }  // namespace

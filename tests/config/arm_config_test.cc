@@ -162,6 +162,28 @@ look_down: true
   EXPECT_DOUBLE_EQ(c.X_BC.linear()(2, 2), -1);
 }
 
+TEST(CameraCalibrationFile, SavedFilesLoadBackExactly) {
+  vision::PinholeCamera c;
+  c.width_px = 800;
+  c.height_px = 600;
+  c.fx_px = 812.345678901234;
+  c.fy_px = 809.5;
+  c.cx_px = 401.25;
+  c.cy_px = 297.75;
+  c.distortion = {-0.12, 0.034, 0.001, -0.002, 0.0005};
+  c.X_BC = Eigen::Translation3d(-0.7, 43.2, 51.9) * Eigen::AngleAxisd(3.1, Eigen::Vector3d(0.01, 1, 0.02).normalized());
+  const std::string path = ::testing::TempDir() + "/saved_cam.yaml";
+  SaveCameraCalibration(c, path);
+  const vision::PinholeCamera back = LoadCameraCalibration(path);
+  EXPECT_EQ(back.width_px, 800);
+  EXPECT_EQ(back.height_px, 600);
+  EXPECT_DOUBLE_EQ(back.fx_px, c.fx_px);
+  EXPECT_DOUBLE_EQ(back.cy_px, c.cy_px);
+  for (int i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(back.distortion[i], c.distortion[i]);
+  EXPECT_LT((back.X_BC.matrix() - c.X_BC.matrix()).norm(), 1e-12);
+  EXPECT_THROW(SaveCameraCalibration(c, "/nonexistent_dir/cam.yaml"), ConfigError);
+}
+
 TEST(CameraCalibrationFile, MissingAndBadFieldsAreNamed) {
   auto error = [](const std::string& text) {
     try {

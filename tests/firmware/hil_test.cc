@@ -3,6 +3,8 @@
 // user meets (a missing port, a silent board).
 #include "hil/hil_backend.h"
 
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "serial/serial_port.h"
@@ -39,6 +41,46 @@ TEST(Hil, TheSerialBackendDrivesTheFirmwareOverAPty) {
   EXPECT_LT(link.stats().max_round_trip_s, 0.01);
   link.Disarm();
   EXPECT_FALSE(link.armed());
+}
+
+TEST(Hil, ABoardThatDidNotResetOnOpenIsAskedForHello) {
+  // A board already running (a clone without auto-reset, `mearm board`):
+  // its boot HELLO went out before the port was opened, and opening flushes it.
+  HilRig rig(MEARM_FIRMWARE_ELF, nullptr, {}, serial::DefaultCalibration());
+  rig.Sleep(0.5);
+  {
+    serial::SerialBackend first(rig.port(), serial::DefaultCalibration(), {}, &rig);
+    first.Connect();
+    EXPECT_GT(rig.Now(), 0.5 + 1.5 - 1e-3);  // asked after 1.5 s of silence ...
+    EXPECT_LT(rig.Now(), 0.5 + 1.5 + 0.02);  // ... and answered at once
+    EXPECT_EQ(first.hello().firmware_version, 0x0100);
+    first.Arm({90, 90, -90, 0, 30});
+    first.Wait(0.2);
+    first.Disarm();
+  }
+  // The next host on the same board: asked again, answered again.
+  serial::SerialBackend second(rig.port(), serial::DefaultCalibration(), {}, &rig);
+  const double opened = rig.Now();
+  second.Connect();
+  EXPECT_NEAR(rig.Now() - opened, 1.5, 0.02);
+  EXPECT_EQ(second.hello().protocol_version, MEARM_PROTOCOL_VERSION);
+}
+
+TEST(Hil, EveryStateReachesTheHookWithTheAppliedPulsesInDegrees) {
+  HilRig rig(MEARM_FIRMWARE_ELF, nullptr, {}, serial::DefaultCalibration());
+  serial::SerialBackend link(rig.port(), serial::DefaultCalibration(), {}, &rig);
+  std::vector<std::pair<double, backend::ServoDegrees>> seen;
+  link.SetStateHook([&](const mearm_state& state, double t_s) { seen.emplace_back(t_s, link.AppliedDegrees(state)); });
+  link.Connect();
+  link.Arm({100, 80, -100, 10, 40});
+  link.Wait(1.0);
+  // A STATE every 100 ms (5 servo frames) while there is a target.
+  EXPECT_GE(seen.size(), 9u);
+  EXPECT_LE(seen.size(), 11u);
+  EXPECT_EQ(static_cast<int>(seen.size()), link.stats().states);
+  for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_NEAR(seen[i].first - seen[i - 1].first, 0.1, 0.005);
+  const backend::ServoDegrees expect = {100, 80, -100, 10, 40};
+  for (int j = 0; j < backend::kServoCount; ++j) EXPECT_NEAR(seen.back().second[j], expect[j], 0.05) << "joint " << j;
 }
 
 TEST(Hil, AMissingPortAndASilentBoardAreNamed) {
