@@ -9,9 +9,9 @@
 
 #include "app/cli_common.h"
 #include "app/hardware_trial.h"
-#include "capture/frame_sources.h"
 #include "app/scene_arg.h"
 #include "app/trial_runner.h"
+#include "capture/frame_sources.h"
 #include "config/error_config.h"
 #include "config/servo_calibration.h"
 #include "config/servo_config.h"
@@ -82,6 +82,12 @@ class VideoRecorder {
   int frames_ = 0;
 };
 
+std::string SkipLine(const control::Skip& s) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "  skipped %s at (%.2f, %.2f) cm: ", s.color.c_str(), s.xy_cm.x(), s.xy_cm.y());
+  return buf + s.reason + "\n";
+}
+
 // Progress lines: on stdout, or on stderr when stdout carries JSON.
 class Progress : public TrialObserver {
  public:
@@ -95,11 +101,7 @@ class Progress : public TrialObserver {
     out_ << buf << std::flush;
   }
   void OnMissedPick(int object) override { out_ << "  object " << object << ": not picked\n"; }
-  void OnSkip(const control::Skip& s) override {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "  skipped %s at (%.2f, %.2f) cm: ", s.color.c_str(), s.xy_cm.x(), s.xy_cm.y());
-    out_ << buf << s.reason << "\n";
-  }
+  void OnSkip(const control::Skip& s) override { out_ << SkipLine(s); }
 
  private:
   std::ostream& out_;
@@ -121,11 +123,7 @@ class HardwareProgress : public HardwareObserver {
   void OnCleared(const HardwareRouteRow& row) override {
     if (!row.cleared) out_ << "  object " << row.route.object << ": still on the table in the next frame\n";
   }
-  void OnSkip(const control::Skip& s) override {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "  skipped %s at (%.2f, %.2f) cm: ", s.color.c_str(), s.xy_cm.x(), s.xy_cm.y());
-    out_ << buf << s.reason << "\n";
-  }
+  void OnSkip(const control::Skip& s) override { out_ << SkipLine(s); }
 
  private:
   std::ostream& out_;
@@ -137,7 +135,7 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
   if (a.camera.empty()) {
     throw UsageError("sort: --backend serial needs --camera (a camera index like 0, a video, an image, or a folder of frames)");
   }
-  if (!a.video.empty()) throw UsageError("sort: --video records the twin's physics: not with --backend serial (mirror.csv has the twin's poses)");
+  if (!a.video.empty() && !(a.video_fps > 0 && a.video_fps <= 100)) throw UsageError("sort: --video-fps must be in (0, 100]");
   if (a.errors != "nominal" || !a.errors_file.empty()) {
     throw UsageError("sort: --errors draws the twin's errors: the real arm brings its own (not with --backend serial)");
   }
@@ -171,11 +169,25 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
     config::SaveCameraCalibration(setup.calibration, a.record_frames + "/calibration.yaml");
     setup.camera = recorder.get();
   }
-  // The twin mirrors the arm: posed from every STATE the firmware sends.
-  std::string scene_name;
-  std::unique_ptr<sim::Twin> mirror = LoadSceneArg("sort", a.scene, a.layout, a.seed, cfg.model, &scene_name);
+  // The twin mirrors the arm: posed from every STATE the firmware sends. Its
+  // cell is empty (the real objects are where the camera sees them), unless
+  // --scene or --layout gives one.
+  std::string scene_name = "empty cell";
+  std::unique_ptr<sim::Twin> mirror =
+      a.scene.empty() && a.layout.empty() ? sim::LoadLayoutScene(sim::Layout{}, "mirror")
+                                          : LoadSceneArg("sort", a.scene, a.layout, a.seed, cfg.model, &scene_name);
   mirror->SetArmPose(sim::HomePose(cfg.model));
   setup.mirror = mirror.get();
+  std::unique_ptr<sim::OffscreenRenderer> renderer;
+  cv::VideoWriter video;
+  if (!a.video.empty()) {  // the mirror's poses, rendered after the trial (the link's timing untouched)
+    if (mj_name2id(mirror->model(), mjOBJ_CAMERA, a.video_camera.c_str()) < 0) {
+      throw UsageError("sort: --video-camera '" + a.video_camera + "': the scene has no such camera");
+    }
+    renderer = std::make_unique<sim::OffscreenRenderer>(mirror->model(), 640, 480);
+    video.open(a.video, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 10.0, cv::Size(640, 480));
+    if (!video.isOpened()) throw UsageError("sort: --video " + a.video + ": OpenCV cannot write an MP4 there");
+  }
 
   // --out checked now, written after the trial: a board that is not there
   // leaves an earlier trial's results as they were.
@@ -203,6 +215,15 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
     mirror_csv << buf;
   }
   mirror_csv.close();
+  // One frame per STATE (10 a second): the video runs at the arm's own pace.
+  int video_frames = 0;
+  for (const MirrorSample& m : o.mirror) {
+    if (!renderer) break;
+    mirror->SetArmPose(sim::PoseFromServoDegrees(m.applied_deg));
+    video.write(renderer->RenderBgr(mirror->model(), mirror->data(), a.video_camera));
+    ++video_frames;
+  }
+  video.release();
   Json skipped = Json::array();
   for (const control::Skip& s : o.result.skipped) {
     skipped.push_back({{"color", s.color}, {"x_cm", s.xy_cm.x()}, {"y_cm", s.xy_cm.y()}, {"reason", s.reason}});
@@ -224,10 +245,17 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
       {"frames_recorded", recorder ? recorder->saved() : 0},
       {"replayed", replay ? Json(replay->recorded()) : Json(nullptr)},
       {"replay_repeats", replay ? replay->repeats_past_end() : 0},
-      {"mirror_states", o.mirror.size()}, {"interrupted", o.interrupted}, {"wall_s", o.wall_s}};
+      {"mirror_states", o.mirror.size()}, {"mirror_scene", scene_name},
+      {"video", a.video.empty() ? Json(nullptr) : Json(a.video)}, {"video_frames", video_frames},
+      {"interrupted", o.interrupted},
+      {"error", o.error.empty() ? Json(nullptr) : Json(o.error)}, {"wall_s", o.wall_s}};
   std::ofstream(a.out + "/trial.json") << trial.dump(2) << "\n";
   if (a.json) std::cout << trial.dump(2) << "\n";
   if (o.interrupted) log << "interrupted: ESTOP sent, the servos are off until the board is reset\n";
+  if (!o.error.empty()) {
+    std::cerr << "mearm: error: " << o.error << " (the trial so far: " << a.out << "/routes.csv, trial.json)\n";
+    return kExitFailed;
+  }
   if (replay && replay->repeats_past_end() > 0) {
     log << "camera: all " << replay->recorded() << " recorded frames used; the last one was shown "
         << replay->repeats_past_end() << " more times\n";
@@ -237,7 +265,9 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
                 "%d objects seen, %d picks, %d cleared from the table by the camera's account, %d left, %zu skipped, "
                 "%.1f s\n",
                 o.seen_first, picks, o.cleared, o.left_on_table, o.result.skipped.size(), o.wall_s);
-  log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/mirror.csv, " << a.out << "/trial.json\n";
+  log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/mirror.csv, " << a.out << "/trial.json";
+  if (video_frames) log << ", " << a.video << " (the twin mirroring the arm, " << video_frames << " frames)";
+  log << "\n";
   return !o.interrupted && o.left_on_table == 0 && o.result.skipped.empty() ? kExitOk : kExitFailed;
 }
 
@@ -368,7 +398,8 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--out", a->out, "Folder for routes.csv and trial.json (default sort_out)");
   sort->add_option("--calibration", a->calibration,
                    "Camera calibration YAML for the projection (default: the scene's overhead camera)");
-  sort->add_option("--video", a->video, "Also record the trial as an MP4 (rendered offscreen)");
+  sort->add_option("--video", a->video,
+                   "Also record the trial as an MP4 (rendered offscreen; --backend serial: the twin mirroring the arm)");
   sort->add_option("--video-camera", a->video_camera, "Scene camera for --video (default perspective)");
   sort->add_option("--video-fps", a->video_fps, "Frames per simulated second for --video (default 10)");
   sort->add_flag("--no-sleep", a->no_sleep,

@@ -176,6 +176,9 @@ HardwareOutcome RunHardwareTrial(const HardwareSetup& setup, HardwareObserver* o
       out.result = controller.Run(&recorder);
     } catch (const Interrupted&) {
       out.interrupted = true;
+    } catch (const backend::BackendError& e) {
+      if (out.rows.empty() && out.mirror.empty()) throw;  // nothing began: nothing to keep
+      out.error = e.what();
     }
   }
   out.link = link.stats();

@@ -66,6 +66,9 @@ struct HardwareOutcome {
   std::vector<MirrorSample> mirror;
   double wall_s = 0.0;
   bool interrupted = false;  ///< Ctrl-C: ESTOP was sent
+  /// The link or the camera failed after the trial had begun (a board
+  /// unplugged): why. What came before is kept.
+  std::string error;
 };
 
 struct HardwareObserver {
@@ -76,7 +79,9 @@ struct HardwareObserver {
 };
 
 /// Runs the trial. SIGINT/SIGTERM while it runs send ESTOP (pulses stop) and
-/// end it with `interrupted`. Throws BackendError (serial or camera) with the reason.
+/// end it with `interrupted`. Throws BackendError (serial or camera) with the
+/// reason when it fails before the first route or STATE; later, the outcome
+/// keeps what came before and says why in `error`.
 HardwareOutcome RunHardwareTrial(const HardwareSetup& setup, HardwareObserver* observer = nullptr);
 
 /// routes.csv of a hardware trial: header and one line per row.

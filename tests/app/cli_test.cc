@@ -577,7 +577,7 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
   const std::string dir = RecordTwoObjectTrial("serial_replay");
   const std::string link = dir + "/uno";
   const CommandResult r = WithBoard(link, kMearm + " sort --backend serial --port " + link + " --camera " + dir +
-                                              "/frames --json --out " + dir + "/hw");
+                                              "/frames --json --out " + dir + "/hw --video " + dir + "/mirror.mp4");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json t = Json::parse(r.out);
   EXPECT_EQ(t["backend"], "serial");
@@ -616,22 +616,49 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
   const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
   EXPECT_EQ(static_cast<int>(mirror.rows.size()), t["mirror_states"].get<int>());
   EXPECT_GT(mirror.rows.size(), 200u);  // a STATE every 100 ms through a ~30 s trial
+  // The mirror, rendered: one frame per STATE.
+  EXPECT_EQ(t["video_frames"], t["mirror_states"]);
+  EXPECT_EQ(t["mirror_scene"], "empty cell");
+  EXPECT_GT(std::filesystem::file_size(dir + "/mirror.mp4"), 10000u);
 }
 
 TEST(CliSortSerial, CtrlCSendsEmergencyStop) {
   if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
   const std::string dir = RecordTwoObjectTrial("serial_estop");
   const std::string link = dir + "/uno";
-  const CommandResult r = WithBoard(link, kMearm + " sort --backend serial --port " + link + " --camera " + dir +
-                                              "/frames --out " + dir + "/hw & S=$!; sleep 5; kill -INT $S; wait $S");
+  // Ctrl-C once the first route has ended (the arm is lowering the gripper).
+  const std::string log = dir + "/sort.log";
+  const CommandResult r = WithBoard(
+      link, "(" + kMearm + " sort --backend serial --port " + link + " --camera " + dir + "/frames --out " + dir +
+                "/hw > " + log + " 2>&1 & S=$!; for i in $(seq 600); do grep -q 'object  0' " + log +
+                " && break; sleep 0.1; done; kill -INT $S; wait $S; rc=$?; cat " + log + "; exit $rc)");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.out.find("interrupted: ESTOP sent"), std::string::npos) << r.out;
   const Json t = Json::parse(ReadFile(dir + "/hw/trial.json"));
   EXPECT_EQ(t["interrupted"], true);
+  EXPECT_GE(t["routes"].get<int>(), 1);
   EXPECT_LT(t["routes"].get<int>(), 4);
   const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
   ASSERT_FALSE(mirror.rows.empty());
   EXPECT_EQ(static_cast<int>(mirror.Num(mirror.rows.size() - 1, "flags")) & 8, 8);  // the board reports ESTOP
+}
+
+// The board unplugged mid-trial: one line says so, and the routes so far are kept.
+TEST(CliSortSerial, ABoardLostMidTrialIsNamedAndTheTrialSoFarKept) {
+  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  const std::string dir = RecordTwoObjectTrial("serial_unplugged");
+  const std::string link = dir + "/uno", log = dir + "/sort.log", err = dir + "/sort.err";
+  const CommandResult r = RunCommand(
+      "(" + kMearm + " board --link " + link + " --seconds 150 >/dev/null 2>&1 & B=$!; for i in $(seq 200); do [ -e " +
+      link + " ] && break; sleep 0.05; done; " + kMearm + " sort --backend serial --port " + link + " --camera " + dir +
+      "/frames --out " + dir + "/hw > " + log + " 2> " + err + " & S=$!; for i in $(seq 600); do grep -q 'object  0' " +
+      log + " && break; sleep 0.1; done; kill $B; wait $S; rc=$?; cat " + err + " >&2; exit $rc)");
+  ExpectOneLineError(r, 1, "(the trial so far: ");
+  EXPECT_TRUE(r.err.find("went away") != std::string::npos || r.err.find("no answer") != std::string::npos) << r.err;
+  const Json t = Json::parse(ReadFile(dir + "/hw/trial.json"));
+  EXPECT_FALSE(t["error"].is_null());
+  EXPECT_GE(t["routes"].get<int>(), 1);
+  EXPECT_GE(ReadCsv(dir + "/hw/routes.csv").rows.size(), 1u);
 }
 
 TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
