@@ -75,10 +75,16 @@ static uint8_t tx_seq;
 #define SERVO_PINS 0x7Cu
 #define SERVO_BIT(c) ((uint8_t)(1u << (2 + (c))))
 
-/* Every edge is the first thing the ISR does, from a value made ready by the
- * last one: each pulse is exactly its compare interval, whatever the ISR's
- * latency. */
+/* Every edge is written a fixed EDGE_DELAY_TICKS after its compare match
+ * (TCNT1 restarts from 0 at the match, so it counts the time since), from a
+ * value made ready by the last one: however long another interrupt kept
+ * this one waiting (the UART's, at most about 3 us with the prologue), every
+ * edge is late by the same amount and each pulse is exactly its compare
+ * interval, to a tick (0.5 us). */
+#define EDGE_DELAY_TICKS 12u /* 6 us */
 ISR(TIMER1_COMPA_vect) {
+  while (TCNT1L < EDGE_DELAY_TICKS) {
+  }
   PORTD = (uint8_t)((PORTD & (uint8_t)~SERVO_PINS) | next_bits);
   if (++channel < MEARM_JOINTS) { /* pulse `channel` has just begun */
     const uint16_t ticks = (uint16_t)(applied_us[channel] * 2u);
@@ -124,10 +130,38 @@ ISR(USART_RX_vect) {
   else rx_overflow = 1;
 }
 
+/* Transmit ring: send() queues and returns, the UDRE interrupt drains it,
+ * so a 38-byte STATE (3.3 ms on the wire) never keeps the loop from taking
+ * the next received frame. */
+#define TX_RING 128u /* a power of two: three STATEs */
+static volatile uint8_t tx_buf[TX_RING];
+static volatile uint8_t tx_head, tx_tail; /* head: the loop's next write; tail: the interrupt's next byte */
+
+/* Interrupts back on at once, and left on to the end (the epilogue too): a
+ * servo edge never waits behind a byte. The UDRE interrupt is off while the
+ * byte is written; turned back on it may enter again at once, but only once
+ * (the data register is then full). The loop never runs inside an interrupt,
+ * so tx_head is stable here. */
+ISR(USART_UDRE_vect) {
+  UCSR0B &= (uint8_t)~(1u << UDRIE0);
+  sei();
+  const uint8_t t = tx_tail;
+  UDR0 = tx_buf[t];
+  const uint8_t next = (uint8_t)((t + 1u) & (TX_RING - 1u));
+  tx_tail = next;
+  if (next != tx_head) UCSR0B |= (uint8_t)(1u << UDRIE0);
+}
+
 static void uart_put(uint8_t b) {
-  while (!(UCSR0A & (1u << UDRE0))) {
+  const uint8_t h = tx_head;
+  const uint8_t next = (uint8_t)((h + 1u) & (TX_RING - 1u));
+  while (next == tx_tail) { /* full: the interrupt is draining it */
   }
-  UDR0 = b;
+  tx_buf[h] = b;
+  cli();
+  tx_head = next;
+  UCSR0B |= (uint8_t)(1u << UDRIE0);
+  sei();
 }
 
 static void send(uint8_t type, const uint8_t* payload, uint8_t length) {

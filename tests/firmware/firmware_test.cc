@@ -1,6 +1,7 @@
 // The Uno firmware, the real ELF in simavr, asserted in simulated time:
 // handshake, no pulses before ARM, clamping, slew, hold and detach on link
 // loss, the watchdog, error counters.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -125,6 +126,38 @@ TEST(Firmware, ArmedPulsesAreTheCommandedWidthsEvery20Ms) {
     ASSERT_GE(p.size(), 9u) << j;
     for (const Pulse& q : p) EXPECT_NEAR(q.width_us, expected[j], 1.0) << j;
     EXPECT_NEAR(p.back().rise_s - p[p.size() - 2].rise_s, 0.020, 2e-6) << j;
+  }
+}
+
+// Frames back to back at the wire's full rate: every one answered, none
+// dropped while a STATE goes out (the transmit ring), and the pulses keep
+// their widths to a quarter of a microsecond with the UART busy both ways.
+TEST(Firmware, FramesStreamedBackToBackAreAllAnsweredAndThePulsesKeepTheirWidths) {
+  Link link;
+  link.Run(0.02);
+  link.SetJoints({1000, 1250, 1500, 1750, 2000});
+  link.Send(MEARM_MSG_ARM);
+  link.Run(0.1);
+  link.sim.ClearPulses();
+  const uint8_t first = link.seq;
+  for (int i = 0; i < 150; ++i) link.SetJoints({1000, 1250, 1500, 1750, 2000});  // 2.6 kB: 0.22 s on the wire
+  const auto ps = link.Run(0.35);
+  std::vector<bool> acked(150, false);
+  for (const mearm_packet& p : ps) {
+    mearm_ack a;
+    if (p.type == MEARM_MSG_ACK && mearm_ack_unpack(&p, &a)) acked[static_cast<uint8_t>(a.seq - first)] = true;
+  }
+  EXPECT_EQ(std::count(acked.begin(), acked.end(), true), 150);
+  mearm_state s{};
+  ASSERT_TRUE(mearm_state_unpack(Link::Last(ps, MEARM_MSG_STATE), &s));
+  EXPECT_EQ(s.overrun_errors, 0);
+  EXPECT_EQ(s.framing_errors, 0);
+  EXPECT_EQ(link.bad_frames, 0);
+  const double expected[] = {1000, 1250, 1500, 1750, 2000};
+  for (int j = 0; j < 5; ++j) {
+    const auto& p = link.sim.pulses(j);
+    ASSERT_GE(p.size(), 16u) << j;
+    for (const Pulse& q : p) EXPECT_NEAR(q.width_us, expected[j], 0.25) << j;  // two CPU cycles
   }
 }
 
