@@ -188,7 +188,8 @@ IntrinsicsFit CalibrateIntrinsics(const std::vector<cv::Mat>& views, cv::Size in
   cv::Mat K, dist;
   std::vector<cv::Mat> rvecs, tvecs;
   IntrinsicsFit fit;
-  fit.rms_reprojection_px = cv::calibrateCamera(object, image, size, K, dist, rvecs, tvecs);
+  // k3 held at 0, as for any lens short of a fisheye: free, it trades against the centre and k1.
+  fit.rms_reprojection_px = cv::calibrateCamera(object, image, size, K, dist, rvecs, tvecs, cv::CALIB_FIX_K3);
   fit.views_used = static_cast<int>(image.size());
   fit.camera.width_px = size.width;
   fit.camera.height_px = size.height;

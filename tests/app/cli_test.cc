@@ -8,9 +8,11 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include <gtest/gtest.h>
 
+#include "../support/chessboard.h"
 #include "../support/run_command.h"
 
 namespace mearm::testing {
@@ -661,6 +663,26 @@ TEST(CliSortSerial, ABoardLostMidTrialIsNamedAndTheTrialSoFarKept) {
   EXPECT_GE(ReadCsv(dir + "/hw/routes.csv").rows.size(), 1u);
 }
 
+// `mearm calibrate --backend serial` on the virtual board: the board's STATE
+// reports each commanded pulse as applied once the slew has caught up.
+TEST(CliSortSerial, CalibrateMovesOneJointOfTheBoard) {
+  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  const std::string dir = ::testing::TempDir() + "/calibrate_serial";
+  std::filesystem::create_directories(dir);
+  const CommandResult r = WithBoard(dir + "/uno", kMearm + " calibrate --backend serial --port " + dir +
+                                                      "/uno --joint base --from 60 --to 120 --step 30 --dwell 0.5 --out " +
+                                                      dir + "/base.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Csv csv = ReadCsv(dir + "/base.csv");
+  ASSERT_EQ(csv.rows.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double cmd = 60 + 30.0 * static_cast<double>(i);
+    EXPECT_EQ(csv.Num(i, "command_deg"), cmd);
+    EXPECT_NEAR(csv.Num(i, "pulse_us"), 1500 + 10 * (cmd - 90), 0.5);
+    EXPECT_NEAR(csv.Num(i, "measured_deg"), cmd, 0.05);  // from the board's STATE
+  }
+}
+
 TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
   ExpectOneLineError(Mearm("sort --backend serial --camera 0"), 2, "--backend serial needs --port");
   ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyACM0"), 2, "--backend serial needs --camera");
@@ -726,6 +748,35 @@ TEST(CliCalibrateCamera, ThePoseOfTheOverheadCameraIsFoundFromAFrameOfPaper12) {
     }
     EXPECT_LT(nearest, 0.1) << o.dump();
   }
+}
+
+// The whole workflow: chessboard views for the intrinsics, then one frame of
+// paper12 for the pose, into one file.
+TEST(CliCalibrateCamera, ChessboardThenTableGivesTheOverheadCamera) {
+  const std::string dir = ::testing::TempDir() + "/calibrate_camera_board";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/boards");
+  // The twin's overhead camera: fovy 32.2 deg at 640x480, no distortion.
+  const double f = 240.0 / std::tan(32.2 / 2 * 3.14159265358979323846 / 180);
+  const cv::Mat K = (cv::Mat_<double>(3, 3) << f, 0, 319.5, 0, f, 239.5, 0, 0, 1);
+  const cv::Mat no_distortion = cv::Mat::zeros(1, 5, CV_64F);
+  int i = 0;
+  for (const auto& [r, t] : ChessboardPoses()) {
+    cv::imwrite(dir + "/boards/view" + std::to_string(i++) + ".png", ChessboardView(K, no_distortion, r, t));
+  }
+  ASSERT_EQ(Mearm("render --scene paper12 --out " + dir + "/table.png").exit_code, 0);
+  const CommandResult r = Mearm("calibrate-camera --chessboard " + dir + "/boards --corners 9x6 --square-cm 2.5 --camera " +
+                                dir + "/table.png --json --out " + dir + "/camera.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json j = Json::parse(r.out);
+  EXPECT_EQ(j["intrinsics"]["views_used"], 8);
+  EXPECT_NEAR(j["intrinsics"]["fx_px"].get<double>(), f, 0.01 * f);
+  EXPECT_NEAR(j["intrinsics"]["cx_px"].get<double>(), 319.5, 10.0);  // the least determined by 8 views; the pose absorbs it
+  EXPECT_EQ(j["pose"]["matched"], 12);
+  EXPECT_LT(j["pose"]["max_table_error_cm"].get<double>(), 0.1);
+  EXPECT_NEAR(j["pose"]["position_cm"][0].get<double>(), -0.5, 0.3);
+  EXPECT_NEAR(j["pose"]["position_cm"][1].get<double>(), 44.0, 0.3);
+  EXPECT_NEAR(j["pose"]["position_cm"][2].get<double>(), 52.0, 0.6);  // depth trades against focal length
 }
 
 TEST(CliCalibrateCamera, BadInputIsNamed) {

@@ -1,5 +1,7 @@
 #include "vision/camera_calibration.h"
 
+#include "../support/chessboard.h"
+
 #include <cmath>
 #include <random>
 
@@ -100,41 +102,11 @@ TEST(CameraPose, AnUnrelatedLayoutIsRefusedNamingTheMatchCount) {
   }
 }
 
-// A 9x6 (inner corners) board of 2.5 cm squares, seen by `camera` from `X_CW`, drawn anti-aliased.
-cv::Mat BoardView(const cv::Mat& K, const cv::Mat& dist, const cv::Vec3d& rvec, const cv::Vec3d& tvec) {
-  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(235, 235, 235));
-  const double sq = 2.5;
-  for (int r = -1; r < 6; ++r) {
-    for (int c = -1; c < 9; ++c) {
-      if (((r + c) & 1) == 0) continue;
-      std::vector<cv::Point3d> corners;
-      // Each square's edges sampled finely so the lens distortion bends them.
-      for (int e = 0; e < 4; ++e) {
-        for (int s = 0; s < 8; ++s) {
-          const double t = s / 8.0;
-          const double x[4] = {t, 1, 1 - t, 0}, y[4] = {0, t, 1, 1 - t};
-          corners.emplace_back((c + x[e]) * sq, (r + y[e]) * sq, 0);
-        }
-      }
-      std::vector<cv::Point2d> px;
-      cv::projectPoints(corners, rvec, tvec, K, dist, px);
-      std::vector<cv::Point> poly;
-      for (const cv::Point2d& p : px) poly.emplace_back(static_cast<int>(std::lround(p.x * 16)), static_cast<int>(std::lround(p.y * 16)));
-      cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(20, 20, 20), cv::LINE_AA, 4);
-    }
-  }
-  return img;
-}
-
 TEST(CameraIntrinsics, AChessboardSeenFromEightViewsGivesFocalLengthCentreAndDistortion) {
   const cv::Mat K = (cv::Mat_<double>(3, 3) << 840, 0, 326, 0, 836, 236, 0, 0, 1);
   const cv::Mat dist = (cv::Mat_<double>(1, 5) << -0.12, 0.05, 0, 0, 0);
   std::vector<cv::Mat> views;
-  const cv::Vec3d rvecs[8] = {{0.05, 0.02, 0.0}, {0.35, 0.0, 0.05}, {-0.3, 0.1, 0.0}, {0.0, 0.35, -0.1},
-                              {0.1, -0.35, 0.2}, {0.25, 0.25, 0.3}, {-0.25, -0.2, -0.2}, {0.4, -0.15, 0.1}};
-  const cv::Vec3d tvecs[8] = {{-10, -6.5, 50}, {-12, -4, 55}, {-8, -8, 48}, {-11, -7, 52},
-                              {-9, -5, 47}, {-10, -9, 56}, {-13, -6, 53}, {-9, -6, 51}};
-  for (int i = 0; i < 8; ++i) views.push_back(BoardView(K, dist, rvecs[i], tvecs[i]));
+  for (const auto& [r, t] : testing::ChessboardPoses()) views.push_back(testing::ChessboardView(K, dist, r, t));
   views.push_back(cv::Mat(480, 640, CV_8UC3, cv::Scalar(128, 128, 128)));  // no board: left out
   const IntrinsicsFit fit = CalibrateIntrinsics(views, {9, 6}, 2.5);
   EXPECT_EQ(fit.views_used, 8);
