@@ -165,6 +165,10 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
   std::unique_ptr<capture::RecordingSource> recorder;
   setup.camera = camera.get();
   if (!a.record_frames.empty()) {
+    std::error_code same_ec;
+    if (std::filesystem::equivalent(a.record_frames, a.camera, same_ec)) {
+      throw UsageError("sort: --record-frames " + a.record_frames + " is the folder --camera replays: record elsewhere");
+    }
     recorder = std::make_unique<capture::RecordingSource>(camera.get(), a.record_frames);
     config::SaveCameraCalibration(setup.calibration, a.record_frames + "/calibration.yaml");
     setup.camera = recorder.get();

@@ -708,6 +708,10 @@ TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
   ASSERT_EQ(Mearm("render --out " + one + "/frame_0000.png").exit_code, 0);
   ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam), 1,
                      "/dev/ttyNOPE9: no such port");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam +
+                           " --record-frames " + one),
+                     2, "is the folder --camera replays");
+  EXPECT_TRUE(std::filesystem::exists(one + "/frame_0000.png"));  // nothing lost
   ExpectOneLineError(Mearm("sort --camera 0"), 2, "--camera and --port are for --backend serial");
   ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --errors paper"), 2, "--errors");
 }
