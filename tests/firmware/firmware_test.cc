@@ -31,6 +31,14 @@ class Link {
     uint8_t payload[MEARM_SET_JOINTS_BYTES];
     Send(MEARM_MSG_SET_JOINTS, Bytes(payload, payload + mearm_set_joints_pack(&s, payload)));
   }
+  // Boots, sends the targets and ARM, lets the pulses settle, forgets the pulses so far.
+  void ArmAt(const std::array<uint16_t, 5>& us) {
+    Run(0.02);
+    SetJoints(us);
+    Send(MEARM_MSG_ARM);
+    Run(0.1);
+    sim.ClearPulses();
+  }
   // Runs, then returns every packet received (frames split at 0x00).
   std::vector<mearm_packet> Run(double seconds) {
     sim.RunFor(seconds);
@@ -114,11 +122,7 @@ TEST(Firmware, NoPulsesBeforeArmAndArmNeedsATarget) {
 
 TEST(Firmware, ArmedPulsesAreTheCommandedWidthsEvery20Ms) {
   Link link;
-  link.Run(0.02);
-  link.SetJoints({1000, 1250, 1500, 1750, 2000});
-  link.Send(MEARM_MSG_ARM);
-  link.Run(0.1);
-  link.sim.ClearPulses();
+  link.ArmAt({1000, 1250, 1500, 1750, 2000});
   link.Run(0.2);
   const double expected[] = {1000, 1250, 1500, 1750, 2000};
   for (int j = 0; j < 5; ++j) {
@@ -134,11 +138,7 @@ TEST(Firmware, ArmedPulsesAreTheCommandedWidthsEvery20Ms) {
 // their widths to a quarter of a microsecond with the UART busy both ways.
 TEST(Firmware, FramesStreamedBackToBackAreAllAnsweredAndThePulsesKeepTheirWidths) {
   Link link;
-  link.Run(0.02);
-  link.SetJoints({1000, 1250, 1500, 1750, 2000});
-  link.Send(MEARM_MSG_ARM);
-  link.Run(0.1);
-  link.sim.ClearPulses();
+  link.ArmAt({1000, 1250, 1500, 1750, 2000});
   const uint8_t first = link.seq;
   for (int i = 0; i < 150; ++i) link.SetJoints({1000, 1250, 1500, 1750, 2000});  // 2.6 kB: 0.22 s on the wire
   const auto ps = link.Run(0.35);
