@@ -232,8 +232,6 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
   for (const control::Skip& s : o.result.skipped) {
     skipped.push_back({{"color", s.color}, {"x_cm", s.xy_cm.x()}, {"y_cm", s.xy_cm.y()}, {"reason", s.reason}});
   }
-  int picks = 0;
-  for (const HardwareRouteRow& r : o.rows) picks += r.route.step == "pick";
   const serial::LinkStats& s = o.link;
   const Json trial = {
       {"backend", "serial"}, {"port", a.port}, {"camera", camera->name()}, {"calibration", calibration_path},
@@ -244,7 +242,7 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
                 {"mean_round_trip_ms", 1e3 * s.MeanRoundTripS()}, {"max_round_trip_ms", 1e3 * s.max_round_trip_s},
                 {"board_crc_errors", o.last_state.crc_errors}, {"board_overruns", o.last_state.overrun_errors},
                 {"board_framing_errors", o.last_state.framing_errors}}},
-      {"seen_first", o.seen_first}, {"picks", picks}, {"cleared", o.cleared}, {"left_on_table", o.left_on_table},
+      {"seen_first", o.seen_first}, {"picks", o.Picks()}, {"cleared", o.Cleared()}, {"left_on_table", o.left_on_table},
       {"skipped", skipped}, {"routes", o.rows.size()}, {"frames", o.result.frames},
       {"frames_recorded", recorder ? recorder->saved() : 0},
       {"replayed", replay ? Json(replay->recorded()) : Json(nullptr)},
@@ -268,7 +266,7 @@ int RunSerialSort(const GlobalOptions& global, const SortArgs& a) {
   std::snprintf(buf, sizeof buf,
                 "%d objects seen, %d picks, %d cleared from the table by the camera's account, %d left, %zu skipped, "
                 "%.1f s\n",
-                o.seen_first, picks, o.cleared, o.left_on_table, o.result.skipped.size(), o.wall_s);
+                o.seen_first, o.Picks(), o.Cleared(), o.left_on_table, o.result.skipped.size(), o.wall_s);
   log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/mirror.csv, " << a.out << "/trial.json";
   if (video_frames) log << ", " << a.video << " (the twin mirroring the arm, " << video_frames << " frames)";
   log << "\n";

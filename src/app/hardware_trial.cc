@@ -14,8 +14,6 @@ namespace mearm::app {
 
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
 
@@ -78,10 +76,9 @@ class StoppableBackend : public backend::ArmBackend {
   serial::SerialBackend* link_;
 };
 
+// `s` by the DH table for five servo angles (θ1..θ3 as the twin's pose takes them).
 Eigen::Vector3d ForwardS(const kinematics::ArmModel& arm, const backend::ServoDegrees& deg) {
-  return kinematics::EndEffectorPosition(
-      arm, kinematics::JointVector(deg[backend::kBase] * kDegToRad, deg[backend::kShoulder] * kDegToRad,
-                                   deg[backend::kElbow] * kDegToRad));
+  return kinematics::EndEffectorPosition(arm, sim::PoseFromServoDegrees(deg).q_rad);
 }
 
 // Rows from the controller's routes; a pick's row learns from the next frame
@@ -120,7 +117,6 @@ class Recorder : public control::SortingObserver {
       return d.color == pick.route.color && projector_(d.u_px, d.v_px, &xy) && (xy - at).norm() < control::kSameObjectCm;
     });
     pick.cleared = still_there ? 0 : 1;
-    out_->cleared += pick.cleared;
     if (report_) report_->OnCleared(pick);
   }
 

@@ -58,7 +58,6 @@ struct HardwareOutcome {
   std::vector<HardwareRouteRow> rows;
   control::SortingResult result;
   int seen_first = 0;      ///< objects in the first frame
-  int cleared = 0;         ///< picks the next frame confirmed
   int left_on_table = 0;   ///< detections in the last frame
   serial::LinkStats link;
   mearm_hello hello{};
@@ -69,6 +68,18 @@ struct HardwareOutcome {
   /// The link or the camera failed after the trial had begun (a board
   /// unplugged): why. What came before is kept.
   std::string error;
+
+  int Picks() const { return Count([](const HardwareRouteRow& r) { return r.route.step == "pick"; }); }
+  /// Picks the next frame confirmed.
+  int Cleared() const { return Count([](const HardwareRouteRow& r) { return r.cleared == 1; }); }
+
+ private:
+  template <class Pred>
+  int Count(Pred pred) const {
+    int n = 0;
+    for (const HardwareRouteRow& r : rows) n += pred(r) ? 1 : 0;
+    return n;
+  }
 };
 
 struct HardwareObserver {

@@ -181,10 +181,16 @@ backend::ServoDegrees SerialBackend::Send(const backend::ServoDegrees& target_de
     s.pulse_us[i] = static_cast<uint16_t>(us);
     applied[i] = cal_[i].ToDeg(us);
   }
-  uint8_t payload[MEARM_SET_JOINTS_BYTES];
-  Exchange(MEARM_MSG_SET_JOINTS, payload, mearm_set_joints_pack(&s, payload), "SET_JOINTS");
+  SendJoints(s);
   commanded_deg_ = applied;
   return applied;
+}
+
+void SerialBackend::SendJoints(const mearm_set_joints& pulses) {
+  uint8_t payload[MEARM_SET_JOINTS_BYTES];
+  Exchange(MEARM_MSG_SET_JOINTS, payload, mearm_set_joints_pack(&pulses, payload), "SET_JOINTS");
+  last_joints_ = pulses;
+  last_joints_s_ = clock_->Now();
 }
 
 void SerialBackend::Arm(const backend::ServoDegrees& hold_deg) {
@@ -214,7 +220,10 @@ void SerialBackend::EmergencyStop() {
 void SerialBackend::Wait(double dt_s) {
   const double until = clock_->Now() + dt_s;
   while (clock_->Now() < until) {
-    Pump(until - clock_->Now());
+    // Armed, the targets go out again every servo frame (a keep-alive).
+    if (armed_ && clock_->Now() - last_joints_s_ >= options_.stream_period_s) SendJoints(last_joints_);
+    const double next = armed_ ? std::min(until, last_joints_s_ + options_.stream_period_s) : until;
+    Pump(std::max(0.0, next - clock_->Now()));
     mearm_packet p;
     while (NextPacket(&p)) {
     }  // late answers: nothing waits for them now

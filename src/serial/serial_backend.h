@@ -52,6 +52,10 @@ struct SerialOptions {
   double ack_timeout_s = 0.1;
   int retries = 3;
   double poll_s = 0.001;         ///< how often the link is read while waiting
+  /// While armed, the last targets are sent again whenever this long has
+  /// passed without a frame (the servo frame): waits longer than the
+  /// firmware's 250 ms hold timeout are not mistaken for a lost link.
+  double stream_period_s = 0.02;
 };
 
 /// What the link has seen (for the report and the benchmarks).
@@ -97,6 +101,8 @@ class SerialBackend : public backend::ArmBackend {
   bool NextPacket(mearm_packet* p);
   mearm_ack Exchange(uint8_t type, const uint8_t* payload, uint8_t length, const char* what);
   void SendFrame(uint8_t type, const uint8_t* payload, uint8_t length);
+  /// SET_JOINTS with `pulses`, acknowledged; remembered for the stream.
+  void SendJoints(const mearm_set_joints& pulses);
 
   std::string port_path_;
   std::array<JointCalibration, backend::kServoCount> cal_;
@@ -113,6 +119,8 @@ class SerialBackend : public backend::ArmBackend {
   uint8_t seq_ = 0;
   double t0_ = 0.0;
   backend::ServoDegrees commanded_deg_{};
+  mearm_set_joints last_joints_{};
+  double last_joints_s_ = 0.0;
   LinkStats stats_;
   StateHook state_hook_;
 };

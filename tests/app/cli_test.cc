@@ -618,6 +618,9 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
   const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
   EXPECT_EQ(static_cast<int>(mirror.rows.size()), t["mirror_states"].get<int>());
   EXPECT_GT(mirror.rows.size(), 200u);  // a STATE every 100 ms through a ~30 s trial
+  for (std::size_t i = 0; i < mirror.rows.size(); ++i) {  // streamed every servo frame: never taken for a lost link
+    EXPECT_EQ(static_cast<int>(mirror.Num(i, "flags")) & 2, 0) << "STATE " << i << " says HOLDING";
+  }
   // The mirror, rendered: one frame per STATE.
   EXPECT_EQ(t["video_frames"], t["mirror_states"]);
   EXPECT_EQ(t["mirror_scene"], "empty cell");

@@ -70,7 +70,11 @@ TEST(Hil, EveryStateReachesTheHookWithTheAppliedPulsesInDegrees) {
   HilRig rig(MEARM_FIRMWARE_ELF, nullptr, {}, serial::DefaultCalibration());
   serial::SerialBackend link(rig.port(), serial::DefaultCalibration(), {}, &rig);
   std::vector<std::pair<double, backend::ServoDegrees>> seen;
-  link.SetStateHook([&](const mearm_state& state, double t_s) { seen.emplace_back(t_s, link.AppliedDegrees(state)); });
+  int holding = 0;
+  link.SetStateHook([&](const mearm_state& state, double t_s) {
+    seen.emplace_back(t_s, link.AppliedDegrees(state));
+    holding += (state.flags & MEARM_FLAG_HOLDING) != 0;
+  });
   link.Connect();
   link.Arm({100, 80, -100, 10, 40});
   link.Wait(1.0);
@@ -81,6 +85,11 @@ TEST(Hil, EveryStateReachesTheHookWithTheAppliedPulsesInDegrees) {
   for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_NEAR(seen[i].first - seen[i - 1].first, 0.1, 0.005);
   const backend::ServoDegrees expect = {100, 80, -100, 10, 40};
   for (int j = 0; j < backend::kServoCount; ++j) EXPECT_NEAR(seen.back().second[j], expect[j], 0.05) << "joint " << j;
+  // One Wait of a second, four times the hold timeout: the targets were
+  // streamed every servo frame, so the firmware never thought the link lost.
+  EXPECT_EQ(holding, 0);
+  EXPECT_GE(link.stats().acks, 45);
+  EXPECT_LE(link.stats().acks, 55);
 }
 
 TEST(Hil, AMissingPortAndASilentBoardAreNamed) {
