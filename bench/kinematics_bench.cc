@@ -1,11 +1,15 @@
 // Kinematics benchmarks: FK, Jacobian, the 3×3 solves, and one IK solve per
 // paper target for PD-PIJ, DLS, the closed form — against Orocos KDL's
-// ChainIkSolverPos_NR on the same DH chain, measured in the same binary.
+// ChainIkSolverPos_NR and ChainIkSolverPos_LMA on the same DH chain (in
+// metres, at KDL's defaults and at our tolerance) and a plain Eigen PD-PIJ,
+// all measured in the same binary.
+#include <algorithm>
 #include <array>
 
 #include <benchmark/benchmark.h>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
 #include <kdl/chainiksolverpos_nr.hpp>
 #include <kdl/chainiksolvervel_pinv.hpp>
 
@@ -93,16 +97,36 @@ void BM_SolvePseudoInverse3(benchmark::State& state) {
 }
 BENCHMARK(BM_SolvePseudoInverse3);
 
-// One solve per benchmark iteration, cycling through the 12 targets, from the
-// initial pose, with the servo path recorded (into a reused buffer).
-void SolveCycle(benchmark::State& state, IkSolverKind kind) {
+// Each solve benchmark cycles through the 12 targets, one solve per
+// benchmark iteration, from the initial pose, and reports the mean number of
+// iterations and the mean position error it stopped at (cm): a peer and ours
+// are compared at the error each reached, not at a nominal setting.
+struct SolveStats {
+  long iterations = 0, solves = 0;
+  double error_cm = 0.0;
+  void Add(int it, double err_cm) {
+    iterations += it;
+    error_cm += err_cm;
+    ++solves;
+  }
+  void Report(benchmark::State& state) const {
+    const double n = static_cast<double>(std::max(solves, 1L));
+    state.counters["iterations"] = static_cast<double>(iterations) / n;
+    state.counters["final_error_cm"] = error_cm / n;
+  }
+};
+
+// Ours, as the sorting controller runs it (record_path: the iterations are
+// the servo trajectory), or returning the answer only, as a peer does.
+void SolveCycle(benchmark::State& state, IkSolverKind kind, bool record_path) {
   const ArmModel m = PaperArm();
   IkOptions o;
   o.solver = kind;
+  o.record_path = record_path;
   IkResult r;
   r.path_rad.reserve(o.max_iterations + 1);
   std::size_t i = 0;
-  long iterations = 0, solves = 0;
+  SolveStats stats;
   for (auto _ : state) {
     if (kind == IkSolverKind::kAnalytic) {
       r = SolveAnalytic(m, kPaperTargets[i], m.initial_q_rad, o);
@@ -110,56 +134,71 @@ void SolveCycle(benchmark::State& state, IkSolverKind kind) {
       SolveIterative(m, kPaperTargets[i], m.initial_q_rad, o, &r);
     }
     if (!r.ok()) state.SkipWithError("solve failed");
-    iterations += r.iterations;
-    ++solves;
+    stats.Add(r.iterations, r.final_error_cm);
     benchmark::DoNotOptimize(r.q_rad);
     i = (i + 1) % kPaperTargets.size();
   }
-  state.counters["ik_iterations"] = static_cast<double>(iterations) / static_cast<double>(solves);
+  stats.Report(state);
 }
 
-void BM_PdPij_PaperTargets(benchmark::State& state) { SolveCycle(state, IkSolverKind::kPdPij); }
+void BM_PdPij_PaperTargets(benchmark::State& state) { SolveCycle(state, IkSolverKind::kPdPij, true); }
 BENCHMARK(BM_PdPij_PaperTargets);
 
-void BM_Dls_PaperTargets(benchmark::State& state) { SolveCycle(state, IkSolverKind::kDls); }
+void BM_PdPij_PaperTargets_NoPath(benchmark::State& state) { SolveCycle(state, IkSolverKind::kPdPij, false); }
+BENCHMARK(BM_PdPij_PaperTargets_NoPath);
+
+void BM_Dls_PaperTargets(benchmark::State& state) { SolveCycle(state, IkSolverKind::kDls, true); }
 BENCHMARK(BM_Dls_PaperTargets);
 
-void BM_Analytic_PaperTargets(benchmark::State& state) { SolveCycle(state, IkSolverKind::kAnalytic); }
+void BM_Analytic_PaperTargets(benchmark::State& state) { SolveCycle(state, IkSolverKind::kAnalytic, true); }
 BENCHMARK(BM_Analytic_PaperTargets);
 
-// A straightforward Eigen PD-PIJ (dynamic JacobiSVD pseudoinverse every
-// iteration), to show what the fixed-size path buys.
+// PD-PIJ as a good engineer would write it with plain Eigen: fixed-size
+// types, the chain's frames computed once per iterate (s and J from them),
+// Eigen's JacobiSVD<Matrix3d> for J⁺, the same stop rule, the path recorded.
 void BM_PdPijPlainEigen_PaperTargets(benchmark::State& state) {
   const ArmModel m = PaperArm();
   const IkOptions o;
   std::size_t i = 0;
   std::vector<JointVector> path;
+  path.reserve(o.max_iterations + 1);
+  SolveStats stats;
+  ChainGeometry chain;
   for (auto _ : state) {
     path.clear();
     JointVector q = m.initial_q_rad;
     path.push_back(q);
-    Eigen::Vector3d e = kPaperTargets[i] - EndEffectorPosition(m, q), e_prev = e;
-    for (int it = 0; it < o.max_iterations && e.norm() >= o.tolerance_cm; ++it) {
-      const Eigen::MatrixXd J = PositionJacobian(m, q);
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Eigen::VectorXd inv = svd.singularValues();
-      for (int k = 0; k < inv.size(); ++k) inv[k] = inv[k] > o.sv_cutoff ? 1.0 / inv[k] : 0.0;
-      const Eigen::MatrixXd pinv = svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
+    ComputeChain(m, q, &chain);
+    Eigen::Vector3d e = kPaperTargets[i] - chain.p_BF_B_cm[4], e_prev = e;
+    int it = 0;
+    for (; it < o.max_iterations && e.norm() >= o.tolerance_cm; ++it) {
+      const Eigen::Matrix3d J = PositionJacobian(chain);
+      const Eigen::JacobiSVD<Eigen::Matrix3d> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Eigen::Vector3d inv = svd.singularValues();
+      for (int k = 0; k < 3; ++k) inv[k] = inv[k] > o.sv_cutoff ? 1.0 / inv[k] : 0.0;
       const Eigen::Vector3d ds = o.kp * e + o.kd * (e - e_prev);
-      q = m.Clamp(q + pinv * ds);
+      q = m.Clamp(q + svd.matrixV() * inv.asDiagonal() * (svd.matrixU().transpose() * ds));
       path.push_back(q);
+      ComputeChain(m, q, &chain);
       e_prev = e;
-      e = kPaperTargets[i] - EndEffectorPosition(m, q);
+      e = kPaperTargets[i] - chain.p_BF_B_cm[4];
     }
+    stats.Add(it, e.norm());
     benchmark::DoNotOptimize(q);
     i = (i + 1) % kPaperTargets.size();
   }
+  stats.Report(state);
 }
 BENCHMARK(BM_PdPijPlainEigen_PaperTargets);
 
-// The peer: KDL on the same 4-joint DH chain. KDL has no coupled joints, so
-// the target is the full pose X_B4 of the closed-form solution (θ4 follows
-// the coupling), solved by Newton–Raphson with the pinv velocity solver.
+// The peer: Orocos KDL on the same 4-joint DH chain, built as KDL's users
+// build it, in metres (KDL's tolerances are metres and radians). Its goals
+// are the full poses X_B4 of the closed-form solutions (θ4 following the
+// coupling, which KDL cannot express); ChainIkSolverPos_LMA is also given
+// the position alone (weights 1, 1, 1, 0, 0, 0): the task PD-PIJ solves.
+constexpr double kMPerCm = 0.01;
+constexpr double kOurToleranceM = 0.032 * kMPerCm;  // IkOptions::tolerance_cm
+
 struct KdlPeer {
   KDL::Chain chain;
   std::array<KDL::Frame, 12> goals;
@@ -167,7 +206,8 @@ struct KdlPeer {
   explicit KdlPeer(const ArmModel& m) {
     for (int i = 0; i < 4; ++i) {
       chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::RotZ),
-                                    KDL::Frame::DH(m.dh[i].a_cm, m.dh[i].alpha_rad, m.dh[i].d_cm, 0.0)));
+                                    KDL::Frame::DH(m.dh[i].a_cm * kMPerCm, m.dh[i].alpha_rad,
+                                                   m.dh[i].d_cm * kMPerCm, 0.0)));
     }
     for (int i = 0; i < 3; ++i) q0(i) = m.initial_q_rad[i];
     q0(3) = m.Theta4(m.initial_q_rad);
@@ -181,31 +221,90 @@ struct KdlPeer {
       fk.JntToCart(qk, goals[k]);
     }
   }
+  // Distance from the goal's position to where joints q put frame 4, cm.
+  double PositionErrorCm(const KDL::JntArray& q, std::size_t goal) {
+    KDL::ChainFkSolverPos_recursive fk(chain);
+    KDL::Frame f;
+    fk.JntToCart(q, f);
+    return (f.p - goals[goal].p).Norm() / kMPerCm;
+  }
 };
 
-void KdlCycle(benchmark::State& state, double eps) {
-  const ArmModel m = PaperArm();
-  KdlPeer peer(m);
+// KDL's FK solver with a call count: one call per Newton-Raphson step.
+class CountingFk : public KDL::ChainFkSolverPos_recursive {
+ public:
+  using KDL::ChainFkSolverPos_recursive::ChainFkSolverPos_recursive;
+  using KDL::ChainFkSolverPos_recursive::JntToCart;
+  int JntToCart(const KDL::JntArray& q, KDL::Frame& p, int segment = -1) override {
+    ++calls;
+    return KDL::ChainFkSolverPos_recursive::JntToCart(q, p, segment);
+  }
+  long calls = 0;
+};
+
+// ChainIkSolverPos_NR with ChainIkSolverVel_pinv: Newton-Raphson on the 6-D
+// pose, stopping when every component of the pose error is below eps. The
+// counts come from one untimed pass over the 12 goals after the timed loop.
+void KdlNrCycle(benchmark::State& state, double eps) {
+  KdlPeer peer(PaperArm());
   KDL::ChainFkSolverPos_recursive fk(peer.chain);
   KDL::ChainIkSolverVel_pinv vel(peer.chain);
   KDL::ChainIkSolverPos_NR ik(peer.chain, fk, vel, 100, eps);
   KDL::JntArray out(4);
   std::size_t i = 0;
   for (auto _ : state) {
-    const int rc = ik.CartToJnt(peer.q0, peer.goals[i], out);
-    if (rc < 0) state.SkipWithError("KDL solve failed");
+    if (ik.CartToJnt(peer.q0, peer.goals[i], out) < 0) state.SkipWithError("KDL solve failed");
     benchmark::DoNotOptimize(out.data);
     i = (i + 1) % peer.goals.size();
   }
+  CountingFk counting_fk(peer.chain);
+  KDL::ChainIkSolverPos_NR counted(peer.chain, counting_fk, vel, 100, eps);
+  SolveStats stats;
+  for (std::size_t k = 0; k < peer.goals.size(); ++k) {
+    const long before = counting_fk.calls;
+    counted.CartToJnt(peer.q0, peer.goals[k], out);
+    stats.Add(static_cast<int>(counting_fk.calls - before), peer.PositionErrorCm(out, k));
+  }
+  stats.Report(state);
 }
 
-// KDL's defaults (maxiter 100, eps 1e-6): how its users run it.
-void BM_Kdl_PaperTargets(benchmark::State& state) { KdlCycle(state, 1e-6); }
-BENCHMARK(BM_Kdl_PaperTargets);
+// KDL's defaults (maxiter 100, eps 1e-6 m): how its users run it.
+void BM_KdlNr_PaperTargets(benchmark::State& state) { KdlNrCycle(state, 1e-6); }
+BENCHMARK(BM_KdlNr_PaperTargets);
 
-// KDL stopped at the same 0.032 (cm, and rad for the orientation part).
-void BM_Kdl_PaperTargets_Tol032(benchmark::State& state) { KdlCycle(state, 0.032); }
-BENCHMARK(BM_Kdl_PaperTargets_Tol032);
+// Stopped at our 0.032 cm (3.2e-4 m, and rad for the orientation).
+void BM_KdlNr_PaperTargets_Tol032(benchmark::State& state) { KdlNrCycle(state, kOurToleranceM); }
+BENCHMARK(BM_KdlNr_PaperTargets_Tol032);
+
+// ChainIkSolverPos_LMA on the position alone: Levenberg-Marquardt, stopping
+// when the weighted error's norm — here |e| — is below eps.
+void KdlLmaCycle(benchmark::State& state, double eps) {
+  KdlPeer peer(PaperArm());
+  Eigen::Matrix<double, 6, 1> weights;
+  weights << 1, 1, 1, 0, 0, 0;
+  KDL::ChainIkSolverPos_LMA ik(peer.chain, weights, eps);
+  KDL::JntArray out(4);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    if (ik.CartToJnt(peer.q0, peer.goals[i], out) < 0) state.SkipWithError("KDL solve failed");
+    benchmark::DoNotOptimize(out.data);
+    i = (i + 1) % peer.goals.size();
+  }
+  SolveStats stats;
+  for (std::size_t k = 0; k < peer.goals.size(); ++k) {
+    ik.CartToJnt(peer.q0, peer.goals[k], out);
+    stats.Add(ik.lastNrOfIter, peer.PositionErrorCm(out, k));
+  }
+  stats.Report(state);
+}
+
+// LMA's defaults (eps 1e-5 m, maxiter 500, eps_joints 1e-15).
+void BM_KdlLmaPosition_PaperTargets(benchmark::State& state) { KdlLmaCycle(state, 1e-5); }
+BENCHMARK(BM_KdlLmaPosition_PaperTargets);
+
+// Stopped at |e| < 0.032 cm, our stop rule exactly.
+void BM_KdlLmaPosition_PaperTargets_Tol032(benchmark::State& state) { KdlLmaCycle(state, kOurToleranceM); }
+BENCHMARK(BM_KdlLmaPosition_PaperTargets_Tol032);
 
 }  // namespace
 

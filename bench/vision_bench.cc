@@ -1,7 +1,9 @@
 // Rendering and detection benchmarks on the paper12 scene: one 640×480
 // offscreen render (OSMesa), the project's detector, and the straightforward
-// cvtColor + inRange + medianBlur + connectedComponentsWithStats pipeline as
-// the peer, all single-threaded in the same binary.
+// cvtColor + inRange + medianBlur + connectedComponentsWithStats pipeline over
+// the same region of interest as the peer, in the same binary: both
+// single-threaded (the same work on one core), and both with OpenCV's default
+// threads (as OpenCV's users run it; wall time).
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
@@ -20,7 +22,6 @@ struct Paper12 {
   std::unique_ptr<sim::OffscreenRenderer> renderer;
   cv::Mat frame;
   Paper12() {
-    cv::setNumThreads(1);
     twin->SetArmPose(sim::HomePose(kinematics::PaperArm()));
     renderer = std::make_unique<sim::OffscreenRenderer>(twin->model(), 640, 480);
     frame = renderer->RenderBgr(twin->model(), twin->data(), "overhead");
@@ -38,33 +39,51 @@ void BM_Render_Paper12(benchmark::State& state) {
 }
 BENCHMARK(BM_Render_Paper12)->Unit(benchmark::kMillisecond);
 
-void BM_Detect_Paper12(benchmark::State& state) {
-  Paper12& s = Scene();
-  const vision::Detector detector(vision::DefaultProfile());
-  std::size_t n = 0;
-  for (auto _ : state) {
-    const auto found = detector.Detect(s.frame);
-    n = found.size();
-    benchmark::DoNotOptimize(found.data());
-  }
-  if (n != 12) state.SkipWithError("expected 12 detections");
-  state.counters["objects"] = static_cast<double>(n);
-}
-BENCHMARK(BM_Detect_Paper12)->Unit(benchmark::kMicrosecond);
+// OpenCV's thread count for one benchmark, restored after it.
+class CvThreads {
+ public:
+  explicit CvThreads(int n) : before_(cv::getNumThreads()) { cv::setNumThreads(n); }
+  ~CvThreads() { cv::setNumThreads(before_); }
+  CvThreads(const CvThreads&) = delete;
+  CvThreads& operator=(const CvThreads&) = delete;
 
-void BM_DetectPlainOpenCV_Paper12(benchmark::State& state) {
+ private:
+  int before_;
+};
+constexpr int kOneThread = 1, kDefaultThreads = -1;  // cv::setNumThreads(-1): OpenCV's default
+
+template <typename DetectFn>
+void DetectCycle(benchmark::State& state, int threads, DetectFn detect) {
   Paper12& s = Scene();
-  const vision::DetectionProfile profile = vision::DefaultProfile();
+  const CvThreads guard(threads);
   std::size_t n = 0;
   for (auto _ : state) {
-    const auto found = vision::DetectPlainOpenCV(s.frame, profile);
+    const auto found = detect(s.frame);
     n = found.size();
     benchmark::DoNotOptimize(found.data());
   }
   if (n != 12) state.SkipWithError("expected 12 detections");
   state.counters["objects"] = static_cast<double>(n);
+  state.counters["threads"] = cv::getNumThreads();
 }
+
+void Ours(benchmark::State& state, int threads) {
+  const vision::Detector detector(vision::DefaultProfile());
+  DetectCycle(state, threads, [&](const cv::Mat& f) { return detector.Detect(f); });
+}
+void PlainOpenCV(benchmark::State& state, int threads) {
+  const vision::DetectionProfile profile = vision::DefaultProfile();
+  DetectCycle(state, threads, [&](const cv::Mat& f) { return vision::DetectPlainOpenCV(f, profile); });
+}
+
+void BM_Detect_Paper12(benchmark::State& state) { Ours(state, kOneThread); }
+void BM_DetectPlainOpenCV_Paper12(benchmark::State& state) { PlainOpenCV(state, kOneThread); }
+void BM_Detect_Paper12_DefaultThreads(benchmark::State& state) { Ours(state, kDefaultThreads); }
+void BM_DetectPlainOpenCV_Paper12_DefaultThreads(benchmark::State& state) { PlainOpenCV(state, kDefaultThreads); }
+BENCHMARK(BM_Detect_Paper12)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_DetectPlainOpenCV_Paper12)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Detect_Paper12_DefaultThreads)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_DetectPlainOpenCV_Paper12_DefaultThreads)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 

@@ -3,14 +3,16 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # mearm_add_test(NAME SOURCES... DEPS ...): one GoogleTest binary, its cases
-# registered with CTest one by one.
+# registered with CTest one by one. A case that calls GTEST_SKIP is reported
+# by CTest as skipped, not passed (tools/setup.sh test fails on any skip).
 function(mearm_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main mearm::warnings)
   target_compile_definitions(${name} PRIVATE MEARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MEARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" ${ARG_PROPERTIES})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" SKIP_REGULAR_EXPRESSION "SKIPPED ]" ${ARG_PROPERTIES})
 endfunction()
 
 add_subdirectory(kinematics)

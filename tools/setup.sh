@@ -26,6 +26,7 @@ packages=(
   libyaml-cpp-dev                                  # config
   libcli11-dev nlohmann-json3-dev                  # app
   gnuplot-nox                                      # app: montecarlo report plots
+  python3                                          # tools/twin_vs_paper.py: the README's campaign table
   libgtest-dev libgmock-dev                        # tests
   libbenchmark-dev liborocos-kdl-dev               # bench (KDL is the IK peer)
   clang libclang-rt-14-dev                         # protocol: libFuzzer on the frame decoder
@@ -77,7 +78,14 @@ case "$mode" in
   test)
     install_packages
     configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEARM_SANITIZE=ON
-    ctest --test-dir build-asan --output-on-failure -j "$jobs"
+    # Every dependency is installed above, so every test must run: a skipped
+    # test here is a failure (skips are for builds without an optional
+    # feature, README "Optional features").
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" 2>&1 | tee build-asan/ctest.log
+    if grep -F '(Skipped)' build-asan/ctest.log; then
+      echo "setup: the tests above did not run: every optional feature is installed here, so this is a failure" >&2
+      exit 1
+    fi
     if [ -f build-asan/firmware/mearm_fw.elf ]; then
       echo
       echo "== firmware size (avr-size) =="

@@ -24,3 +24,17 @@ profiles:
     pixel_noise_std: 3
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}
+  # Each size from its source alone, no campaign consulted (README "Twin vs
+  # paper": what the twin gives when nothing is set to match): the paper's
+  # servo profile (writePosition's 0.1 deg, 3 us deadband; backlash assumed);
+  # horns trimmed by eye to about half a degree; laser-cut links; a camera
+  # fixed by hand and calibrated on a printed grid to about 2 mm and 0.2 deg;
+  # a chessboard calibration's usual residuals; C310 noise; the paper's lux.
+  sourced:
+    servo_profile: paper
+    joint_offset_std_deg: [0.5, 0.5, 0.5, 1.0, 1.0]
+    link_length_std_cm: 0.05
+    camera: {position_std_cm: 0.2, rotation_std_deg: 0.2, focal_std_pct: 0.3, principal_point_std_px: 1}
+    pixel_noise_std: 3
+    lux: [500, 1000]
+    color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}

@@ -1,5 +1,6 @@
 #include "app/campaign.h"
 
+#include <array>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -15,6 +16,10 @@ namespace mearm::app {
 namespace {
 
 using Json = nlohmann::ordered_json;
+
+// The paper's threshold: every first pick with an xyz error under 1.2 cm
+// lifted its object (Table 9's discussion).
+constexpr double kLiftErrorCm = 1.2;
 
 std::vector<std::string> SplitCsv(const std::string& line) {
   // Every comma separates two cells: "a,b," is three, the last empty.
@@ -90,6 +95,7 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
   std::vector<char> pick_ok;
   std::map<std::string, std::array<int, 4>> by_color;  // first picks, ok; places, ok
   std::map<std::pair<int, std::string>, bool> seen_pick;  // (trial, body) → its first pick already counted
+  std::array<int, 4> first_by_error{};  // first picks below 1.2 cm, lifted; at or above, lifted
   int c_axis[5];
   for (int k = 0; k < 5; ++k) c_axis[k] = routes.Column(routes_path, axes[k]);
   for (const auto& r : routes.rows) {
@@ -102,6 +108,9 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
       pick_ok.push_back(ok);
       if (!seen_pick[key]) {
         seen_pick[key] = true;
+        const int bin = err["err_xyz_cm"].back() < kLiftErrorCm ? 0 : 2;
+        ++first_by_error[bin];
+        first_by_error[bin + 1] += ok;
         ++by_color[color][0];
         by_color[color][1] += ok;
         ++by_color["total"][0];
@@ -122,7 +131,7 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
     error_cm[key] = SummaryJson(stats::Describe(err[a]));
   }
   const std::vector<double>& e = err["err_xyz_cm"];
-  Json weibull = nullptr;
+  Json weibull = nullptr, weibull_error = nullptr;
   try {
     const stats::WeibullFit w = stats::FitWeibull(e);
     weibull = {{"shape", w.shape},
@@ -130,8 +139,8 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
                {"confidence", w.confidence},
                {"shape_ci", {w.shape_ci.lo, w.shape_ci.hi}},
                {"scale_ci", {w.scale_ci.lo, w.scale_ci.hi}}};
-  } catch (const stats::StatsError&) {
-    // fewer than two routes or all equal: no fit
+  } catch (const stats::StatsError& fit_error) {
+    weibull_error = fit_error.what();  // fewer than two routes, all equal, or one at zero: no fit
   }
   auto rates = [&](int n, int ok) {
     Json j = Json::object();
@@ -141,6 +150,10 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
                                                          : Json(static_cast<double>(it->second[ok]) / it->second[n]);
     }
     return j;
+  };
+  auto by_error = [&](int k) {
+    const int n = first_by_error[k], lifted = first_by_error[k + 1];
+    return Json{{"picks", n}, {"lifted", lifted}, {"rate", n == 0 ? Json(nullptr) : Json(static_cast<double>(lifted) / n)}};
   };
   const stats::Histogram h = stats::MakeHistogram(e, 0.05);
   Json pdf = Json::array();
@@ -162,9 +175,11 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
           {"profile", profile},
           {"error_cm", error_cm},
           {"weibull", weibull},
+          {"weibull_error", weibull_error},
           {"pick_success", rates(0, 1)},
           {"place_success", rates(2, 3)},
-          {"p_error_below_1_2cm", stats::FractionBelow(e, 1.2)},
+          {"p_error_below_1_2cm", stats::FractionBelow(e, kLiftErrorCm)},
+          {"first_picks_by_error", {{"below_1_2cm", by_error(0)}, {"at_or_above_1_2cm", by_error(2)}}},
           {"pick_success_against_error", vs},
           {"error_pdf", {{"bin_cm", 0.05}, {"bins", pdf}}}};
 }

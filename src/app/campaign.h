@@ -3,7 +3,10 @@
 /// A Monte Carlo campaign's files and their statistics: DIR/routes.csv (the
 /// columns of `mearm sort`, every trial), DIR/trials.csv (one line a trial),
 /// DIR/summary.json (the paper's Tables 8 and 9, the Weibull fit, Fig. 17
-/// and 18 data).
+/// and 18 data). Error statistics are over every route; pick success per
+/// colour and `first_picks_by_error` count each object's first pick only
+/// (the paper's first-attempt picks); `pick_success_against_error` bins every
+/// pick, retries included; places count places that carried an object.
 
 #include <cstdint>
 #include <string>

@@ -1,4 +1,5 @@
 // `mearm fk` and `mearm ik`: the kinematics library from the command line.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -31,7 +32,33 @@ struct IkArgs {
   std::string solver;
   std::string path_csv;
   std::string batch_csv;
+  double tolerance_cm = 0.0;  ///< 0: the configuration's
+  bool chain = false;
   bool json = false;
+};
+
+// What a batch of solves comes to (the paper's Table 6 columns).
+struct BatchSummary {
+  int targets = 0, converged = 0, min_iterations = 0, max_iterations = 0;
+  double sum_initial_cm = 0, sum_final_cm = 0, sum_iterations = 0;
+  void Add(const kinematics::IkResult& r) {
+    min_iterations = targets == 0 ? r.iterations : std::min(min_iterations, r.iterations);
+    max_iterations = std::max(max_iterations, r.iterations);
+    ++targets;
+    converged += r.ok();
+    sum_initial_cm += r.initial_error_cm;
+    sum_final_cm += r.final_error_cm;
+    sum_iterations += r.iterations;
+  }
+  Json ToJson() const {
+    return {{"targets", targets},
+            {"converged", converged},
+            {"mean_initial_error_cm", sum_initial_cm / targets},
+            {"mean_final_error_cm", sum_final_cm / targets},
+            {"iterations_min", min_iterations},
+            {"iterations_max", max_iterations},
+            {"iterations_mean", sum_iterations / targets}};
+  }
 };
 
 struct NamedTarget {
@@ -140,74 +167,105 @@ void WritePath(std::ofstream& out, const config::ArmConfig& cfg, int target_inde
   }
 }
 
-int RunIk(const GlobalOptions& global, const IkArgs& args) {
+// The configuration's IK options with the command line's changes.
+config::ArmConfig IkConfig(const GlobalOptions& global, const IkArgs& args) {
   config::ArmConfig cfg = global.LoadConfig();
   if (!args.solver.empty()) {
     const auto kind = kinematics::ParseSolverKind(args.solver);
     if (!kind) throw UsageError("ik: --solver '" + args.solver + "' is not one of pdpij, dls, analytic");
     cfg.ik.solver = *kind;
   }
+  if (args.tolerance_cm != 0.0) {
+    if (!(args.tolerance_cm > 0.0 && args.tolerance_cm <= 10.0)) {
+      throw UsageError("ik: --tolerance-cm " + std::to_string(args.tolerance_cm) + " must be in (0, 10] cm");
+    }
+    cfg.ik.tolerance_cm = args.tolerance_cm;
+  }
+  return cfg;
+}
+
+std::vector<NamedTarget> IkTargets(const IkArgs& args) {
   if (args.target_cm.empty() == args.batch_csv.empty()) {
     throw UsageError("ik: give a target X Y Z or --batch FILE.csv, not both or neither");
   }
-  std::vector<NamedTarget> targets;
-  if (args.batch_csv.empty()) {
-    targets.push_back({"", Eigen::Vector3d(args.target_cm[0], args.target_cm[1], args.target_cm[2])});
-  } else {
-    targets = ReadBatch(args.batch_csv);
-  }
-  const JointVector q0 = args.from_deg.empty() ? cfg.model.initial_q_rad : ToRad(args.from_deg);
-  kinematics::RequireStartPose(cfg.model, q0);
+  if (args.chain && args.batch_csv.empty()) throw UsageError("ik: --chain needs --batch FILE.csv");
+  if (!args.batch_csv.empty()) return ReadBatch(args.batch_csv);
+  return {{"", Eigen::Vector3d(args.target_cm[0], args.target_cm[1], args.target_cm[2])}};
+}
 
-  std::ofstream path_out;
-  if (!args.path_csv.empty()) {
-    path_out.open(args.path_csv);
-    if (!path_out) throw UsageError("ik: --path " + args.path_csv + ": cannot write this file");
-    path_out << "target,iteration,theta1_deg,theta2_deg,theta3_deg,theta4_deg,x_cm,y_cm,z_cm,error_cm\n";
-  }
-  Json results = Json::array();
-  int failures = 0;
+void PrintResultLine(const NamedTarget& t, const kinematics::IkResult& r) {
+  std::printf("%-10s (%7.2f, %7.2f, %7.2f)  (%6.1f, %6.1f, %7.1f) %5d %10.4f  %s\n", t.name.c_str(), t.p_cm.x(),
+              t.p_cm.y(), t.p_cm.z(), RadToDeg(r.q_rad[0]), RadToDeg(r.q_rad[1]), RadToDeg(r.q_rad[2]), r.iterations,
+              r.final_error_cm, std::string(kinematics::ToString(r.status)).c_str());
+}
+
+void PrintOneResult(const config::ArmConfig& cfg, const kinematics::IkResult& r) {
+  std::printf("status: %s\nq_deg: %.4f %.4f %.4f\ntheta4_deg: %.4f\niterations: %d\nfinal_error_cm: %.5f\n",
+              std::string(kinematics::ToString(r.status)).c_str(), RadToDeg(r.q_rad[0]), RadToDeg(r.q_rad[1]),
+              RadToDeg(r.q_rad[2]), RadToDeg(cfg.model.Theta4(r.q_rad)), r.iterations, r.final_error_cm);
+}
+
+void PrintSummary(const BatchSummary& b, bool chain) {
+  std::printf("%d targets%s: %d converged, mean initial error %.2f cm, mean final error %.4f cm, "
+              "iterations %d..%d (mean %.1f)\n",
+              b.targets, chain ? " (chained)" : "", b.converged, b.sum_initial_cm / b.targets,
+              b.sum_final_cm / b.targets, b.min_iterations, b.max_iterations, b.sum_iterations / b.targets);
+}
+
+std::ofstream OpenPathCsv(const std::string& path) {
+  std::ofstream out;
+  if (path.empty()) return out;
+  out.open(path);
+  if (!out) throw UsageError("ik: --path " + path + ": cannot write this file");
+  out << "target,iteration,theta1_deg,theta2_deg,theta3_deg,theta4_deg,x_cm,y_cm,z_cm,error_cm\n";
+  return out;
+}
+
+int RunIk(const GlobalOptions& global, const IkArgs& args) {
+  const config::ArmConfig cfg = IkConfig(global, args);
+  const std::vector<NamedTarget> targets = IkTargets(args);
+  JointVector q0 = args.from_deg.empty() ? cfg.model.initial_q_rad : ToRad(args.from_deg);
+  kinematics::RequireStartPose(cfg.model, q0);
+  std::ofstream path_out = OpenPathCsv(args.path_csv);
   const bool batch = !args.batch_csv.empty();
   if (batch && !args.json) {
-    std::printf("%-10s %27s  %-24s %5s %10s  %s\n", "target", "x, y, z (cm)", "q (deg)", "iter",
-                "err (cm)", "status");
+    std::printf("%-10s %27s  %-24s %5s %10s  %s\n", "target", "x, y, z (cm)", "q (deg)", "iter", "err (cm)", "status");
   }
+  Json results = Json::array();
+  BatchSummary summary;
   for (std::size_t i = 0; i < targets.size(); ++i) {
     const NamedTarget& t = targets[i];
     const kinematics::IkResult r = kinematics::SolveIk(cfg.model, t.p_cm, q0, cfg.ik);
+    if (args.chain) q0 = r.q_rad;  // the next route starts where this one ended
+    summary.Add(r);
     if (path_out.is_open()) WritePath(path_out, cfg, static_cast<int>(i), t.p_cm, r);
     if (!r.ok()) {
-      ++failures;
-      std::cerr << "mearm ik: " << (t.name.empty() ? "" : t.name + ": ") << kinematics::ToString(r.status)
-                << ": " << r.message << "\n";
+      std::cerr << "mearm ik: " << (t.name.empty() ? "" : t.name + ": ") << kinematics::ToString(r.status) << ": "
+                << r.message << "\n";
     }
     if (args.json) {
       results.push_back(ResultJson(cfg, t, r));
     } else if (batch) {
-      std::printf("%-10s (%7.2f, %7.2f, %7.2f)  (%6.1f, %6.1f, %7.1f) %5d %10.4f  %s\n",
-                  t.name.c_str(), t.p_cm.x(), t.p_cm.y(), t.p_cm.z(), RadToDeg(r.q_rad[0]),
-                  RadToDeg(r.q_rad[1]), RadToDeg(r.q_rad[2]), r.iterations, r.final_error_cm,
-                  std::string(kinematics::ToString(r.status)).c_str());
+      PrintResultLine(t, r);
     } else {
-      std::printf("status: %s\nq_deg: %.4f %.4f %.4f\ntheta4_deg: %.4f\niterations: %d\n"
-                  "final_error_cm: %.5f\n",
-                  std::string(kinematics::ToString(r.status)).c_str(), RadToDeg(r.q_rad[0]),
-                  RadToDeg(r.q_rad[1]), RadToDeg(r.q_rad[2]), RadToDeg(cfg.model.Theta4(r.q_rad)),
-                  r.iterations, r.final_error_cm);
+      PrintOneResult(cfg, r);
     }
   }
+  if (batch && !args.json) PrintSummary(summary, args.chain);
   if (args.json) {
-    std::cout << (batch ? Json{{"solver", std::string(kinematics::ToString(cfg.ik.solver))},
-                               {"results", results}}
-                        : results[0])
-                     .dump(2)
-              << "\n";
+    const Json out = batch ? Json{{"solver", std::string(kinematics::ToString(cfg.ik.solver))},
+                                  {"tolerance_cm", cfg.ik.tolerance_cm},
+                                  {"chained", args.chain},
+                                  {"results", results},
+                                  {"summary", summary.ToJson()}}
+                           : results[0];
+    std::cout << out.dump(2) << "\n";
   }
-  if (!args.path_csv.empty()) {
+  if (path_out.is_open()) {
     path_out.close();
     if (!path_out) throw std::runtime_error("ik: --path " + args.path_csv + ": write failed");
   }
-  return failures == 0 ? kExitOk : kExitFailed;
+  return summary.converged == summary.targets ? kExitOk : kExitFailed;
 }
 
 }  // namespace
@@ -232,6 +290,10 @@ void RegisterKinematicsCommands(CLI::App& app, const GlobalOptions& global, Comm
   ik->add_option("--path", ik_args->path_csv, "Write every iteration's joint angles and s to this CSV");
   ik->add_option("--batch", ik_args->batch_csv, "Solve every row name,x_cm,y_cm,z_cm of this CSV from --from")
       ->check(CLI::ExistingFile);
+  ik->add_option("--tolerance-cm", ik_args->tolerance_cm,
+                 "Stop when |e| is below this (cm); default the configuration's (0.032, see models/README.md)");
+  ik->add_flag("--chain", ik_args->chain,
+               "With --batch: solve each target from where the last solve ended (a sorting trial's route sequence)");
   ik->add_flag("--json", ik_args->json,
                "Print {\"q_deg\", \"iterations\", \"final_error_cm\", \"status\", ...} as JSON");
   ik->callback([ik_args, &global, selected] {

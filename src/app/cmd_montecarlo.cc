@@ -234,11 +234,13 @@ int RunMonteCarlo(const GlobalOptions& global, const McArgs& a) {
   trials_out.close();
   routes_out.close();
   fs::remove_all(a.out + "/.partial");
-  WriteReport(a.out, cfg);
+  const std::string incomplete = WriteReport(a.out, cfg);
   if (a.json) std::cout << ReadText(a.out + "/summary.json");
   std::cerr << "results: " << routes_path << ", " << trials_path << ", " << a.out << "/summary.json, " << a.out
             << "/report.html\n";
-  return kExitOk;
+  if (incomplete.empty()) return kExitOk;
+  std::cerr << "mearm montecarlo: " << incomplete << "\n";
+  return kExitFailed;
 }
 
 std::string ReadText(const std::string& path) {
@@ -270,9 +272,11 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   report->add_option("dir", *dir, "The montecarlo --out folder")->required();
   report->callback([dir, &global, selected] {
     *selected = [dir, &global] {
-      WriteReport(*dir, global.LoadConfig());
+      const std::string incomplete = WriteReport(*dir, global.LoadConfig());
       std::cerr << "report: " << *dir << "/report.html\n";
-      return kExitOk;
+      if (incomplete.empty()) return kExitOk;
+      std::cerr << "mearm report: " << incomplete << "\n";
+      return kExitFailed;
     };
   });
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +16,7 @@
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "vision/detector.h"
+#include "vision/truth_match.h"
 
 namespace mearm::app {
 
@@ -39,9 +41,13 @@ struct DetectArgs {
   std::string overlay;
   std::string mapping = "pinhole";
   std::string calibration;
+  std::string truth;
   double object_height_cm = 1.0;
   bool json = false;
 };
+
+// Cuts a truth comparison's detections off beyond an object's diameter.
+constexpr double kTruthGateCm = 2.0;
 
 void WriteImage(const std::string& path, const cv::Mat& image, const char* what) {
   bool ok = false;
@@ -87,6 +93,47 @@ int RunRender(const GlobalOptions& global, const RenderArgs& a) {
   return kExitOk;
 }
 
+// The objects of a layout JSON or a `render --truth` file: each one's colour
+// and x_cm, y_cm (other keys are ignored).
+std::vector<vision::TablePoint> ReadTruth(const std::string& path) {
+  std::ifstream in(path);
+  if (!in || std::filesystem::is_directory(path)) throw UsageError("detect: --truth " + path + ": cannot read this file");
+  Json j;
+  try {
+    j = Json::parse(in);
+  } catch (const Json::exception& e) {
+    throw UsageError("detect: --truth " + path + ": not valid JSON (" + e.what() + ")");
+  }
+  if (!j.is_object() || !j.contains("objects") || !j["objects"].is_array()) {
+    throw UsageError("detect: --truth " + path + ": expected {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
+  }
+  std::vector<vision::TablePoint> truth;
+  for (std::size_t i = 0; i < j["objects"].size(); ++i) {
+    const Json& o = j["objects"][i];
+    const std::string f = path + ": objects[" + std::to_string(i) + "]";
+    if (!o.is_object() || !o.contains("color") || !o["color"].is_string()) throw UsageError("detect: " + f + ".color must be a string");
+    for (const char* key : {"x_cm", "y_cm"}) {
+      if (!o.contains(key) || !o[key].is_number() || !std::isfinite(o[key].get<double>())) {
+        throw UsageError("detect: " + f + "." + key + " must be a finite number (cm)");
+      }
+    }
+    truth.push_back({o["color"].get<std::string>(), Eigen::Vector2d(o["x_cm"].get<double>(), o["y_cm"].get<double>())});
+  }
+  return truth;
+}
+
+// The detections' table positions against the truth: "truth" of --json.
+Json CompareJson(const Json& objects, const std::vector<vision::TablePoint>& truth, const std::string& path) {
+  std::vector<vision::TablePoint> seen;
+  for (const Json& o : objects) {
+    seen.push_back({o["color"].get<std::string>(), Eigen::Vector2d(o["x_cm"].get<double>(), o["y_cm"].get<double>())});
+  }
+  const vision::TruthComparison c = vision::CompareWithTruth(seen, truth, kTruthGateCm);
+  return {{"file", path},          {"objects", truth.size()},     {"matched", c.matches.size()},
+          {"missed", c.missed.size()}, {"extra", c.extra.size()}, {"rms_error_cm", c.rms_error_cm},
+          {"worst_error_cm", c.worst_error_cm}};
+}
+
 int RunDetect(const DetectArgs& a) {
   if (!std::filesystem::exists(a.image)) throw UsageError(a.image + ": no such image file");
   cv::Mat frame;
@@ -95,6 +142,8 @@ int RunDetect(const DetectArgs& a) {
   } catch (const cv::Exception&) {
   }
   if (frame.empty()) throw UsageError(a.image + ": cannot read the image (not a format OpenCV decodes, or corrupt)");
+  const std::optional<std::vector<vision::TablePoint>> truth_points =
+      a.truth.empty() ? std::nullopt : std::optional(ReadTruth(a.truth));
   const vision::DetectionProfile profile = config::ResolveDetectionProfile(a.profile);
   const vision::Detector detector(profile);
   const std::vector<vision::Detection> found = detector.Detect(frame);
@@ -120,15 +169,22 @@ int RunDetect(const DetectArgs& a) {
                        {"x_cm", xy.x()}, {"y_cm", xy.y()}});
   }
   if (!a.overlay.empty()) WriteImage(a.overlay, vision::DrawOverlay(frame, found, profile), "--overlay");
+  const Json truth = truth_points ? CompareJson(objects, *truth_points, a.truth) : Json(nullptr);
   if (a.json) {
-    std::cout << Json{{"image", a.image}, {"profile", profile.name}, {"mapping", a.mapping}, {"objects", objects}}.dump(2)
-              << "\n";
+    Json out = {{"image", a.image}, {"profile", profile.name}, {"mapping", a.mapping}, {"objects", objects}};
+    if (!truth.is_null()) out["truth"] = truth;
+    std::cout << out.dump(2) << "\n";
   } else {
     std::printf("%zu objects (profile %s, %s mapping)\n", found.size(), profile.name.c_str(), a.mapping.c_str());
     for (const Json& o : objects) {
       std::printf("  %-6s u %7.2f v %7.2f px  area %5d px  ->  x %7.2f y %7.2f cm\n",
                   o["color"].get<std::string>().c_str(), o["u_px"].get<double>(), o["v_px"].get<double>(),
                   o["area_px"].get<int>(), o["x_cm"].get<double>(), o["y_cm"].get<double>());
+    }
+    if (!truth.is_null()) {
+      std::printf("against %s: %d of %d objects matched (%d missed, %d extra), table error rms %.4f cm, worst %.4f cm\n",
+                  a.truth.c_str(), truth["matched"].get<int>(), truth["objects"].get<int>(), truth["missed"].get<int>(),
+                  truth["extra"].get<int>(), truth["rms_error_cm"].get<double>(), truth["worst_error_cm"].get<double>());
     }
   }
   return kExitOk;
@@ -157,6 +213,8 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
   detect->add_option("--mapping", d->mapping, "pinhole (default: the camera model, cut at half the objects' height) or linear (the paper's)");
   detect->add_option("--calibration", d->calibration, "Camera calibration YAML (default: the shipped overhead camera)");
   detect->add_option("--object-height-cm", d->object_height_cm, "Height of the objects' top face (default 1)");
+  detect->add_option("--truth", d->truth,
+                     "Compare with the objects' true places: a layout JSON or a render --truth file (rms and worst error)");
   detect->add_flag("--json", d->json, "Print {\"objects\": [{\"color\", \"u_px\", \"v_px\", \"area_px\", \"x_cm\", \"y_cm\"}]}");
   detect->callback([d, selected] { *selected = [d] { return RunDetect(*d); }; });
 }

@@ -43,6 +43,9 @@ std::string Fmt(double v, int digits = 4) {
 
 std::string Pct(const Json& v) { return v.is_number() ? Fmt(100.0 * v.get<double>(), 2) + "%" : "–"; }
 
+// "92.78% of 1122" from {"picks", "lifted", "rate"}.
+std::string FirstPicks(const Json& bin) { return Pct(bin["rate"]) + " of " + std::to_string(bin["picks"].get<int>()); }
+
 void WriteDataFiles(const std::string& plots, const Json& summary, const config::ArmConfig& arm,
                     const std::string& routes_csv) {
   {
@@ -83,18 +86,27 @@ void WriteDataFiles(const std::string& plots, const Json& summary, const config:
   }
 }
 
+// The error PDF's plot command: the histogram, the twin's Weibull fit when
+// there is one (never a stand-in), and the paper's fit.
+std::string ErrorPdfPlot(const Json& weibull) {
+  std::ostringstream p;
+  p << "plot 'error_pdf.dat' using 1:2 with boxes title 'twin, 0.05 cm bins', ";
+  if (weibull.is_object()) {
+    const double k = weibull["shape"].get<double>(), lam = weibull["scale"].get<double>();
+    p << "weib(x," << k << "," << lam << ") with lines lw 2 title 'twin Weibull fit (k " << Fmt(k, 3) << ", lambda "
+      << Fmt(lam, 3) << ")', ";
+  }
+  p << "weib(x," << kPaperShape << "," << kPaperScale << ") with lines lw 2 dt 2 title 'paper (k 2.045, lambda 0.706)'\n";
+  return p.str();
+}
+
 void RunGnuplot(const std::string& plots, const Json& summary) {
-  const Json& w = summary["weibull"];
-  const double k = w.is_object() ? w["shape"].get<double>() : kPaperShape;
-  const double lam = w.is_object() ? w["scale"].get<double>() : kPaperScale;
   std::ofstream gp(plots + "/plots.gp");
   gp << "set terminal png size 800,500\nset grid\nset key top right\n"
      << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
      << "set output 'error_pdf.png'\nset title 'Final EE-to-target error (all routes)'\n"
      << "set xlabel 'xyz error (cm)'\nset ylabel 'probability density (1/cm)'\nset style fill solid 0.5\n"
-     << "plot 'error_pdf.dat' using 1:2 with boxes title 'twin, 0.05 cm bins', weib(x," << k << "," << lam
-     << ") with lines lw 2 title 'Weibull fit (k " << Fmt(k, 3) << ", lambda " << Fmt(lam, 3) << ")', weib(x,"
-     << kPaperShape << "," << kPaperScale << ") with lines lw 2 dt 2 title 'paper (k 2.045, lambda 0.706)'\n"
+     << ErrorPdfPlot(summary["weibull"])
      << "set output 'success_vs_error.png'\nset title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
      << "set ylabel 'success rate'\nset yrange [0:1.05]\n"
      << "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\nset yrange [*:*]\n"
@@ -142,6 +154,9 @@ void WriteHtml(const std::string& dir, const Json& s) {
       << "<tr><th>scale (cm)</th><td>" << Fmt(w["scale"].get<double>(), 3) << "</td><td>"
       << Fmt(w["scale_ci"][0].get<double>(), 3) << " – " << Fmt(w["scale_ci"][1].get<double>(), 3) << "</td><td>"
       << kPaperScale << "</td></tr>\n";
+  } else {
+    h << "<tr><th>fit</th><td colspan=2>failed: " << s["weibull_error"].get<std::string>() << "</td><td>shape "
+      << kPaperShape << ", scale " << kPaperScale << "</td></tr>\n";
   }
   h << "</table>\n<h2>Success (paper Table 9)</h2>\n<table><tr><th></th><th>first-attempt picks, twin</th>"
        "<th>paper</th><th>places, twin</th><th>paper</th></tr>\n";
@@ -150,7 +165,10 @@ void WriteHtml(const std::string& dir, const Json& s) {
     h << "<tr><th>" << colors[i] << "</th><td>" << Pct(s["pick_success"][colors[i]]) << "</td><td>"
       << Fmt(100 * kPaperPicks[i], 2) << "%</td><td>" << Pct(s["place_success"][colors[i]]) << "</td><td>100%</td></tr>\n";
   }
-  h << "</table>\n<p>P(xyz error &lt; 1.2 cm): twin " << Pct(s["p_error_below_1_2cm"])
+  h << "</table>\n<p>First picks with an xyz error under 1.2 cm that lifted their object: twin "
+    << FirstPicks(s["first_picks_by_error"]["below_1_2cm"]) << ", paper 100%; at or above 1.2 cm: twin "
+    << FirstPicks(s["first_picks_by_error"]["at_or_above_1_2cm"]) << ", paper 48.12% of 133.</p>\n";
+  h << "<p>P(xyz error &lt; 1.2 cm): twin " << Pct(s["p_error_below_1_2cm"])
     << ", paper 94.8% (from its Weibull fit).</p>\n";
   const char* captions[] = {"Error PDF with the Weibull curves (paper Fig. 17)", "Pick success against error (Fig. 18)",
                             "One route: error against iteration", "One route: the trajectory of s in 3D",
@@ -171,7 +189,7 @@ const std::vector<std::string>& ReportPlots() {
   return plots;
 }
 
-void WriteReport(const std::string& dir, const config::ArmConfig& arm) {
+std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
   const std::string campaign_path = dir + "/campaign.json";
   std::ifstream in(campaign_path);
   if (!in) throw UsageError("report: " + campaign_path + ": no such file: is " + dir + " a montecarlo --out folder?");
@@ -188,6 +206,9 @@ void WriteReport(const std::string& dir, const config::ArmConfig& arm) {
   WriteDataFiles(plots, summary, arm, dir + "/routes.csv");
   RunGnuplot(plots, summary);
   WriteHtml(dir, summary);
+  if (summary["weibull"].is_object()) return "";
+  return "the Weibull fit of the xyz errors failed (" + summary["weibull_error"].get<std::string>() +
+         "): the report says so and draws no fitted curve";
 }
 
 }  // namespace mearm::app

@@ -15,8 +15,10 @@ namespace mearm::app {
 const std::vector<std::string>& ReportPlots();
 
 /// Writes summary.json, the plots and report.html into `dir`; the seed and
-/// profile come from DIR/campaign.json. Throws UsageError for unreadable
-/// files and when gnuplot is missing or fails.
-void WriteReport(const std::string& dir, const config::ArmConfig& arm);
+/// profile come from DIR/campaign.json. Returns "" for a whole report, else
+/// why it is not (the Weibull fit failed: the report says so, and no curve
+/// stands in for the fit). Throws UsageError for unreadable files and when
+/// gnuplot is missing or fails.
+std::string WriteReport(const std::string& dir, const config::ArmConfig& arm);
 
 }  // namespace mearm::app

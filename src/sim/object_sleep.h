@@ -22,6 +22,9 @@ struct SleepOptions {
   /// Bounding spheres closer than this wake a sleeper: more than anything
   /// here moves in one 2 ms step (a thrown object moves 0.4 cm at 2 m/s).
   double wake_margin_m = 0.015;
+  /// While every object sleeps and the gripper is still, take two base steps
+  /// as one (Twin::IdleStride). Off: sleeping alone, every step the base one.
+  bool merge_idle_steps = true;
 };
 
 /// The free bodies named obj* of a model, asleep or awake. Call BeforeStep
@@ -37,6 +40,7 @@ class ObjectSleep {
   int asleep_count() const;
   bool all_asleep() const { return !objects_.empty() && asleep_count() == static_cast<int>(objects_.size()); }
   bool enabled() const { return options_.enabled; }
+  bool merges_idle_steps() const { return options_.merge_idle_steps; }
 
  private:
   struct Object {

@@ -130,7 +130,7 @@ void Twin::Step(int n) {
 }
 
 int Twin::IdleStride() const {
-  if (!sleep_->enabled() || !sleep_->all_asleep()) return 1;
+  if (!sleep_->enabled() || !sleep_->merges_idle_steps() || !sleep_->all_asleep()) return 1;
   // The light, fast gripper joints (pitch and fingers) need the base step
   // while they move or are about to: their servo damping is explicit.
   const double pitch = GripperPitchRad(), finger = FingerHalfGapM();

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/chessboard.h"
+#include "../support/csv.h"
 #include "../support/run_command.h"
 
 namespace mearm::testing {
@@ -56,14 +57,44 @@ TEST(Cli, IkJsonConvergesAndRoundTripsThroughFk) {
   const Json j = Json::parse(r.out);
   EXPECT_EQ(j["status"], "converged");
   ASSERT_EQ(j["q_deg"].size(), 3u);
-  EXPECT_GE(j["iterations"].get<int>(), 55);
-  EXPECT_LT(j["final_error_cm"].get<double>(), 0.032);
+  // The README's quick example, at its precision.
+  EXPECT_NEAR(j["q_deg"][0].get<double>(), 102.5, 0.05);
+  EXPECT_NEAR(j["q_deg"][1].get<double>(), 55.7, 0.05);
+  EXPECT_NEAR(j["q_deg"][2].get<double>(), -103.1, 0.05);
+  EXPECT_EQ(j["iterations"], 62);
+  EXPECT_NEAR(j["final_error_cm"].get<double>(), 0.0292, 0.00005);
   const CommandResult fk = Mearm("fk " + j["q_deg"][0].dump() + " " + j["q_deg"][1].dump() + " " +
                                  j["q_deg"][2].dump() + " --json");
   const Json p = Json::parse(fk.out);
   EXPECT_NEAR(p["x_cm"].get<double>(), -10.99, 0.032);
   EXPECT_NEAR(p["y_cm"].get<double>(), 49.70, 0.032);
   EXPECT_NEAR(p["z_cm"].get<double>(), 12.73, 0.032);
+}
+
+// Table 6's 24 routes, each from where the last ended (the README's
+// twin-vs-paper rows): with the stop tolerance set to match the paper's mean
+// final error, and with one chosen on other grounds (one camera pixel).
+TEST(Cli, IkChainedTable6RoutesGiveTheReadmeFigures) {
+  const std::string routes = kSource + "/scenes/table6_routes.csv";
+  const CommandResult r = Mearm("ik --batch " + routes + " --chain --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json s = Json::parse(r.out)["summary"];
+  EXPECT_EQ(s["targets"], 24);
+  EXPECT_EQ(s["converged"], 24);
+  EXPECT_NEAR(s["mean_initial_error_cm"].get<double>(), 24.96, 0.005);
+  EXPECT_NEAR(s["mean_final_error_cm"].get<double>(), 0.0302, 0.00005);
+  EXPECT_EQ(s["iterations_min"], 58);
+  EXPECT_EQ(s["iterations_max"], 67);
+  EXPECT_NEAR(s["iterations_mean"].get<double>(), 64.2, 0.05);
+  const CommandResult pixel = Mearm("ik --batch " + routes + " --chain --tolerance-cm 0.0625 --json");
+  ASSERT_EQ(pixel.exit_code, 0) << pixel.err;
+  const Json p = Json::parse(pixel.out)["summary"];
+  EXPECT_NEAR(p["mean_final_error_cm"].get<double>(), 0.0593, 0.00005);
+  EXPECT_EQ(p["iterations_min"], 51);
+  EXPECT_EQ(p["iterations_max"], 61);
+  EXPECT_NEAR(p["iterations_mean"].get<double>(), 57.7, 0.05);
+  ExpectOneLineError(Mearm("ik --batch " + routes + " --tolerance-cm -1"), 2, "--tolerance-cm");
+  ExpectOneLineError(Mearm("ik 1 45 12 --chain"), 2, "--chain needs --batch");
 }
 
 TEST(Cli, IkSolversAgree) {
@@ -197,6 +228,27 @@ TEST(CliVision, BadInputIsOneLineAndExitTwo) {
 namespace mearm::testing {
 namespace {
 
+// The README's vision figures: detections against the render's ground truth
+// through the twin's camera model, and through the paper's linear mapping of
+// Table 5 (exact at one plane only).
+TEST(CliDetect, ThePaper12FrameAgainstItsTruthGivesTheReadmeFigures) {
+  const std::string dir = ::testing::TempDir() + "/detect_truth";
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(Mearm("render --scene paper12 --out " + dir + "/p12.png --truth " + dir + "/p12.json").exit_code, 0);
+  const Json pinhole = Json::parse(Mearm("detect " + dir + "/p12.png --json --truth " + dir + "/p12.json").out)["truth"];
+  EXPECT_EQ(pinhole["matched"], 12);
+  EXPECT_EQ(pinhole["missed"], 0);
+  EXPECT_LT(pinhole["worst_error_cm"].get<double>(), 0.03);
+  const Json linear =
+      Json::parse(Mearm("detect " + dir + "/p12.png --json --mapping linear --truth " + dir + "/p12.json").out)["truth"];
+  EXPECT_EQ(linear["matched"], 12);
+  EXPECT_NEAR(linear["worst_error_cm"].get<double>(), 0.17, 0.005);
+  EXPECT_NEAR(linear["rms_error_cm"].get<double>(), 0.12, 0.005);
+  std::ofstream(dir + "/bad.json") << R"({"objects": [{"color": "red", "x_cm": "left", "y_cm": 40}]})";
+  ExpectOneLineError(Mearm("detect " + dir + "/p12.png --truth " + dir + "/bad.json"), 2, "objects[0].x_cm");
+  ExpectOneLineError(Mearm("detect " + dir + "/p12.png --truth " + dir), 2, "cannot read this file");
+}
+
 // The window path (GLFW + GLX) renders the same scene as the offscreen one.
 TEST(CliView, WindowUnderXvfbShowsThePaper12Scene) {
   if (RunCommand("command -v xvfb-run").exit_code != 0) GTEST_SKIP() << "xvfb-run is not installed";
@@ -317,6 +369,7 @@ TEST(CliSort, Paper12IsSortedThroughTheFirmwareInSimavr) {
   EXPECT_EQ(t["link"]["nacks"], 0);
   EXPECT_EQ(t["link"]["retries"], 0);
   EXPECT_LT(t["link"]["max_round_trip_ms"].get<double>(), 20.0);
+  EXPECT_NEAR(t["sim_s"].get<double>(), 156.0, 0.5);  // the README's figure, on the MCU's clock
 }
 
 // `mearm calibrate` moves one joint through angles; under hil the twin's joint
@@ -403,28 +456,6 @@ namespace mearm::testing {
 namespace {
 
 CommandResult MonteCarlo(const std::string& args) { return Mearm("montecarlo " + args); }
-
-TEST(CliMonteCarlo, SameSeedGivesIdenticalRoutesWhateverTheJobs) {
-  const std::string one = ::testing::TempDir() + "/mc_jobs1", two = ::testing::TempDir() + "/mc_jobs2";
-  RunCommand("rm -rf " + one + " " + two);
-  ASSERT_EQ(MonteCarlo("--trials 2 --seed 11 --jobs 1 --out " + one).exit_code, 0);
-  const CommandResult r = MonteCarlo("--trials 2 --seed 11 --jobs 2 --json --out " + two);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(ReadFile(one + "/routes.csv"), ReadFile(two + "/routes.csv"));
-  const Json s = Json::parse(r.out);
-  EXPECT_EQ(s["trials"], 2);
-  EXPECT_EQ(s["seed"], 11);
-  EXPECT_EQ(s["profile"], "paper");  // the default: every error source on, pixel noise included
-  EXPECT_GE(s["routes"].get<int>(), 44);  // 12 picks and 12 places a trial, less anything lost
-  for (const char* axis : {"x", "y", "z", "xy", "xyz"}) {
-    for (const char* k : {"mean", "std", "max", "min"}) EXPECT_TRUE(s["error_cm"][axis][k].is_number()) << axis << k;
-  }
-  EXPECT_GT(s["weibull"]["shape"].get<double>(), 0.5);
-  EXPECT_LT(s["weibull"]["shape_ci"][0].get<double>(), s["weibull"]["shape"].get<double>());
-  EXPECT_GT(s["pick_success"]["total"].get<double>(), 0.75);
-  EXPECT_EQ(s["error_pdf"]["bin_cm"], 0.05);
-  EXPECT_EQ(Json::parse(ReadFile(two + "/summary.json")), s);
-}
 
 // trials.csv records each trial's seed; `mearm sort --scene random --seed it
 // --errors paper` replays that trial, errors and all, route for route.
@@ -522,47 +553,17 @@ CommandResult WithBoard(const std::string& link, const std::string& command) {
                     "; rc=$?; kill $B; wait $B; exit $rc)");
 }
 
-bool HaveBoard() { return Mearm("board --seconds 0.01").exit_code == 0; }
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  double Num(std::size_t row, const std::string& column) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == column) return std::stod(rows.at(row).at(i));
-    }
-    ADD_FAILURE() << "no column " << column;
-    return 0;
-  }
-  std::string Str(std::size_t row, const std::string& column) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == column) return rows.at(row).at(i);
-    }
-    ADD_FAILURE() << "no column " << column;
-    return "";
-  }
-};
-
-Csv ReadCsv(const std::string& path) {
-  Csv csv;
-  std::istringstream in(ReadFile(path));
-  std::string line;
-  bool first = true;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream l(line);
-    while (std::getline(l, cell, ',')) cells.push_back(cell);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    if (first) {
-      csv.header = cells;
-      first = false;
-    } else {
-      csv.rows.push_back(cells);
-    }
-  }
-  return csv;
-}
+// The virtual board needs the firmware and simavr, an optional feature
+// (README): a build without them skips; any other failure of `mearm board`
+// fails the test.
+#define REQUIRE_BOARD()                                                                       \
+  do {                                                                                        \
+    const CommandResult board = Mearm("board --seconds 0.01");                                \
+    if (board.exit_code == 2 && board.err.find("not in this build") != std::string::npos) {   \
+      GTEST_SKIP() << board.err;                                                              \
+    }                                                                                         \
+    ASSERT_EQ(board.exit_code, 0) << "mearm board failed: " << board.err;                     \
+  } while (false)
 
 // Two objects sorted by the twin, every frame its controller saw recorded.
 std::string RecordTwoObjectTrial(const std::string& name) {
@@ -575,7 +576,7 @@ std::string RecordTwoObjectTrial(const std::string& name) {
 }
 
 TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoard) {
-  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  REQUIRE_BOARD();
   const std::string dir = RecordTwoObjectTrial("serial_replay");
   const std::string link = dir + "/uno";
   const CommandResult r = WithBoard(link, kMearm + " sort --backend serial --port " + link + " --camera " + dir +
@@ -628,7 +629,7 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
 }
 
 TEST(CliSortSerial, CtrlCSendsEmergencyStop) {
-  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  REQUIRE_BOARD();
   const std::string dir = RecordTwoObjectTrial("serial_estop");
   const std::string link = dir + "/uno";
   // Ctrl-C once the first route has ended (the arm is lowering the gripper).
@@ -650,7 +651,7 @@ TEST(CliSortSerial, CtrlCSendsEmergencyStop) {
 
 // The board unplugged mid-trial: one line says so, and the routes so far are kept.
 TEST(CliSortSerial, ABoardLostMidTrialIsNamedAndTheTrialSoFarKept) {
-  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  REQUIRE_BOARD();
   const std::string dir = RecordTwoObjectTrial("serial_unplugged");
   const std::string link = dir + "/uno", log = dir + "/sort.log", err = dir + "/sort.err";
   const CommandResult r = RunCommand(
@@ -669,7 +670,7 @@ TEST(CliSortSerial, ABoardLostMidTrialIsNamedAndTheTrialSoFarKept) {
 // `mearm calibrate --backend serial` on the virtual board: the board's STATE
 // reports each commanded pulse as applied once the slew has caught up.
 TEST(CliSortSerial, CalibrateMovesOneJointOfTheBoard) {
-  if (!HaveBoard()) GTEST_SKIP() << "no firmware/simavr in this build";
+  REQUIRE_BOARD();
   const std::string dir = ::testing::TempDir() + "/calibrate_serial";
   std::filesystem::create_directories(dir);
   const CommandResult r = WithBoard(dir + "/uno", kMearm + " calibrate --backend serial --port " + dir +
@@ -738,22 +739,23 @@ TEST(CliCalibrateCamera, ThePoseOfTheOverheadCameraIsFoundFromAFrameOfPaper12) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json j = Json::parse(r.out);
   EXPECT_EQ(j["pose"]["matched"], 12);
-  EXPECT_LT(j["pose"]["max_table_error_cm"].get<double>(), 0.05);
-  EXPECT_NEAR(j["pose"]["position_cm"][0].get<double>(), -0.5, 0.2);  // scenes/table.xml's camera
-  EXPECT_NEAR(j["pose"]["position_cm"][1].get<double>(), 44.0, 0.2);
-  EXPECT_NEAR(j["pose"]["position_cm"][2].get<double>(), 52.0, 0.3);
-  // The file it wrote projects the frame's objects onto their places.
-  const Json d = Json::parse(Mearm("detect " + dir + "/table.png --json --calibration " + dir + "/camera.yaml").out);
-  const Json layout = Json::parse(ReadFile(kSource + "/scenes/paper12.json"));
-  ASSERT_EQ(d["objects"].size(), 12u);
-  for (const Json& o : d["objects"]) {
-    double nearest = 1e9;
-    for (const Json& k : layout["objects"]) {
-      if (k["color"] != o["color"]) continue;
-      nearest = std::min(nearest, std::hypot(k["x_cm"].get<double>() - o["x_cm"].get<double>(),
-                                             k["y_cm"].get<double>() - o["y_cm"].get<double>()));
-    }
-    EXPECT_LT(nearest, 0.1) << o.dump();
+  // scenes/table.xml's camera is at (-0.5, 44, 52): the README's 0.11 cm.
+  const Json& p = j["pose"]["position_cm"];
+  EXPECT_LT(std::hypot(p[0].get<double>() + 0.5, p[1].get<double>() - 44.0, p[2].get<double>() - 52.0), 0.11) << p;
+  // The file it wrote puts the objects of the frame it was fitted to within
+  // 0.01 cm of their places (training data) ...
+  auto worst_against_truth = [&](const std::string& frame, const std::string& truth) {
+    const Json d = Json::parse(Mearm("detect " + frame + " --json --calibration " + dir + "/camera.yaml --truth " + truth).out);
+    EXPECT_EQ(d["truth"]["matched"], 12) << frame;
+    EXPECT_EQ(d["truth"]["extra"], 0) << frame;
+    return d["truth"]["worst_error_cm"].get<double>();
+  };
+  EXPECT_LT(worst_against_truth(dir + "/table.png", kSource + "/scenes/paper12.json"), 0.01);
+  // ... and those of frames it never saw within 0.02 cm (held out).
+  for (const char* seed : {"1", "2", "3"}) {
+    const std::string frame = dir + "/random" + seed + ".png", truth = dir + "/random" + seed + ".json";
+    ASSERT_EQ(Mearm(std::string("render --scene random --seed ") + seed + " --out " + frame + " --truth " + truth).exit_code, 0);
+    EXPECT_LT(worst_against_truth(frame, truth), 0.02) << "random layout " << seed;
   }
 }
 

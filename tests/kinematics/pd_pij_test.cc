@@ -92,7 +92,7 @@ TEST(PdPij, ReproducesTable6RouteSequence) {
   }
   EXPECT_NEAR(sum_ideal_initial / 24, 24.99, 0.01);  // Table 6: 24.99 cm, with z = 12.73
   EXPECT_NEAR(sum_initial / 24, 24.99, 0.04);
-  EXPECT_NEAR(sum_final / 24, 0.0305, 0.0305 * 0.05);  // Table 6: 0.0305 cm
+  EXPECT_NEAR(sum_final / 24, 0.0305, 0.0305 * 0.05);  // Table 6: 0.0305 cm (the tolerance is set to match it)
   std::printf("  24 routes: mean initial %.3f cm, mean final %.4f cm, %d..%d iterations (mean %.1f)\n",
               sum_initial / 24, sum_final / 24, min_it, max_it, sum_iterations / 24);
   RecordProperty("table6_mean_iterations", std::to_string(sum_iterations / 24));

@@ -78,10 +78,10 @@ TEST(Grasp, CapturesAnObjectWithinItsToleranceAndDropsItInTheBin) {
   }
 }
 
-// Prints the whole sweep (MEARM_SWEEP=1), for recalibrating after a change
-// to the gripper.
-TEST(Grasp, SweepOfTheCaptureRange) {
-  if (!std::getenv("MEARM_SWEEP")) GTEST_SKIP() << "set MEARM_SWEEP=1 to print the sweep";
+// Prints the whole sweep, for recalibrating after a change to the gripper: a
+// tool, not a test (disabled; run it with
+// `sim_test --gtest_also_run_disabled_tests --gtest_filter='*Sweep*'`).
+TEST(Grasp, DISABLED_SweepOfTheCaptureRange) {
   for (const char* axis : {"x", "y", "z"}) {
     for (double d : {-1.2, -0.9, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.9, 1.2}) {
       const double dx = axis[0] == 'x' ? d : 0, dy = axis[0] == 'y' ? d : 0, dz = axis[0] == 'z' ? d : 0;

@@ -31,6 +31,20 @@ TEST(ObjectSleep, RestingObjectsSleepAndHoldExactlyStill) {
   EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
 }
 
+// Sleeping without the double step: every object still sleeps, every step is
+// the base one (the like-for-like peer of the trial benchmark).
+TEST(ObjectSleep, MergingIdleStepsCanBeTurnedOff) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->SetSleep({.merge_idle_steps = false});
+  twin->Step(250);
+  EXPECT_EQ(twin->SleepingObjects(), 12);
+  EXPECT_EQ(twin->IdleStride(), 1);
+  const double t0 = twin->time_s();
+  twin->Step(2);
+  EXPECT_NEAR(twin->time_s() - t0, 2 * twin->model()->opt.timestep, 1e-12);
+}
+
 TEST(ObjectSleep, OffKeepsEveryObjectInTheSolver) {
   const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
   twin->SetArmPose(HomePose(kinematics::PaperArm()));

@@ -1,7 +1,7 @@
 // Rendered scenes, detected: every object found with the right colour and its
-// table position within 0.2 cm of the simulator's ground truth, no extras —
-// on paper12, 20 seeded random layouts and "photos" (tinted and wooden
-// tables, warm/cool light from dim to bright, camera noise).
+// table position within 0.03 cm of the simulator's ground truth (the README's
+// figure), no extras — on paper12, 20 seeded random layouts and "photos"
+// (tinted and wooden tables, warm/cool light from dim to bright, camera noise).
 #include <random>
 
 #include <gtest/gtest.h>
@@ -34,6 +34,9 @@ Frame RenderScene(Twin* twin) {
   return f;
 }
 
+// The README: "within 0.03 cm of the truth".
+constexpr double kTableErrorBoundCm = 0.03;
+
 // Matches detections to the truth one to one; returns the worst error (cm).
 double ExpectDetectedExactly(const Frame& f, const vision::DetectionProfile& profile, const std::string& what) {
   const vision::Detector detector(profile);
@@ -56,13 +59,13 @@ double ExpectDetectedExactly(const Frame& f, const vision::DetectionProfile& pro
     }
     used[best] = true;
     EXPECT_EQ(found[best].color, o.color) << what << ": " << o.name;
-    EXPECT_LT(best_d, 0.2) << what << ": " << o.name;
+    EXPECT_LT(best_d, kTableErrorBoundCm) << what << ": " << o.name;
     worst = std::max(worst, best_d);
   }
   return worst;
 }
 
-TEST(RenderedScenes, Paper12IsDetectedWithinTwoMillimetres) {
+TEST(RenderedScenes, Paper12IsDetectedWithinAThirdOfAMillimetre) {
   const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
   const Frame f = RenderScene(twin.get());
   ASSERT_EQ(f.bgr.cols, 640);
@@ -72,7 +75,7 @@ TEST(RenderedScenes, Paper12IsDetectedWithinTwoMillimetres) {
   std::printf("  paper12: worst table error %.3f cm\n", worst);
 }
 
-TEST(RenderedScenes, TwentyRandomLayoutsAreDetectedWithinTwoMillimetres) {
+TEST(RenderedScenes, TwentyRandomLayoutsAreDetectedWithinAThirdOfAMillimetre) {
   double worst = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     const auto twin = LoadLayoutScene(RandomLayout(seed, kinematics::PaperArm()), "random");

@@ -1,0 +1,174 @@
+// A campaign's summary.json against counts made without the summary code: a
+// fixture campaign counted by hand, and a real campaign's routes.csv counted
+// again here.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "../support/csv.h"
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+
+const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
+const std::string kFixture = std::string(MEARM_SOURCE_DIR) + "/tests/support/campaign_fixture";
+
+CommandResult Mearm(const std::string& args) { return RunCommand(kMearm + " " + args); }
+
+// A copy of the fixture campaign to report on (`report` writes beside it).
+std::string CopyFixture(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name;
+  fs::remove_all(dir);
+  fs::copy(kFixture, dir, fs::copy_options::recursive);
+  return dir;
+}
+
+// tests/support/campaign_fixture: two trials, 13 routes. Each route's error
+// lies along x, so |err_x| = err_xy = err_xyz. By hand:
+//   trial 0: red picked at 0.5 and placed (-0.2); green missed at 1.5, then
+//            picked at 0.4, placed (0.3); blue picked at 1.3 (-1.3 in x),
+//            its place failed (0.6).
+//   trial 1: red missed at 0.8, a place that carried nothing (0.1, no body:
+//            not a place attempt), missed at 0.9 and 1.0; green picked at 0.3
+//            (-0.3 in x), placed (0.2).
+// First picks: red 1 of 2, green 1 of 2, blue 1 of 1: 3 of 5. Places that
+// carried an object: red 1/1, green 2/2, blue 0/1: 3 of 4. First picks under
+// 1.2 cm: 0.5, 0.8, 0.3 (2 of 3 lifted); at or above: 1.5, 1.3 (1 of 2).
+TEST(CampaignSummary, AHandCountedFixtureGivesItsCounts) {
+  const std::string dir = CopyFixture("summary_fixture");
+  const CommandResult r = Mearm("report " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json s = Json::parse(ReadFile(dir + "/summary.json"));
+  EXPECT_EQ(s["routes"], 13);
+  EXPECT_EQ(s["trials"], 2);
+  EXPECT_EQ(s["seed"], 7);
+  // Sum of the 13 errors 8.1 cm, of their squares 7.43 cm²; x: sum 4.5 cm.
+  const Json& xyz = s["error_cm"]["xyz"];
+  EXPECT_NEAR(xyz["mean"].get<double>(), 8.1 / 13, 1e-12);
+  EXPECT_NEAR(xyz["std"].get<double>(), std::sqrt((7.43 - 8.1 * 8.1 / 13) / 12), 1e-12);
+  EXPECT_EQ(xyz["max"], 1.5);
+  EXPECT_EQ(xyz["min"], 0.1);
+  EXPECT_NEAR(s["error_cm"]["x"]["mean"].get<double>(), 4.5 / 13, 1e-12);
+  EXPECT_EQ(s["error_cm"]["x"]["min"], -1.3);
+  EXPECT_EQ(s["error_cm"]["y"]["max"], 0.0);
+  EXPECT_EQ(s["pick_success"], Json::parse(R"({"red": 0.5, "green": 0.5, "blue": 1.0, "total": 0.6})"));
+  EXPECT_EQ(s["place_success"], Json::parse(R"({"red": 1.0, "green": 1.0, "blue": 0.0, "total": 0.75})"));
+  const Json& by_error = s["first_picks_by_error"];
+  EXPECT_EQ(by_error["below_1_2cm"]["picks"], 3);
+  EXPECT_EQ(by_error["below_1_2cm"]["lifted"], 2);
+  EXPECT_EQ(by_error["at_or_above_1_2cm"]["picks"], 2);
+  EXPECT_EQ(by_error["at_or_above_1_2cm"]["lifted"], 1);
+  EXPECT_NEAR(s["p_error_below_1_2cm"].get<double>(), 11.0 / 13, 1e-12);
+  // Every pick, retries included, binned by error: 8 picks, 4 lifted.
+  int picks = 0;
+  double lifted = 0;
+  for (const Json& bin : s["pick_success_against_error"]) {
+    picks += bin["picks"].get<int>();
+    lifted += bin["picks"].get<int>() * bin["success"].get<double>();
+  }
+  EXPECT_EQ(picks, 8);
+  EXPECT_NEAR(lifted, 4.0, 1e-9);
+  EXPECT_TRUE(s["weibull"].is_object());
+  EXPECT_TRUE(s["weibull_error"].is_null());
+  const std::string html = ReadFile(dir + "/report.html");
+  EXPECT_NE(html.find("66.67% of 3"), std::string::npos);  // first picks under 1.2 cm that lifted
+  EXPECT_NE(html.find("50.00% of 2"), std::string::npos);  // at or above
+}
+
+// A fit that cannot be made is an error, and the report says so: no curve
+// stands in for the twin's fit.
+TEST(CampaignSummary, AFailedWeibullFitIsAnErrorNotThePapersCurve) {
+  const std::string dir = CopyFixture("summary_no_fit");
+  const std::string csv = ReadFile(dir + "/routes.csv");
+  std::ofstream(dir + "/routes.csv") << csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1);  // one route: no fit
+  const CommandResult r = Mearm("report " + dir);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("mearm report: the Weibull fit of the xyz errors failed"), std::string::npos) << r.err;
+  const Json s = Json::parse(ReadFile(dir + "/summary.json"));
+  EXPECT_TRUE(s["weibull"].is_null());
+  EXPECT_NE(s["weibull_error"].get<std::string>().find("at least 2"), std::string::npos) << s["weibull_error"];
+  const std::string gp = ReadFile(dir + "/plots/plots.gp");
+  EXPECT_EQ(gp.find("twin Weibull fit"), std::string::npos);
+  EXPECT_NE(gp.find("title 'paper (k 2.045"), std::string::npos);
+  EXPECT_NE(ReadFile(dir + "/report.html").find("failed: weibull fit"), std::string::npos);
+}
+
+// The summary of a real campaign, counted again from its routes.csv.
+struct Recount {
+  std::map<std::string, std::pair<int, int>> first_picks, places;  // colour → (n, ok)
+  std::pair<int, int> below{0, 0}, above{0, 0};                    // first picks by error: (n, lifted)
+  double xyz_sum = 0;
+  int routes = 0;
+};
+
+Recount CountRoutes(const Csv& csv) {
+  Recount c;
+  std::set<std::pair<std::string, std::string>> seen;  // (trial, body)
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const double xyz = csv.Num(i, "err_xyz_cm");
+    const bool ok = csv.Str(i, "success") == "1";
+    const std::string color = csv.Str(i, "color"), body = csv.Str(i, "body");
+    c.xyz_sum += xyz;
+    ++c.routes;
+    if (csv.Str(i, "step") == "place") {
+      if (body.empty()) continue;  // carried nothing
+      for (const std::string& k : {color, std::string("total")}) ++c.places[k].first, c.places[k].second += ok;
+      continue;
+    }
+    if (!seen.insert({csv.Str(i, "trial"), body}).second) continue;  // a retry
+    for (const std::string& k : {color, std::string("total")}) ++c.first_picks[k].first, c.first_picks[k].second += ok;
+    auto& bin = xyz < 1.2 ? c.below : c.above;
+    ++bin.first;
+    bin.second += ok;
+  }
+  return c;
+}
+
+void ExpectSummaryOf(const Json& s, const Recount& c) {
+  EXPECT_EQ(s["routes"], c.routes);
+  EXPECT_NEAR(s["error_cm"]["xyz"]["mean"].get<double>(), c.xyz_sum / c.routes, 1e-12);
+  for (const auto& [color, n_ok] : c.first_picks) {
+    EXPECT_DOUBLE_EQ(s["pick_success"][color].get<double>(), static_cast<double>(n_ok.second) / n_ok.first) << color;
+  }
+  for (const auto& [color, n_ok] : c.places) {
+    EXPECT_DOUBLE_EQ(s["place_success"][color].get<double>(), static_cast<double>(n_ok.second) / n_ok.first) << color;
+  }
+  EXPECT_EQ(s["first_picks_by_error"]["below_1_2cm"]["picks"], c.below.first);
+  EXPECT_EQ(s["first_picks_by_error"]["below_1_2cm"]["lifted"], c.below.second);
+  EXPECT_EQ(s["first_picks_by_error"]["at_or_above_1_2cm"]["picks"], c.above.first);
+  EXPECT_EQ(s["first_picks_by_error"]["at_or_above_1_2cm"]["lifted"], c.above.second);
+}
+
+TEST(CampaignSummary, SameSeedGivesIdenticalFilesWhateverTheJobsAndItsSummaryRecounts) {
+  const std::string one = ::testing::TempDir() + "/mc_jobs1", two = ::testing::TempDir() + "/mc_jobs2";
+  fs::remove_all(one);
+  fs::remove_all(two);
+  ASSERT_EQ(Mearm("montecarlo --trials 2 --seed 11 --jobs 1 --out " + one).exit_code, 0);
+  const CommandResult r = Mearm("montecarlo --trials 2 --seed 11 --jobs 2 --json --out " + two);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ReadFile(one + "/routes.csv"), ReadFile(two + "/routes.csv"));
+  const Json s = Json::parse(r.out);
+  EXPECT_EQ(s["trials"], 2);
+  EXPECT_EQ(s["seed"], 11);
+  EXPECT_EQ(s["profile"], "paper");  // the default: every error source on, pixel noise included
+  EXPECT_EQ(s["error_pdf"]["bin_cm"], 0.05);
+  EXPECT_EQ(Json::parse(ReadFile(two + "/summary.json")), s);
+  const Recount c = CountRoutes(ReadCsv(two + "/routes.csv"));
+  EXPECT_GE(c.routes, 44);  // 12 picks and 12 places a trial, less anything lost, more for retries
+  EXPECT_EQ(c.first_picks.at("total").first, 24);  // every object's first pick
+  ExpectSummaryOf(s, c);
+}
+
+}  // namespace
+}  // namespace mearm::testing

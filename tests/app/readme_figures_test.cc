@@ -1,0 +1,65 @@
+// The README's Monte Carlo figures are the output of shipped commands: the
+// campaigns kept in bench/campaigns/ (summary.json and trials.csv written by
+// `mearm montecarlo`) turned into the README's table by
+// tools/twin_vs_paper.py, and trials of those campaigns replayed by
+// `mearm sort` to the same outcome.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include "../support/csv.h"
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+using Json = nlohmann::json;
+
+const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
+const std::string kSource = MEARM_SOURCE_DIR;
+const std::string kCampaigns = kSource + "/bench/campaigns";
+
+// The command the README names for its table, and its columns.
+const std::string kTableCommand = "/usr/bin/python3 " + kSource + "/tools/twin_vs_paper.py " + kCampaigns +
+                                  "/paper_seed1='`paper`, seed 1 (fitted: set to match)' " + kCampaigns +
+                                  "/paper_seed99='`paper`, seed 99 (held out)' " + kCampaigns +
+                                  "/sourced_seed1='`sourced`, seed 1 (nothing set to match)' " + kCampaigns +
+                                  "/nominal_seed1='`nominal`, seed 1 (no errors)'";
+
+TEST(ReadmeFigures, TheMonteCarloTableIsTheToolsOutputOnTheKeptCampaigns) {
+  const CommandResult r = RunCommand(kTableCommand);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_GT(r.out.size(), 500u) << r.out;
+  EXPECT_NE(ReadFile(kSource + "/README.md").find(r.out), std::string::npos)
+      << "README.md does not hold this table (regenerate it with tools/twin_vs_paper.py):\n"
+      << r.out;
+}
+
+// Trial `trial` of a kept campaign, replayed from its seed, ends as
+// trials.csv says it did.
+void ExpectReplayed(const std::string& campaign, const std::string& profile, int trial) {
+  const Csv trials = ReadCsv(kCampaigns + "/" + campaign + "/trials.csv");
+  ASSERT_LT(static_cast<std::size_t>(trial), trials.rows.size());
+  const std::size_t row = static_cast<std::size_t>(trial);
+  ASSERT_EQ(trials.Str(row, "trial"), std::to_string(trial));
+  const std::string out = ::testing::TempDir() + "/replay_" + campaign;
+  const CommandResult r = RunCommand(kMearm + " sort --scene random --seed " + trials.Str(row, "seed") + " --errors " +
+                                     profile + " --json --out " + out);
+  ASSERT_LE(r.exit_code, 1) << r.err;  // 1: an object left unsorted, which the errors may cause
+  const Json t = Json::parse(r.out);
+  EXPECT_EQ(t["picked"], trials.Num(row, "picked")) << campaign << " trial " << trial;
+  EXPECT_EQ(t["placed"], trials.Num(row, "placed")) << campaign << " trial " << trial;
+  EXPECT_EQ(t["skipped"].size(), trials.Num(row, "skipped")) << campaign << " trial " << trial;
+  EXPECT_EQ(t["routes"], trials.Num(row, "routes")) << campaign << " trial " << trial;
+  EXPECT_NEAR(t["sim_s"].get<double>(), trials.Num(row, "sim_s"), 0.0005) << campaign << " trial " << trial;
+}
+
+TEST(ReadmeFigures, KeptCampaignTrialsReplayToTheirRecordedOutcome) {
+  ExpectReplayed("paper_seed1", "paper", 0);    // all twelve sorted
+  ExpectReplayed("paper_seed99", "paper", 42);  // 10 of 12 sorted, one skipped after three picks
+}
+
+}  // namespace
+}  // namespace mearm::testing
