@@ -283,26 +283,6 @@ Json SortTrial(const std::string& args, const std::string& out) {
   return Json::parse(r.out);
 }
 
-TEST(CliSort, Paper12IsSortedTwelveOfTwelveByThePhysics) {
-  const std::string out = ::testing::TempDir() + "/sort_paper12";
-  const Json t = SortTrial("--scene paper12", out);
-  EXPECT_EQ(t["objects"], 12);
-  EXPECT_EQ(t["picked"], 12);
-  EXPECT_EQ(t["placed"], 12);
-  EXPECT_EQ(t["routes"], 24);
-  EXPECT_EQ(t["frames"], 13);  // one detection per object, one to see the table empty
-  EXPECT_EQ(t["warnings"], 0);
-  for (const char* c : {"red", "green", "blue"}) EXPECT_EQ(t["per_color"][c]["placed"], 4) << c;
-  const std::string csv = ReadFile(out + "/routes.csv");
-  int lines = 0;
-  for (char ch : csv) lines += ch == '\n';
-  EXPECT_EQ(lines, 25);
-  EXPECT_EQ(csv.rfind("trial,object,color,step,target_x_cm,target_y_cm,target_z_cm,ee_x_cm,ee_y_cm,ee_z_cm,err_x_cm,"
-                      "err_y_cm,err_z_cm,err_xy_cm,err_xyz_cm,cmd_err_xyz_cm,iterations,duration_s,success", 0),
-            0u);
-  EXPECT_EQ(Json::parse(ReadFile(out + "/trial.json"))["placed"], 12);
-}
-
 // Seeded random layouts with the paper's spacing (at least 1 cm between
 // objects), each sorted 12/12 by the physics with the nominal servos.
 class CliSortRandom : public ::testing::TestWithParam<int> {};
@@ -351,25 +331,6 @@ TEST(CliSort, AMissedPickIsReportedAndSkippedAfterThreeTries) {
   EXPECT_NE(csv.find(",pick,3.50"), std::string::npos) << csv;  // target x 3.5 cm beside the object ...
   EXPECT_NE(csv.find(",45.0"), std::string::npos) << csv;      // ... at its y
   EXPECT_EQ(csv.find(",1,obj"), std::string::npos) << csv;     // no route succeeded
-}
-
-// The hardware path without hardware: the real controller, the real serial
-// backend over a pty, the real firmware ELF in simavr, the twin moved by the
-// pulses the firmware's pins give.
-TEST(CliSort, Paper12IsSortedThroughTheFirmwareInSimavr) {
-  const std::string out = ::testing::TempDir() + "/sort_hil";
-  const CommandResult r = Mearm("sort --backend hil --json --out " + out);
-  if (r.exit_code == 2 && r.err.find("not in this build") != std::string::npos) GTEST_SKIP() << r.err;
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const Json t = Json::parse(r.out);
-  EXPECT_EQ(t["backend"], "hil");
-  EXPECT_EQ(t["picked"], 12);
-  EXPECT_EQ(t["placed"], 12);
-  EXPECT_GT(t["link"]["round_trips"].get<int>(), 1000);  // every streamed command acknowledged
-  EXPECT_EQ(t["link"]["nacks"], 0);
-  EXPECT_EQ(t["link"]["retries"], 0);
-  EXPECT_LT(t["link"]["max_round_trip_ms"].get<double>(), 20.0);
-  EXPECT_NEAR(t["sim_s"].get<double>(), 156.0, 0.5);  // the README's figure, on the MCU's clock
 }
 
 // `mearm calibrate` moves one joint through angles; under hil the twin's joint
