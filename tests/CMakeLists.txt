@@ -12,7 +12,8 @@ function(mearm_add_test name)
   target_compile_definitions(${name} PRIVATE MEARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MEARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" SKIP_REGULAR_EXPRESSION "SKIPPED ]" ${ARG_PROPERTIES})
+                       PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" SKIP_REGULAR_EXPRESSION "SKIPPED ]" TIMEOUT 900
+                                  ${ARG_PROPERTIES})
 endfunction()
 
 add_subdirectory(kinematics)

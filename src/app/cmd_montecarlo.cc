@@ -60,7 +60,7 @@ std::string RunOneTrial(const config::ArmConfig& cfg, const TrialSetup& base, st
   int first = 0, first_ok = 0;
   std::vector<std::string> seen;
   for (const sim::RouteRow& r : o.rows) {
-    if (r.route.step != "pick" || std::find(seen.begin(), seen.end(), r.object_name) != seen.end()) continue;
+    if (r.route.step != control::Step::kPick || std::find(seen.begin(), seen.end(), r.object_name) != seen.end()) continue;
     seen.push_back(r.object_name);
     ++first;
     first_ok += r.success ? 1 : 0;

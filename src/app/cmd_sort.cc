@@ -96,7 +96,7 @@ class Progress : public TrialObserver {
     const control::Route& r = row.route;
     char buf[200];
     std::snprintf(buf, sizeof buf, "  object %2d %-5s %-5s -> (%6.2f, %6.2f, %5.2f) cm  %2d it  |e| %.3f cm\n", r.object,
-                  r.color.c_str(), r.step.c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(), r.iterations,
+                  r.color.c_str(), std::string(control::ToString(r.step)).c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(), r.iterations,
                   row.err_cm.norm());
     out_ << buf << std::flush;
   }
@@ -116,7 +116,7 @@ class HardwareProgress : public HardwareObserver {
     char buf[220];
     std::snprintf(buf, sizeof buf,
                   "  object %2d %-5s %-5s -> (%6.2f, %6.2f, %5.2f) cm  %2d it  commanded |e| %.3f cm, applied |e| %.3f cm\n",
-                  r.object, r.color.c_str(), r.step.c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(),
+                  r.object, r.color.c_str(), std::string(control::ToString(r.step)).c_str(), r.target_cm.x(), r.target_cm.y(), r.target_cm.z(),
                   r.iterations, (row.commanded_cm - r.target_cm).norm(), (row.applied_cm - r.target_cm).norm());
     out_ << buf << std::flush;
   }

@@ -62,13 +62,14 @@ class StoppableBackend : public backend::ArmBackend {
     }
   }
   backend::ServoReadback Read() const override { return link_->Read(); }
+  void EmergencyStop() override { link_->EmergencyStop(); }
+  bool needs_keepalive() const override { return true; }
 
  private:
   void Check() {
     if (!g_stop) return;
     try {
-      link_->EmergencyStop();
-      link_->Wait(0.15);  // the next STATE, which shows the stop (for the record and the mirror)
+      link_->EmergencyStop();  // waits for the STATE that shows it
     } catch (const backend::BackendError&) {  // the board may be gone: nothing else to stop it with
     }
     throw Interrupted{};
@@ -99,13 +100,13 @@ class Recorder : public control::SortingObserver {
     row.applied_cm = ForwardS(arm_, rb.measured_deg);
     if (mirror_) row.twin_cm = mirror_->SitePositionCm("s");
     out_->rows.push_back(row);
-    if (r.step == "pick") pending_pick_ = static_cast<int>(out_->rows.size()) - 1;
+    if (r.step == control::Step::kPick) pending_pick_ = static_cast<int>(out_->rows.size()) - 1;
     if (report_) report_->OnRoute(out_->rows.back());
   }
   void OnSkip(const control::Skip& s) override {
     if (report_) report_->OnSkip(s);
   }
-  void OnDetections(const std::vector<vision::Detection>& found) override {
+  void OnFrame(const cv::Mat&, const std::vector<vision::Detection>& found) override {
     if (frames_++ == 0) out_->seen_first = static_cast<int>(found.size());
     out_->left_on_table = static_cast<int>(found.size());
     if (pending_pick_ < 0) return;
@@ -200,7 +201,7 @@ std::string HardwareRoutesCsvLine(const HardwareRouteRow& row) {
     s.append(v);
   };
   cell(r.color);
-  cell(r.step);
+  cell(control::ToString(r.step));
   for (int i = 0; i < 3; ++i) cell(Fixed(r.target_cm[i], 4));
   cell(std::to_string(r.iterations));
   cell(kinematics::ToString(r.status));

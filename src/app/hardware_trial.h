@@ -69,7 +69,7 @@ struct HardwareOutcome {
   /// unplugged): why. What came before is kept.
   std::string error;
 
-  int Picks() const { return Count([](const HardwareRouteRow& r) { return r.route.step == "pick"; }); }
+  int Picks() const { return Count([](const HardwareRouteRow& r) { return r.route.step == control::Step::kPick; }); }
   /// Picks the next frame confirmed.
   int Cleared() const { return Count([](const HardwareRouteRow& r) { return r.cleared == 1; }); }
 

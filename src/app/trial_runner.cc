@@ -24,7 +24,7 @@ class JudgeThenReport : public control::SortingObserver {
   }
   void OnGripperDone(const control::Route& r) override {
     judge_->OnGripperDone(r);
-    if (report_ && r.step == "pick" && !judge_->rows().back().success) report_->OnMissedPick(r.object);
+    if (report_ && r.step == control::Step::kPick && !judge_->rows().back().success) report_->OnMissedPick(r.object);
   }
   void OnSkip(const control::Skip& s) override {
     judge_->OnSkip(s);

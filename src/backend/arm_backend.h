@@ -9,6 +9,7 @@
 /// Connected but not armed: the backend talks but does not move (no pulses).
 
 #include <array>
+#include <atomic>
 #include <stdexcept>
 #include <string>
 
@@ -34,6 +35,14 @@ class BackendError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Thrown out of Wait() when the abort flag was raised (an emergency stop
+/// asked for from another thread or a signal handler): not a failure of the
+/// backend, which is left as it was at that step.
+class Aborted : public std::runtime_error {
+ public:
+  Aborted() : std::runtime_error("aborted: an emergency stop was asked for") {}
+};
+
 /// What the backend reports back.
 struct ServoReadback {
   ServoDegrees commanded_deg{};  ///< the last targets accepted (after the backend's clamping)
@@ -56,9 +65,30 @@ class ArmBackend {
   /// Sends targets; returns them as applied (clamped to the servo limits).
   /// Throws BackendError when not armed.
   virtual ServoDegrees Send(const ServoDegrees& target_deg) = 0;
-  /// Lets dt_s pass (simulated time, or wall time on hardware).
+  /// Lets dt_s pass (simulated time, or wall time on hardware). Throws
+  /// Aborted, within a step or a poll of the link, once the abort flag is up.
   virtual void Wait(double dt_s) = 0;
   virtual ServoReadback Read() const = 0;
+  /// Stops the servos where they are, now (the ESTOP frame on a board; the
+  /// twin's servo targets frozen). The backend stays connected.
+  virtual void EmergencyStop() = 0;
+  /// True when the servos must be fed targets to keep holding (a board with
+  /// a hold timeout): a paused trial keeps streaming them. False for the twin,
+  /// whose time can stand still.
+  virtual bool needs_keepalive() const = 0;
+
+  /// A flag another thread (or a signal handler) raises to abort Wait();
+  /// null: none. Not owned; it must outlive the backend's use.
+  virtual void SetAbortFlag(const std::atomic<bool>* flag) { abort_ = flag; }
+
+ protected:
+  /// Throws Aborted when the abort flag is up (call it every step or poll).
+  void CheckAbort() const {
+    if (abort_ && abort_->load(std::memory_order_relaxed)) throw Aborted();
+  }
+
+ private:
+  const std::atomic<bool>* abort_ = nullptr;
 };
 
 }  // namespace mearm::backend

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/ik_solver.h"
@@ -10,9 +11,31 @@ namespace mearm::control {
 
 namespace {
 
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+// A paused board is fed the last targets this often (its servo frame).
+constexpr double kKeepAliveS = 0.02;
+constexpr auto kPausePoll = std::chrono::milliseconds(20);
+// A chosen point names the object within this of it.
+constexpr double kPickNextCm = 2.0;
+
+template <typename... Args>
+std::string Format(const char* fmt, Args... args) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
 
 }  // namespace
+
+std::string_view ToString(Step step) { return step == Step::kPick ? "pick" : "place"; }
+
+std::string_view ToString(EndReason reason) {
+  switch (reason) {
+    case EndReason::kDone: return "done";
+    case EndReason::kStopped: return "stopped";
+    case EndReason::kEmergencyStop: return "emergency stop";
+  }
+  return "?";
+}
 
 SortingController::SortingController(backend::ArmBackend& arm, backend::FrameSource& camera,
                                      const vision::Detector& detector, Projector projector,
@@ -23,118 +46,281 @@ SortingController::SortingController(backend::ArmBackend& arm, backend::FrameSou
   ik_.record_path = true;
 }
 
-backend::ServoDegrees SortingController::Servos(const kinematics::JointVector& q, double pitch_deg,
-                                                double gripper_deg) const {
-  return {q[0] * kRadToDeg, q[1] * kRadToDeg, q[2] * kRadToDeg, pitch_deg, gripper_deg};
+backend::ServoDegrees SortingController::Servos() const {
+  constexpr double kRadToDeg = 180.0 / kinematics::kPi;
+  return {q_[0] * kRadToDeg, q_[1] * kRadToDeg, q_[2] * kRadToDeg, pitch_deg_, gripper_deg_};
 }
 
-void SortingController::Hold(const kinematics::JointVector& q, double pitch_deg, double gripper_deg, double seconds) {
-  arm_.Send(Servos(q, pitch_deg, gripper_deg));
-  arm_.Wait(seconds);
-}
-
-void SortingController::LowerSetLift(const kinematics::JointVector& q, double from_deg, double to_deg) {
-  Hold(q, options_.pitch_grip_deg, from_deg, options_.pitch_move_s);
-  Hold(q, options_.pitch_grip_deg, to_deg, options_.grip_move_s);
-  Hold(q, options_.pitch_travel_deg, to_deg, options_.pitch_move_s);
-}
-
-Route SortingController::Move(const Eigen::Vector3d& target_cm, double gripper_deg, kinematics::JointVector* q) {
-  Route route;
-  route.target_cm = target_cm;
-  route.start_s = arm_.Read().time_s;
-  const kinematics::IkResult ik = kinematics::SolveIk(model_, target_cm, *q, ik_);
-  route.status = ik.status;
-  route.iterations = ik.iterations;
-  if (ik.ok()) {
-    // The iterations are the servo trajectory: one per control period.
-    for (std::size_t k = 1; k < ik.path_rad.size(); ++k) {
-      arm_.Send(Servos(ik.path_rad[k], options_.pitch_travel_deg, gripper_deg));
-      arm_.Wait(options_.control_period_s);
+SortingResult SortingController::Run(SortingObserver* observer, Supervisor* supervisor) {
+  observer_ = observer;
+  supervisor_ = supervisor;
+  result_ = {};
+  object_ = 0;
+  attempts_.clear();
+  if (supervisor_) arm_.SetAbortFlag(supervisor_->abort_flag());
+  try {
+    arm_.Connect();
+    q_ = model_.initial_q_rad;
+    pitch_deg_ = options_.pitch_travel_deg;
+    gripper_deg_ = options_.gripper_open_deg;
+    arm_.Arm(Servos());
+    SortObjects();
+    GoHome();
+    arm_.Disarm();
+  } catch (const backend::Aborted&) {
+    result_.end = EndReason::kEmergencyStop;
+    try {
+      arm_.EmergencyStop();
+    } catch (const backend::BackendError&) {  // a board already gone: nothing else to stop it with
     }
-    *q = ik.q_rad;
   }
-  route.end_s = arm_.Read().time_s;
-  return route;
+  if (supervisor_) arm_.SetAbortFlag(nullptr);
+  return result_;
 }
 
-SortingResult SortingController::Run(SortingObserver* observer) {
-  SortingResult result;
-  arm_.Connect();
-  kinematics::JointVector q = model_.initial_q_rad;
-  arm_.Arm(Servos(q, options_.pitch_travel_deg, options_.gripper_open_deg));
-  int object = 0;
-  std::vector<std::pair<Eigen::Vector2d, int>> attempts;  // where picks were tried, how often
-  while (static_cast<int>(result.routes.size()) < options_.max_routes) {
-    const std::vector<vision::Detection> found = detector_.Detect(camera_.Capture());
-    ++result.frames;
-    if (observer) observer->OnDetections(found);
-    // The next object: first colour in the order, then the detector's order.
-    const vision::Detection* next = nullptr;
-    Eigen::Vector2d next_xy;
-    for (const std::string& color : options_.color_order) {
-      for (const vision::Detection& d : found) {
-        if (d.color != color) continue;
-        Eigen::Vector2d xy;
-        if (!projector_(d.u_px, d.v_px, &xy)) continue;
-        const bool skipped = std::any_of(result.skipped.begin(), result.skipped.end(), [&](const Skip& s) {
-          return s.color == color && (s.xy_cm - xy).norm() < kSameObjectCm;
-        });
-        if (skipped) continue;
-        next = &d;
-        next_xy = xy;
-        break;
-      }
-      if (next) break;
+void SortingController::SortObjects() {
+  while (static_cast<int>(result_.routes.size()) < options_.max_routes) {
+    if (supervisor_ && supervisor_->stop_requested()) {
+      result_.end = EndReason::kStopped;
+      return;
     }
-    if (!next) break;
-    const auto bin = options_.bins_cm.find(next->color);
+    Checkpoint();
+    const cv::Mat frame = camera_.Capture();
+    const std::vector<vision::Detection> found = detector_.Detect(frame);
+    ++result_.frames;
+    if (observer_) observer_->OnFrame(frame, found);
+    const Target next = SelectNext(found);
+    if (!next.detection) return;
+    const std::string& color = next.detection->color;
+    const auto bin = options_.bins_cm.find(color);
     if (bin == options_.bins_cm.end()) {
-      result.skipped.push_back({next->color, next_xy, "no bin for colour '" + next->color + "'"});
-      if (observer) observer->OnSkip(result.skipped.back());
+      Skipped({color, next.xy_cm, "no bin for colour '" + color + "'"});
       continue;
     }
     // An object still where it was picked: count the attempt, give up after max_attempts.
-    auto tried = std::find_if(attempts.begin(), attempts.end(),
-                              [&](const auto& a) { return (a.first - next_xy).norm() < kSameObjectCm; });
-    if (tried == attempts.end()) tried = attempts.insert(attempts.end(), {next_xy, 0});
+    auto tried = std::find_if(attempts_.begin(), attempts_.end(),
+                              [&](const auto& a) { return (a.first - next.xy_cm).norm() < kSameObjectCm; });
+    if (tried == attempts_.end()) tried = attempts_.insert(attempts_.end(), {next.xy_cm, 0});
     if (++tried->second > options_.max_attempts) {
-      result.skipped.push_back({next->color, next_xy,
-                                "still on the table after " + std::to_string(options_.max_attempts) + " picks"});
-      if (observer) observer->OnSkip(result.skipped.back());
+      Skipped({color, next.xy_cm, "still on the table after " + std::to_string(options_.max_attempts) + " picks"});
       continue;
     }
-    // Pick.
-    Route pick = Move({next_xy.x(), next_xy.y(), options_.pick_height_cm}, options_.gripper_open_deg, &q);
-    pick.object = object;
-    pick.color = next->color;
-    pick.step = "pick";
-    if (pick.status != kinematics::IkStatus::kConverged) {
-      result.skipped.push_back({next->color, next_xy,
-                                std::string("cannot reach the pick target: ") +
-                                    std::string(kinematics::ToString(pick.status))});
-      if (observer) observer->OnSkip(result.skipped.back());
-      continue;
-    }
-    result.routes.push_back(pick);
-    if (observer) observer->OnRouteEnd(pick);
-    LowerSetLift(q, options_.gripper_open_deg, options_.gripper_closed_deg);
-    if (observer) observer->OnGripperDone(pick);
-    // Place.
-    Route place = Move(bin->second, options_.gripper_closed_deg, &q);
-    place.object = object;
-    place.color = next->color;
-    place.step = "place";
-    result.routes.push_back(place);
-    if (observer) observer->OnRouteEnd(place);
-    LowerSetLift(q, options_.gripper_closed_deg, options_.gripper_open_deg);
-    if (observer) observer->OnGripperDone(place);
-    ++object;
+    if (PickAndPlace(next, bin->second) == Handled::kRedetect) --tried->second;  // not an attempt
   }
-  // Back to the initial pose.
-  Move(kinematics::EndEffectorPosition(model_, model_.initial_q_rad), options_.gripper_open_deg, &q);
-  arm_.Disarm();
-  return result;
+}
+
+bool SortingController::WasSkipped(const std::string& color, const Eigen::Vector2d& xy_cm) const {
+  return std::any_of(result_.skipped.begin(), result_.skipped.end(), [&](const Skip& s) {
+    return s.color == color && (s.xy_cm - xy_cm).norm() < kSameObjectCm;
+  });
+}
+
+SortingController::Target SortingController::SelectNext(const std::vector<vision::Detection>& found) {
+  const std::optional<Eigen::Vector2d> wanted = supervisor_ ? supervisor_->TakePickNext() : std::nullopt;
+  Target best;
+  double best_cm = kPickNextCm;
+  for (const vision::Detection& d : found) {  // the object a caller chose, if one is near its point
+    Eigen::Vector2d xy;
+    if (!wanted || !projector_(d.u_px, d.v_px, &xy) || WasSkipped(d.color, xy)) continue;
+    if ((xy - *wanted).norm() < best_cm) best = {&d, xy}, best_cm = (xy - *wanted).norm();
+  }
+  if (wanted && !best.detection) {
+    Notice(Format("no object within %.0f cm of (%.2f, %.2f) cm: the next one in colour order instead", kPickNextCm,
+                  wanted->x(), wanted->y()));
+  }
+  if (best.detection) return best;
+  // The next object: first colour in the order, then the detector's order.
+  for (const std::string& color : options_.color_order) {
+    for (const vision::Detection& d : found) {
+      Eigen::Vector2d xy;
+      if (d.color != color || !projector_(d.u_px, d.v_px, &xy) || WasSkipped(color, xy)) continue;
+      return {&d, xy};
+    }
+  }
+  return {};
+}
+
+SortingController::Handled SortingController::PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm) {
+  Route pick;
+  pick.object = object_;
+  pick.color = next.detection->color;
+  pick.step = Step::kPick;
+  pick.target_cm = {next.xy_cm.x(), next.xy_cm.y(), options_.pick_height_cm};
+  gripper_deg_ = options_.gripper_open_deg;
+  if (!Move(&pick)) return Handled::kRedetect;  // the arm was jogged: look again
+  if (pick.status != kinematics::IkStatus::kConverged) {
+    Skipped({pick.color, next.xy_cm,
+             std::string("cannot reach the pick target: ") + std::string(kinematics::ToString(pick.status))});
+    return Handled::kSkipped;
+  }
+  result_.routes.push_back(pick);
+  if (observer_) observer_->OnRouteEnd(pick);
+  LowerSetLift(options_.gripper_open_deg, options_.gripper_closed_deg);
+  if (observer_) observer_->OnGripperDone(pick);
+  Route place;
+  place.object = object_;
+  place.color = pick.color;
+  place.step = Step::kPlace;
+  place.target_cm = bin_cm;
+  gripper_deg_ = options_.gripper_closed_deg;
+  MoveReplanning(&place);
+  result_.routes.push_back(place);
+  if (observer_) observer_->OnRouteEnd(place);
+  LowerSetLift(options_.gripper_closed_deg, options_.gripper_open_deg);
+  if (observer_) observer_->OnGripperDone(place);
+  ++object_;
+  return Handled::kDone;
+}
+
+bool SortingController::Move(Route* route) {
+  route->start_s = arm_.Read().time_s;
+  const kinematics::IkResult ik = kinematics::SolveIk(model_, route->target_cm, q_, ik_);
+  route->status = ik.status;
+  route->iterations = ik.iterations;
+  if (ik.ok()) {
+    pitch_deg_ = options_.pitch_travel_deg;
+    // The iterations are the servo trajectory: one per control period.
+    for (std::size_t k = 1; k < ik.path_rad.size(); ++k) {
+      q_ = ik.path_rad[k];
+      arm_.Send(Servos());
+      arm_.Wait(options_.control_period_s);
+      if (observer_) {
+        Iteration it{route, static_cast<int>(k), 0.0, Servos(), {}, {}, 0.0};
+        const backend::ServoReadback now = arm_.Read();
+        it.time_s = now.time_s;
+        it.measured_deg = now.measured_deg;
+        it.s_B_cm = kinematics::EndEffectorPosition(model_, q_);
+        it.error_cm = (route->target_cm - it.s_B_cm).norm();
+        observer_->OnIteration(it);
+      }
+      if (Checkpoint()) return false;
+    }
+    q_ = ik.q_rad;
+  }
+  route->end_s = arm_.Read().time_s;
+  return true;
+}
+
+void SortingController::MoveReplanning(Route* route) {
+  while (!Move(route)) Notice("planning the route again from where the arm was jogged to");
+}
+
+void SortingController::Hold(double pitch_deg, double gripper_deg, double seconds) {
+  pitch_deg_ = pitch_deg;
+  gripper_deg_ = gripper_deg;
+  arm_.Send(Servos());
+  arm_.Wait(seconds);
+  Checkpoint();
+}
+
+void SortingController::LowerSetLift(double from_deg, double to_deg) {
+  Hold(options_.pitch_grip_deg, from_deg, options_.pitch_move_s);
+  Hold(options_.pitch_grip_deg, to_deg, options_.grip_move_s);
+  Hold(options_.pitch_travel_deg, to_deg, options_.pitch_move_s);
+}
+
+void SortingController::GoHome() {
+  Route home;
+  home.object = object_;
+  home.target_cm = kinematics::EndEffectorPosition(model_, model_.initial_q_rad);
+  gripper_deg_ = options_.gripper_open_deg;
+  MoveReplanning(&home);
+}
+
+bool SortingController::Checkpoint() {
+  if (!supervisor_ || !supervisor_->paused()) return false;
+  if (observer_) observer_->OnPaused(true);
+  bool jogged = false;
+  while (supervisor_->paused() && !supervisor_->stop_requested()) {
+    if (const std::optional<Jog> jog = supervisor_->TakeJog()) {
+      const kinematics::JointVector before = q_;
+      const double pitch = pitch_deg_, gripper = gripper_deg_;
+      ApplyJog(*jog);
+      jogged |= q_ != before || pitch != pitch_deg_ || gripper != gripper_deg_;
+      continue;
+    }
+    if (arm_.needs_keepalive()) {
+      arm_.Wait(kKeepAliveS);  // the backend streams the last targets
+    } else {
+      supervisor_->WaitWhilePaused(kPausePoll);  // the twin's time stands still
+      if (supervisor_->emergency_stop_requested()) throw backend::Aborted();
+    }
+  }
+  if (observer_) observer_->OnPaused(false);
+  return jogged;
+}
+
+void SortingController::ApplyJog(const Jog& jog) {
+  if (jog.kind == Jog::Kind::kServo) {
+    JogServo(jog);
+  } else {
+    JogEndEffector(jog);
+  }
+}
+
+void SortingController::JogServo(const Jog& jog) {
+  const int i = jog.servo;
+  if (i < 0 || i >= backend::kServoCount || !std::isfinite(jog.delta_deg)) {
+    Notice("jog refused: no such servo, or a step that is not a number");
+    return;
+  }
+  if (i < 3) {
+    kinematics::JointVector q = q_;
+    q[i] += kinematics::DegToRad(jog.delta_deg);
+    const kinematics::Interval& lim = model_.joint_limits_rad[i];
+    if (!lim.Contains(q[i])) {
+      Notice(Format("jog refused: theta%d would be %.1f deg, beyond its limits [%.0f, %.0f] deg", i + 1,
+                    kinematics::RadToDeg(q[i]), kinematics::RadToDeg(lim.lo), kinematics::RadToDeg(lim.hi)));
+      return;
+    }
+    q_ = q;
+  } else {
+    double& deg = i == backend::kGripperPitch ? pitch_deg_ : gripper_deg_;
+    const double lo = i == backend::kGripperPitch ? options_.pitch_min_deg : options_.gripper_min_deg;
+    const double hi = i == backend::kGripperPitch ? options_.pitch_max_deg : options_.gripper_max_deg;
+    if (deg + jog.delta_deg < lo || deg + jog.delta_deg > hi) {
+      Notice(Format("jog refused: servo %d would be at %.1f deg, beyond its travel [%.0f, %.0f] deg", i + 1,
+                    deg + jog.delta_deg, lo, hi));
+      return;
+    }
+    deg += jog.delta_deg;
+  }
+  arm_.Send(Servos());
+  arm_.Wait(options_.jog_settle_s);
+  Notice(Format("jogged servo %d by %.2f deg", i + 1, jog.delta_deg));
+}
+
+void SortingController::JogEndEffector(const Jog& jog) {
+  if (!jog.delta_B_cm.allFinite()) {
+    Notice("jog refused: a step of s that is not a number");
+    return;
+  }
+  const Eigen::Vector3d target = kinematics::EndEffectorPosition(model_, q_) + jog.delta_B_cm;
+  const kinematics::IkResult ik = kinematics::SolveIk(model_, target, q_, ik_);
+  if (!ik.ok()) {
+    Notice("jog refused: " + std::string(kinematics::ToString(ik.status)) + ": " + ik.message);
+    return;
+  }
+  StreamPath(ik.path_rad);
+  q_ = ik.q_rad;
+  Notice(Format("jogged s to (%.2f, %.2f, %.2f) cm", target.x(), target.y(), target.z()));
+}
+
+void SortingController::StreamPath(const std::vector<kinematics::JointVector>& path) {
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    q_ = path[k];
+    arm_.Send(Servos());
+    arm_.Wait(options_.control_period_s);
+  }
+}
+
+void SortingController::Notice(const std::string& what) {
+  if (observer_) observer_->OnNotice(what);
+}
+
+void SortingController::Skipped(const Skip& skip) {
+  result_.skipped.push_back(skip);
+  if (observer_) observer_->OnSkip(result_.skipped.back());
 }
 
 }  // namespace mearm::control

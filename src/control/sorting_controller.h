@@ -11,12 +11,14 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "backend/arm_backend.h"
 #include "backend/frame_source.h"
+#include "control/supervisor.h"
 #include "kinematics/arm_model.h"
 #include "kinematics/ik_types.h"
 #include "vision/detector.h"
@@ -46,13 +48,22 @@ struct SortingOptions {
   double grip_move_s = 0.4;          ///< wait for the fingers
   int max_routes = 200;              ///< a guard against a scene that never empties
   int max_attempts = 3;              ///< picks of one object before it is skipped
+  /// Travel of servos 4 and 5 (models/mearm/mearm.xml): jogs beyond are refused.
+  double pitch_min_deg = -70, pitch_max_deg = 40;
+  double gripper_min_deg = 0, gripper_max_deg = 60;
+  double jog_settle_s = 0.3;         ///< a servo jog's wait for the servo to get there
 };
+
+/// What a route does.
+enum class Step { kPick, kPlace };
+/// "pick" or "place".
+std::string_view ToString(Step step);
 
 /// One pick or one place.
 struct Route {
   int object = 0;       ///< 0-based, in the order handled
   std::string color;
-  std::string step;     ///< "pick" or "place"
+  Step step = Step::kPick;
   Eigen::Vector3d target_cm = Eigen::Vector3d::Zero();
   int iterations = 0;
   double start_s = 0, end_s = 0;  ///< backend time
@@ -65,21 +76,48 @@ struct Skip {
   std::string reason;
 };
 
+/// One control period of a route: the servo targets sent, where the backend
+/// says the servos are, and `s` by the DH table of the joints sent.
+struct Iteration {
+  const Route* route = nullptr;  ///< the route under way (its target, object, colour, step)
+  int index = 0;                 ///< 1 .. the route's iterations
+  double time_s = 0.0;           ///< backend time after the period
+  backend::ServoDegrees commanded_deg{}, measured_deg{};
+  Eigen::Vector3d s_B_cm = Eigen::Vector3d::Zero();
+  double error_cm = 0.0;  ///< |target − s|
+};
+
 /// Hooks for whoever can judge the physics (the twin) or log progress.
 struct SortingObserver {
   virtual ~SortingObserver() = default;
+  /// Every frame the controller reads, with what it detected in it.
+  virtual void OnFrame(const cv::Mat& /*bgr*/, const std::vector<vision::Detection>&) {}
+  /// Every control period of a route's motion.
+  virtual void OnIteration(const Iteration&) {}
   /// `s` has arrived at the end of a route (before the gripper moves).
   virtual void OnRouteEnd(const Route&) {}
   /// The gripper has closed and lifted (pick) or opened (place).
   virtual void OnGripperDone(const Route&) {}
   virtual void OnSkip(const Skip&) {}
-  virtual void OnDetections(const std::vector<vision::Detection>&) {}
+  /// The loop holds (true) or goes on (false).
+  virtual void OnPaused(bool /*paused*/) {}
+  /// A request that was acted on or refused (a jog, a chosen object), in words.
+  virtual void OnNotice(const std::string&) {}
 };
+
+/// How a run ended.
+enum class EndReason {
+  kDone,           ///< nothing left to pick; home, disarmed
+  kStopped,        ///< stopped on request after the object in hand; home, disarmed
+  kEmergencyStop,  ///< servos stopped where they were
+};
+std::string_view ToString(EndReason reason);
 
 struct SortingResult {
   std::vector<Route> routes;
   std::vector<Skip> skipped;
   int frames = 0;
+  EndReason end = EndReason::kDone;
 };
 
 class SortingController {
@@ -91,17 +129,45 @@ class SortingController {
                     Projector projector, const kinematics::ArmModel& model, const kinematics::IkOptions& ik,
                     const SortingOptions& options);
 
-  /// Runs the loop from Connect() to Disarm(). Throws BackendError when the
+  /// Runs the loop from Connect() to Disarm(). With a supervisor, polls it
+  /// between control steps (pause, jogs, stop, the object to pick next) and
+  /// gives the backend its emergency-stop flag. Throws BackendError when the
   /// backend fails; unreachable objects are skipped.
-  SortingResult Run(SortingObserver* observer = nullptr);
+  SortingResult Run(SortingObserver* observer = nullptr, Supervisor* supervisor = nullptr);
 
  private:
-  backend::ServoDegrees Servos(const kinematics::JointVector& q, double pitch_deg, double gripper_deg) const;
-  /// Streams the PD-PIJ path to `target`; returns the route (status and iterations).
-  Route Move(const Eigen::Vector3d& target_cm, double gripper_deg, kinematics::JointVector* q);
-  void Hold(const kinematics::JointVector& q, double pitch_deg, double gripper_deg, double seconds);
+  /// Where the next pick goes, and the detection it came from.
+  struct Target {
+    const vision::Detection* detection = nullptr;
+    Eigen::Vector2d xy_cm = Eigen::Vector2d::Zero();
+  };
+  /// What became of one object's pick and place.
+  enum class Handled { kDone, kSkipped, kRedetect };
+
+  backend::ServoDegrees Servos() const;
+  void SortObjects();
+  /// The object a requested point names, else the next in colour order.
+  Target SelectNext(const std::vector<vision::Detection>& found);
+  bool WasSkipped(const std::string& color, const Eigen::Vector2d& xy_cm) const;
+  Handled PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm);
+  /// Streams the PD-PIJ path to route->target_cm, one iteration a control
+  /// period; false when a jog while paused cut it short (the arm moved).
+  bool Move(Route* route);
+  /// Moves to the route's target, planning again from where a jog left the arm.
+  void MoveReplanning(Route* route);
+  void Hold(double pitch_deg, double gripper_deg, double seconds);
   /// Lowers the gripper arm, moves the fingers from `from_deg` to `to_deg`, lifts it again.
-  void LowerSetLift(const kinematics::JointVector& q, double from_deg, double to_deg);
+  void LowerSetLift(double from_deg, double to_deg);
+  void GoHome();
+  /// Holds while the supervisor says pause; true when a jog moved the arm.
+  bool Checkpoint();
+  void ApplyJog(const Jog& jog);
+  void JogServo(const Jog& jog);
+  void JogEndEffector(const Jog& jog);
+  /// Streams an IK path (jogs): one iteration a control period.
+  void StreamPath(const std::vector<kinematics::JointVector>& path);
+  void Notice(const std::string& what);
+  void Skipped(const Skip& skip);
 
   backend::ArmBackend& arm_;
   backend::FrameSource& camera_;
@@ -110,6 +176,15 @@ class SortingController {
   const kinematics::ArmModel& model_;
   kinematics::IkOptions ik_;
   SortingOptions options_;
+
+  // One run's state.
+  SortingObserver* observer_ = nullptr;
+  Supervisor* supervisor_ = nullptr;
+  SortingResult result_;
+  kinematics::JointVector q_ = kinematics::JointVector::Zero();  ///< the joints last sent
+  double pitch_deg_ = 0.0, gripper_deg_ = 0.0;                   ///< servos 4 and 5 last sent
+  int object_ = 0;
+  std::vector<std::pair<Eigen::Vector2d, int>> attempts_;  // where picks were tried, how often
 };
 
 }  // namespace mearm::control

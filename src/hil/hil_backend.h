@@ -62,6 +62,9 @@ class HilBackend : public backend::ArmBackend {
   backend::ServoDegrees Send(const backend::ServoDegrees& target_deg) override { return serial_.Send(target_deg); }
   void Wait(double dt_s) override { serial_.Wait(dt_s); }
   backend::ServoReadback Read() const override { return serial_.Read(); }
+  void EmergencyStop() override { serial_.EmergencyStop(); }
+  bool needs_keepalive() const override { return true; }
+  void SetAbortFlag(const std::atomic<bool>* flag) override { serial_.SetAbortFlag(flag); }
 
   HilRig& rig() { return rig_; }
   serial::SerialBackend& link() { return serial_; }

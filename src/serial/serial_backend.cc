@@ -215,11 +215,16 @@ void SerialBackend::EmergencyStop() {
   if (!port_) return;
   Exchange(MEARM_MSG_ESTOP, nullptr, 0, "ESTOP");
   armed_ = false;
+  // The next STATE shows the stop (for the record and a mirroring twin).
+  const int states = stats_.states;
+  const double until = clock_->Now() + 0.15;
+  while (stats_.states == states && clock_->Now() < until) Pump(0.01);
 }
 
 void SerialBackend::Wait(double dt_s) {
   const double until = clock_->Now() + dt_s;
   while (clock_->Now() < until) {
+    CheckAbort();  // at least once a servo frame (20 ms)
     // Armed, the targets go out again every servo frame (a keep-alive).
     if (armed_ && clock_->Now() - last_joints_s_ >= options_.stream_period_s) SendJoints(last_joints_);
     const double next = armed_ ? std::min(until, last_joints_s_ + options_.stream_period_s) : until;

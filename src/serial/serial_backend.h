@@ -87,8 +87,10 @@ class SerialBackend : public backend::ArmBackend {
   /// The last STATE (flags, error counters), if any came.
   const mearm_state& last_state() const { return state_; }
   const LinkStats& stats() const { return stats_; }
-  /// Sends ESTOP (pulses off until the board resets).
-  void EmergencyStop();
+  /// Sends ESTOP (pulses off until the board resets) and waits up to 150 ms
+  /// for the STATE that shows it.
+  void EmergencyStop() override;
+  bool needs_keepalive() const override { return true; }
   /// Called with every STATE as it arrives and the backend time it came
   /// (the twin mirroring the real arm hangs here).
   using StateHook = std::function<void(const mearm_state&, double time_s)>;

@@ -70,7 +70,15 @@ void SimBackend::Wait(double dt_s) {
     twin_->Step(k);
     if (step_hook_) step_hook_(*twin_);
     i += k;
+    CheckAbort();
   }
+}
+
+void SimBackend::EmergencyStop() {
+  if (!armed_) return;
+  const backend::ServoDegrees now = servos_.output();  // a copy: Reset writes the outputs
+  servos_.Reset(now);
+  ApplyOutputs();
 }
 
 backend::ServoReadback SimBackend::Read() const {

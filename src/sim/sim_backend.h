@@ -40,6 +40,9 @@ class SimBackend : public backend::ArmBackend {
   /// Steps the physics for dt_s, the servo model advancing every step.
   void Wait(double dt_s) override;
   backend::ServoReadback Read() const override;
+  /// Freezes every servo's target where its output is now.
+  void EmergencyStop() override;
+  bool needs_keepalive() const override { return false; }
 
   Twin& twin() { return *twin_; }
   const ServoModel& servos() const { return servos_; }

@@ -26,7 +26,7 @@ void TrialJudge::OnRouteEnd(const control::Route& route) {
   row.ee_cm = twin_->SitePositionCm("s");
   row.cmd_err_xyz_cm = (row.ee_cm - route.target_cm).norm();
   row.err_cm = row.ee_cm - route.target_cm;
-  if (route.step == "pick") {
+  if (route.step == control::Step::kPick) {
     const int i = NearestObject(route.target_cm.head<2>());
     if (i >= 0) {
       const ObjectState o = twin_->Objects()[i];
@@ -39,7 +39,7 @@ void TrialJudge::OnRouteEnd(const control::Route& route) {
 
 void TrialJudge::OnGripperDone(const control::Route& route) {
   RouteRow& row = rows_.back();
-  if (route.step == "pick") {
+  if (route.step == control::Step::kPick) {
     // Lifted with the gripper: off the table (centre 1 cm above its resting 0.5 cm) and under the grip point.
     const Eigen::Vector3d grip = twin_->SitePositionCm("grip");
     const auto objects = twin_->Objects();
@@ -76,7 +76,7 @@ TrialSummary TrialJudge::Finish(const control::SortingOptions& options) {
     rows_[place_rows_[k]].success = i >= 0 && in_its_bin(objects[i]);
   }
   for (const RouteRow& row : rows_) {
-    if (row.route.step == "pick" && row.success) ++s.picked, ++s.per_color[row.route.color][0];
+    if (row.route.step == control::Step::kPick && row.success) ++s.picked, ++s.per_color[row.route.color][0];
   }
   for (const ObjectState& o : objects) {
     const bool in = in_its_bin(o);
@@ -95,7 +95,7 @@ std::string RoutesCsvLine(const RouteRow& r) {
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "%d,%d,%s,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.3f,%d,%s\n", r.trial,
-                r.route.object, r.route.color.c_str(), r.route.step.c_str(), r.route.target_cm.x(), r.route.target_cm.y(),
+                r.route.object, r.route.color.c_str(), std::string(control::ToString(r.route.step)).c_str(), r.route.target_cm.x(), r.route.target_cm.y(),
                 r.route.target_cm.z(), r.ee_cm.x(), r.ee_cm.y(), r.ee_cm.z(), r.err_cm.x(), r.err_cm.y(), r.err_cm.z(),
                 r.err_cm.head<2>().norm(), r.err_cm.norm(), r.cmd_err_xyz_cm,
                 r.route.iterations, r.route.end_s - r.route.start_s, r.success ? 1 : 0, r.object_name.c_str());

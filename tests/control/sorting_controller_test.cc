@@ -5,7 +5,11 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <future>
+#include <thread>
+
 #include "kinematics/forward_kinematics.h"
+#include "kinematics/ik_solver.h"
 
 namespace mearm::control {
 namespace {
@@ -49,14 +53,24 @@ class RecordingBackend : public backend::ArmBackend {
     sends.push_back(t);
     return t;
   }
-  void Wait(double dt) override { time += dt; }
+  void Wait(double dt) override {
+    CheckAbort();
+    time += dt;
+    ++waits;
+    if (on_wait) on_wait();
+  }
   backend::ServoReadback Read() const override { return {last, last, time}; }
+  void EmergencyStop() override { log.push_back("estop"); }
+  bool needs_keepalive() const override { return keepalive; }
 
   std::vector<std::string> log;
   std::vector<backend::ServoDegrees> sends;
   backend::ServoDegrees last{};
   double time = 0;
+  int waits = 0;
   bool connected = false;
+  bool keepalive = false;  // a board's backend: a pause keeps waiting on it
+  std::function<void()> on_wait;
 
  private:
   std::vector<FakeObject>* world_;
@@ -95,14 +109,41 @@ struct Rig {
   DrawingCamera camera{&world, cam};
   vision::Detector detector{vision::DefaultProfile()};
   kinematics::ArmModel arm = kinematics::PaperArm();
-  SortingResult Run(const SortingOptions& o = {}) {
+  SortingResult Run(const SortingOptions& o = {}, SortingObserver* observer = nullptr,
+                    Supervisor* supervisor = nullptr) {
     SortingController c(backend, camera, detector,
                         [this](double u, double v, Eigen::Vector2d* xy) {
                           return vision::CylinderCentreOnTable(cam, u, v, 1.0, xy);
                         },
                         arm, {}, o);
-    return c.Run();
+    return c.Run(observer, supervisor);
   }
+};
+
+// An observer that acts on the run through its supervisor, at given events.
+struct Scripted : SortingObserver {
+  Supervisor supervisor;
+  std::function<void(Scripted&, const Route&)> on_route_end;
+  std::function<void(Scripted&, const Iteration&)> on_iteration;
+  std::function<void(Scripted&, bool)> on_paused;
+  std::vector<std::string> notices;
+  int frames = 0;
+  void OnRouteEnd(const Route& r) override {
+    if (on_route_end) on_route_end(*this, r);
+  }
+  void OnIteration(const Iteration& it) override {
+    if (on_iteration) on_iteration(*this, it);
+  }
+  void OnPaused(bool paused) override {
+    if (on_paused) on_paused(*this, paused);
+  }
+  void OnNotice(const std::string& what) override {
+    notices.push_back(what);
+    if (what.rfind("jogged", 0) == 0 || what.rfind("jog refused", 0) == 0) jog_answers++;
+    if (jog_answers == jogs_expected) supervisor.Resume();
+  }
+  void OnFrame(const cv::Mat&, const std::vector<vision::Detection>&) override { ++frames; }
+  int jog_answers = 0, jogs_expected = -1;
 };
 
 TEST(SortingController, RedThenGreenThenBlueWithDetectionAfterEveryObject) {
@@ -112,8 +153,8 @@ TEST(SortingController, RedThenGreenThenBlueWithDetectionAfterEveryObject) {
   ASSERT_EQ(r.routes.size(), 10u);
   const char* colors[] = {"red", "red", "green", "green", "blue"};
   for (int k = 0; k < 5; ++k) {
-    EXPECT_EQ(r.routes[2 * k].step, "pick");
-    EXPECT_EQ(r.routes[2 * k + 1].step, "place");
+    EXPECT_EQ(r.routes[2 * k].step, Step::kPick);
+    EXPECT_EQ(r.routes[2 * k + 1].step, Step::kPlace);
     EXPECT_EQ(r.routes[2 * k].color, colors[k]) << "object " << k;
     EXPECT_EQ(r.routes[2 * k + 1].color, colors[k]);
     EXPECT_EQ(r.routes[2 * k + 1].target_cm, SortingOptions{}.bins_cm.at(colors[k]));
@@ -174,6 +215,177 @@ TEST(SortingController, AnEmptyTableEndsAtOnce) {
   EXPECT_TRUE(r.routes.empty());
   EXPECT_EQ(r.frames, 1);
   EXPECT_EQ(rig.backend.log.back(), "disarm");
+}
+
+
+TEST(SortingController, AnEmergencyStopStopsTheServosWhereTheyAre) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}, {"green", {-5, 50}}};
+  Scripted s;
+  s.on_route_end = [](Scripted& self, const Route&) { self.supervisor.EmergencyStop(); };
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  EXPECT_EQ(r.end, EndReason::kEmergencyStop);
+  EXPECT_EQ(r.routes.size(), 1u);  // the first pick; its gripper never closed
+  EXPECT_EQ(rig.backend.log.back(), "estop");
+  EXPECT_TRUE(rig.world[0].on_table);
+}
+
+TEST(SortingController, AStopFinishesTheObjectInHandThenGoesHome) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}, {"green", {-5, 50}}};
+  Scripted s;
+  s.on_route_end = [](Scripted& self, const Route& r) {
+    if (r.step == Step::kPick) self.supervisor.Stop();
+  };
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  EXPECT_EQ(r.end, EndReason::kStopped);
+  ASSERT_EQ(r.routes.size(), 2u);  // the red one picked and placed, the green one left
+  EXPECT_FALSE(rig.world[0].on_table);
+  EXPECT_TRUE(rig.world[1].on_table);
+  EXPECT_EQ(rig.backend.log.back(), "disarm");
+  EXPECT_NEAR(rig.backend.sends.back()[0], 120, 0.5);  // home
+}
+
+// Paused on the twin, no time passes, whatever the wall clock does; a second
+// thread resumes it.
+TEST(SortingController, APauseOnTheTwinHoldsItsTime) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}};
+  Scripted s;
+  std::promise<void> paused;
+  double t_paused = -1, t_resumed = -1;
+  int waits_paused = 0;
+  s.on_route_end = [](Scripted& self, const Route& r) {
+    if (r.step == Step::kPick) self.supervisor.Pause();
+  };
+  s.on_paused = [&](Scripted&, bool on) {
+    (on ? t_paused : t_resumed) = rig.backend.time;
+    if (on) {
+      waits_paused = rig.backend.waits;
+      paused.set_value();
+    } else {
+      waits_paused = rig.backend.waits - waits_paused;
+    }
+  };
+  std::thread resumer([&] {
+    paused.get_future().wait();
+    s.supervisor.Resume();
+  });
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  resumer.join();
+  EXPECT_EQ(r.end, EndReason::kDone);
+  EXPECT_EQ(r.routes.size(), 2u);
+  EXPECT_GE(t_paused, 0.0);
+  EXPECT_EQ(t_resumed, t_paused);
+  EXPECT_EQ(waits_paused, 0);
+}
+
+// Paused on a board, the backend keeps being waited on (it streams the last
+// targets, so the firmware neither holds nor detaches).
+TEST(SortingController, APauseOnABoardKeepsTheLinkStreaming) {
+  Rig rig;
+  rig.backend.keepalive = true;
+  rig.world = {{"red", {0, 45}}};
+  Scripted s;
+  s.supervisor.Pause();  // from the start
+  double t_paused = -1, t_resumed = -1;
+  s.on_paused = [&](Scripted&, bool on) { (on ? t_paused : t_resumed) = rig.backend.time; };
+  rig.backend.on_wait = [&] {
+    if (t_paused >= 0 && t_resumed < 0 && rig.backend.time >= t_paused + 0.2 - 1e-9) s.supervisor.Resume();
+  };
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  EXPECT_EQ(r.routes.size(), 2u);
+  EXPECT_NEAR(t_resumed - t_paused, 0.2, 1e-9);  // ten 20 ms servo frames of waiting on the link
+}
+
+TEST(SortingController, AJogWhilePausedMovesOneServoWithinItsLimits) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}};
+  Scripted s;
+  s.jogs_expected = 2;
+  s.on_route_end = [](Scripted& self, const Route& r) {
+    if (r.step == Step::kPlace) self.supervisor.Pause();
+  };
+  s.on_paused = [](Scripted& self, bool on) {
+    if (!on) return;
+    self.supervisor.RequestJog({Jog::Kind::kServo, backend::kShoulder, 200.0, {}});  // beyond θ2's limit
+    self.supervisor.RequestJog({Jog::Kind::kServo, backend::kBase, 5.0, {}});
+  };
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  EXPECT_EQ(r.end, EndReason::kDone);
+  ASSERT_GE(s.notices.size(), 2u);
+  EXPECT_NE(s.notices[0].find("jog refused: theta2 would be"), std::string::npos) << s.notices[0];
+  EXPECT_NE(s.notices[0].find("[30, 150] deg"), std::string::npos) << s.notices[0];
+  EXPECT_EQ(s.notices[1], "jogged servo 1 by 5.00 deg");
+  // The jog was sent: the base 5 degrees on from where the place ended.
+  bool jog_sent = false;
+  const kinematics::JointVector q_bin =
+      kinematics::SolveIk(rig.arm, SortingOptions{}.bins_cm.at("red"), rig.arm.initial_q_rad, {}).q_rad;
+  for (const backend::ServoDegrees& d : rig.backend.sends) {
+    jog_sent |= std::abs(d[0] - (kinematics::RadToDeg(q_bin[0]) + 5.0)) < 0.2 && d[backend::kGripperPitch] == 30;
+  }
+  EXPECT_TRUE(jog_sent);
+}
+
+// A jog of `s` in the middle of a place: the route is planned again from
+// where the arm was left, and still ends at the bin.
+TEST(SortingController, AJogInTheMiddleOfARouteIsFollowedByANewPlan) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}};
+  Scripted s;
+  s.jogs_expected = 1;
+  s.on_iteration = [](Scripted& self, const Iteration& it) {
+    if (it.route->step == Step::kPlace && it.index == 10 && self.jog_answers == 0) self.supervisor.Pause();
+  };
+  s.on_paused = [](Scripted& self, bool on) {
+    if (on) self.supervisor.RequestJog({Jog::Kind::kEndEffector, backend::kBase, 0.0, {0.0, 0.0, 2.0}});
+  };
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  ASSERT_EQ(r.routes.size(), 2u);
+  ASSERT_GE(s.notices.size(), 2u);
+  EXPECT_EQ(s.notices[0].rfind("jogged s to (", 0), 0u) << s.notices[0];
+  EXPECT_EQ(s.notices[1], "planning the route again from where the arm was jogged to");
+  EXPECT_EQ(r.routes[1].status, kinematics::IkStatus::kConverged);
+}
+
+// A jog during a pick: the controller looks again before picking, and the
+// interrupted pick does not count as an attempt.
+TEST(SortingController, AJogDuringAPickDetectsAgain) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}};
+  Scripted s;
+  s.jogs_expected = 1;
+  s.on_iteration = [](Scripted& self, const Iteration& it) {
+    if (it.route->step == Step::kPick && it.index == 10 && self.frames == 1) self.supervisor.Pause();
+  };
+  s.on_paused = [](Scripted& self, bool on) {
+    if (on) self.supervisor.RequestJog({Jog::Kind::kEndEffector, backend::kBase, 0.0, {1.0, 0.0, 0.0}});
+  };
+  SortingOptions o;
+  o.max_attempts = 1;
+  const SortingResult r = rig.Run(o, &s, &s.supervisor);
+  EXPECT_TRUE(r.skipped.empty());
+  EXPECT_EQ(r.routes.size(), 2u);
+  EXPECT_EQ(r.frames, 3);  // the first, the one after the jog, the empty table
+  EXPECT_FALSE(rig.world[0].on_table);
+}
+
+TEST(SortingController, TheObjectChosenByItsPositionIsPickedFirst) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}, {"blue", {6, 50}}};
+  Scripted s;
+  s.supervisor.PickNext({6.1, 49.9});
+  const SortingResult r = rig.Run({}, &s, &s.supervisor);
+  ASSERT_EQ(r.routes.size(), 4u);
+  EXPECT_EQ(r.routes[0].color, "blue");
+  EXPECT_EQ(r.routes[2].color, "red");
+  Scripted none;
+  none.supervisor.PickNext({-10, 40});  // nothing there
+  Rig again;
+  again.world = {{"red", {0, 45}}};
+  again.Run({}, &none, &none.supervisor);
+  ASSERT_FALSE(none.notices.empty());
+  EXPECT_NE(none.notices[0].find("no object within 2 cm of (-10.00, 40.00) cm"), std::string::npos);
 }
 
 }  // namespace
