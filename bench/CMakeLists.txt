@@ -21,7 +21,7 @@ target_include_directories(mearm_kinematics_bench PRIVATE ${orocos_kdl_INCLUDE_D
 mearm_add_bench(mearm_vision_bench vision_bench.cc DEPS mearm::sim mearm::sim_render mearm::vision)
 
 # The whole trial takes minutes under the sanitizers: the smoke run covers the physics.
-mearm_add_bench(mearm_trial_bench trial_bench.cc DEPS mearm::sim_trial mearm::sim_render mearm::control
+mearm_add_bench(mearm_trial_bench trial_bench.cc DEPS mearm::trial
                 SMOKE --benchmark_filter=BM_Physics)
 
 # The serial link under hardware-in-the-loop (when the firmware and simavr are there).

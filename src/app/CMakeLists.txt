@@ -12,13 +12,9 @@ mearm_add_library(cli
     cmd_calibrate.cc
     cmd_board.cc
     cmd_calibrate_camera.cc
-    trial_runner.cc
-    hardware_trial.cc
-    campaign.cc
     cmd_montecarlo.cc
-    report.cc
-    scene_arg.cc
-  DEPS mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::sim_trial mearm::control mearm::stats
+    progress.cc
+  DEPS mearm::trial mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::control mearm::stats
        CLI11::CLI11
        nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
 

@@ -2,6 +2,9 @@
 
 #include <iostream>
 
+#include "trial/campaign.h"
+#include "trial/run_trial.h"
+
 namespace mearm::app {
 
 config::ArmConfig GlobalOptions::LoadConfig() const {
@@ -66,6 +69,12 @@ int RunCli(int argc, const char* const* argv) {
   } catch (const UsageError& e) {
     std::cerr << "mearm: " << e.what() << "\n";
     return kExitUsage;
+  } catch (const trial::TrialError& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const trial::CampaignStopped& e) {
+    std::cerr << "mearm " << e.what() << "\n";
+    return e.exit_code();
   } catch (const config::ConfigError& e) {
     std::cerr << "mearm: " << e.what() << "\n";
     return kExitUsage;

@@ -9,12 +9,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/cli_common.h"
-#include "app/scene_arg.h"
 #include "config/vision_config.h"
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
+#include "trial/cell.h"
 #include "vision/detector.h"
 #include "vision/truth_match.h"
 
@@ -63,7 +63,12 @@ int RunRender(const GlobalOptions& global, const RenderArgs& a) {
   if (a.out.empty()) throw UsageError("render: --out FRAME.png is required");
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
-  std::unique_ptr<sim::Twin> twin = LoadSceneArg("render", a.scene, a.layout, a.seed, cfg.model, &scene_name);
+  if (!a.scene.empty() && !a.layout.empty()) throw UsageError("render: give --scene or --layout, not both");
+  trial::TrialConfig cell;
+  cell.scene = a.scene;
+  cell.layout = a.layout;
+  cell.seed = a.seed;
+  std::unique_ptr<sim::Twin> twin = trial::LoadCell(cell, cfg.model, &scene_name);
   sim::ArmPose pose = sim::HomePose(cfg.model);
   if (!a.pose_deg.empty()) {
     pose.q_rad = Eigen::Vector3d(a.pose_deg[0], a.pose_deg[1], a.pose_deg[2]) * (kinematics::kPi / 180.0);

@@ -5,16 +5,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "config/config_error.h"
 #include "kinematics/arm_model.h"
 #include "kinematics/ik_types.h"
 
 namespace mearm::config {
 
-/// A configuration problem: the message names the file, the field and the fix.
-class ConfigError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct ArmConfig {
   kinematics::ArmModel model = kinematics::PaperArm();

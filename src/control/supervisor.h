@@ -43,6 +43,8 @@ class Supervisor {
   /// Servos stop where they are, now; the trial ends.
   void EmergencyStop();
   bool emergency_stop_requested() const { return estop_.load(); }
+  /// The same from a signal handler: only the lock-free flag is raised.
+  void RaiseEmergencyStopFromSignal() noexcept { estop_.store(true); }
   /// The flag a backend's waits check (ArmBackend::SetAbortFlag).
   const std::atomic<bool>* abort_flag() const { return &estop_; }
   /// The object nearest this table point is picked next (within 2 cm).

@@ -15,10 +15,6 @@ mearm_add_library(sim_render
   SOURCES render/offscreen_renderer.cc
   DEPS mearm::mujoco mearm::sim opencv_core opencv_imgproc)
 
-# Judging sorting trials from the physics (needs the controller's types).
-mearm_add_library(sim_trial
-  SOURCES trial_judge.cc
-  DEPS mearm::sim mearm::control)
 if(MEARM_GL STREQUAL "EGL")
   target_compile_definitions(mearm_sim_render PRIVATE MEARM_GL_EGL)
   target_link_libraries(mearm_sim_render PRIVATE EGL)

@@ -367,7 +367,7 @@ TEST(CliSort, VideoIsAnMp4OfTheTrial) {
   ASSERT_GT(mp4.size(), 10000u);
   EXPECT_EQ(mp4.substr(4, 4), "ftyp");  // an ISO-BMFF (MP4) file
   ExpectOneLineError(Mearm("sort --layout " + WriteOneObjectLayout("one_red_v2") + " --video /tmp/x.mp4 --video-camera nope"),
-                     2, "--video-camera 'nope'");
+                     2, "video camera 'nope'");
 }
 
 TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
@@ -583,8 +583,9 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
   for (std::size_t i = 0; i < mirror.rows.size(); ++i) {  // streamed every servo frame: never taken for a lost link
     EXPECT_EQ(static_cast<int>(mirror.Num(i, "flags")) & 2, 0) << "STATE " << i << " says HOLDING";
   }
-  // The mirror, rendered: one frame per STATE.
-  EXPECT_EQ(t["video_frames"], t["mirror_states"]);
+  // The mirror, rendered at --video-fps (10) over the STATEs' span.
+  const double span_s = mirror.Num(mirror.rows.size() - 1, "time_s") - mirror.Num(0, "time_s");
+  EXPECT_NEAR(t["video_frames"].get<double>(), 10.0 * span_s + 1, 1.5);
   EXPECT_EQ(t["mirror_scene"], "empty cell");
   EXPECT_GT(std::filesystem::file_size(dir + "/mirror.mp4"), 10000u);
 }
@@ -649,9 +650,9 @@ TEST(CliSortSerial, CalibrateMovesOneJointOfTheBoard) {
 }
 
 TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
-  ExpectOneLineError(Mearm("sort --backend serial --camera 0"), 2, "--backend serial needs --port");
-  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyACM0"), 2, "--backend serial needs --camera");
-  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera 0"), 2, "needs --calibration FILE");
+  ExpectOneLineError(Mearm("sort --backend serial --camera 0"), 2, "--port: backend serial needs the board's port");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyACM0"), 2, "--camera: backend serial needs a camera");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera 0"), 2, "needs a calibration file");
   const std::string cam = ::testing::TempDir() + "/serial_cam.yaml";
   std::ofstream(cam) << "width_px: 640\nheight_px: 480\nfx_px: 831.5\nfy_px: 831.5\ncx_px: 319.5\ncy_px: 239.5\n"
                         "position_cm: [-0.5, 44, 52]\nlook_down: true\n";
@@ -675,9 +676,9 @@ TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
                      "/dev/ttyNOPE9: no such port");
   ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam +
                            " --record-frames " + one),
-                     2, "is the folder --camera replays");
+                     2, "is the folder the camera replays");
   EXPECT_TRUE(std::filesystem::exists(one + "/frame_0000.png"));  // nothing lost
-  ExpectOneLineError(Mearm("sort --camera 0"), 2, "--camera and --port are for --backend serial");
+  ExpectOneLineError(Mearm("sort --camera 0"), 2, "--camera: is for backend serial");
   ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --errors paper"), 2, "--errors");
 }
 

@@ -1,19 +1,20 @@
-#include "app/report.h"
+#include "trial/report.h"
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "app/campaign.h"
-#include "app/cli_common.h"
+#include "trial/summary.h"
+#include "trial/run_trial.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/ik_solver.h"
 #include "stats/weibull.h"
 
-namespace mearm::app {
+namespace mearm::trial {
 
 namespace {
 
@@ -31,7 +32,7 @@ constexpr PaperRow kPaperTable8[] = {{"x", -0.0086, 0.41259, 1.40885, -1.596},
                                      {"xy", 0.39882, 0.24635, 1.60043, 0.01067},
                                      {"xyz", 0.62397, 0.32284, 2.15026, 0.02186}};
 constexpr double kPaperShape = 2.0450, kPaperScale = 0.7059;
-constexpr double kPaperPicks[] = {0.96, 0.94, 0.9275, 0.9425};  // red, green, blue, total
+const std::map<std::string, double> kPaperPicks = {{"red", 0.96}, {"green", 0.94}, {"blue", 0.9275}, {"total", 0.9425}};
 
 std::string Fmt(double v, int digits = 4) {
   std::ostringstream s;
@@ -122,12 +123,12 @@ void RunGnuplot(const std::string& plots, const Json& summary) {
         "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\n";
   gp.close();
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    throw UsageError("report: gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
+    throw TrialError("report: gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
   }
   const std::string cmd = "cd '" + plots + "' && gnuplot plots.gp > gnuplot.log 2>&1";
-  if (std::system(cmd.c_str()) != 0) throw UsageError("report: gnuplot failed: see " + plots + "/gnuplot.log");
+  if (std::system(cmd.c_str()) != 0) throw TrialError("report: gnuplot failed: see " + plots + "/gnuplot.log");
   for (const std::string& p : ReportPlots()) {
-    if (!fs::exists(plots + "/" + p + ".png")) throw UsageError("report: gnuplot did not draw " + plots + "/" + p + ".png");
+    if (!fs::exists(plots + "/" + p + ".png")) throw TrialError("report: gnuplot did not draw " + plots + "/" + p + ".png");
   }
 }
 
@@ -160,10 +161,11 @@ void WriteHtml(const std::string& dir, const Json& s) {
   }
   h << "</table>\n<h2>Success (paper Table 9)</h2>\n<table><tr><th></th><th>first-attempt picks, twin</th>"
        "<th>paper</th><th>places, twin</th><th>paper</th></tr>\n";
-  const char* colors[] = {"red", "green", "blue", "total"};
-  for (int i = 0; i < 4; ++i) {
-    h << "<tr><th>" << colors[i] << "</th><td>" << Pct(s["pick_success"][colors[i]]) << "</td><td>"
-      << Fmt(100 * kPaperPicks[i], 2) << "%</td><td>" << Pct(s["place_success"][colors[i]]) << "</td><td>100%</td></tr>\n";
+  for (const std::string& c : SummaryColors()) {
+    const auto paper = kPaperPicks.find(c);
+    h << "<tr><th>" << c << "</th><td>" << Pct(s["pick_success"][c]) << "</td><td>"
+      << (paper == kPaperPicks.end() ? std::string("–") : Fmt(100 * paper->second, 2) + "%") << "</td><td>"
+      << Pct(s["place_success"][c]) << "</td><td>100%</td></tr>\n";
   }
   h << "</table>\n<p>First picks with an xyz error under 1.2 cm that lifted their object: twin "
     << FirstPicks(s["first_picks_by_error"]["below_1_2cm"]) << ", paper 100%; at or above 1.2 cm: twin "
@@ -192,12 +194,12 @@ const std::vector<std::string>& ReportPlots() {
 std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
   const std::string campaign_path = dir + "/campaign.json";
   std::ifstream in(campaign_path);
-  if (!in) throw UsageError("report: " + campaign_path + ": no such file: is " + dir + " a montecarlo --out folder?");
+  if (!in) throw TrialError("report: " + campaign_path + ": no such file: is " + dir + " a montecarlo --out folder?");
   Json campaign;
   try {
     campaign = Json::parse(in);
   } catch (const std::exception& e) {
-    throw UsageError("report: " + campaign_path + ": not JSON: " + e.what());
+    throw TrialError("report: " + campaign_path + ": not JSON: " + e.what());
   }
   const Json summary = SummariseCampaign(dir, campaign.value("seed", std::uint64_t{0}), campaign.value("profile", ""));
   std::ofstream(dir + "/summary.json") << summary.dump(2) << "\n";
@@ -211,4 +213,4 @@ std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
          "): the report says so and draws no fitted curve";
 }
 
-}  // namespace mearm::app
+}  // namespace mearm::trial

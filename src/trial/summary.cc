@@ -1,4 +1,4 @@
-#include "app/campaign.h"
+#include "trial/summary.h"
 
 #include <array>
 #include <fstream>
@@ -7,11 +7,12 @@
 #include <sstream>
 #include <vector>
 
-#include "app/cli_common.h"
+#include "trial/run_trial.h"
+#include "control/sorting_controller.h"
 #include "stats/descriptive.h"
 #include "stats/weibull.h"
 
-namespace mearm::app {
+namespace mearm::trial {
 
 namespace {
 
@@ -38,22 +39,22 @@ struct Table {
     for (std::size_t i = 0; i < header.size(); ++i) {
       if (header[i] == name) return static_cast<int>(i);
     }
-    throw UsageError(path + ": no column '" + name + "'");
+    throw TrialError(path + ": no column '" + name + "'");
   }
 };
 
 Table ReadCsv(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw UsageError(path + ": cannot read it");
+  if (!in) throw TrialError(path + ": cannot read it");
   Table t;
   std::string line;
-  if (!std::getline(in, line)) throw UsageError(path + ": empty (no header)");
+  if (!std::getline(in, line)) throw TrialError(path + ": empty (no header)");
   t.header = SplitCsv(line);
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
     t.rows.push_back(SplitCsv(line));
     if (t.rows.back().size() != t.header.size()) {
-      throw UsageError(path + ":" + std::to_string(n) + ": " + std::to_string(t.rows.back().size()) + " cells, the header has " +
+      throw TrialError(path + ":" + std::to_string(n) + ": " + std::to_string(t.rows.back().size()) + " cells, the header has " +
                        std::to_string(t.header.size()));
     }
   }
@@ -67,7 +68,7 @@ double Number(const std::string& path, const std::string& cell) {
     if (used == cell.size()) return v;
   } catch (const std::exception&) {
   }
-  throw UsageError(path + ": '" + cell + "' is not a number");
+  throw TrialError(path + ": '" + cell + "' is not a number");
 }
 
 Json SummaryJson(const stats::Summary& s) {
@@ -75,6 +76,12 @@ Json SummaryJson(const stats::Summary& s) {
 }
 
 }  // namespace
+
+std::vector<std::string> SummaryColors() {
+  std::vector<std::string> colors = control::SortingOptions{}.color_order;
+  colors.push_back("total");
+  return colors;
+}
 
 std::string TrialsCsvHeader() {
   return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,wall_s,warnings,error_seed,lux,"
@@ -123,7 +130,7 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
       by_color["total"][3] += ok;
     }
   }
-  if (routes.rows.empty()) throw UsageError(routes_path + ": no routes yet");
+  if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");
   Json error_cm = Json::object();
   for (const char* a : axes) {
     std::string key = a;
@@ -144,7 +151,7 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
   }
   auto rates = [&](int n, int ok) {
     Json j = Json::object();
-    for (const char* c : {"red", "green", "blue", "total"}) {
+    for (const std::string& c : SummaryColors()) {
       const auto it = by_color.find(c);
       j[c] = it == by_color.end() || it->second[n] == 0 ? Json(nullptr)
                                                          : Json(static_cast<double>(it->second[ok]) / it->second[n]);
@@ -184,4 +191,4 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
           {"error_pdf", {{"bin_cm", 0.05}, {"bins", pdf}}}};
 }
 
-}  // namespace mearm::app
+}  // namespace mearm::trial

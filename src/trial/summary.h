@@ -10,15 +10,20 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
-namespace mearm::app {
+namespace mearm::trial {
 
 std::string TrialsCsvHeader();
 
+/// The colours the summary's success rates are given for, in the sorting
+/// order, then "total".
+std::vector<std::string> SummaryColors();
+
 /// Reads DIR/routes.csv and DIR/trials.csv and computes the summary.
-/// Throws UsageError naming the file and line of anything unreadable.
+/// Throws TrialError naming the file and line of anything unreadable.
 nlohmann::ordered_json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile);
 
-}  // namespace mearm::app
+}  // namespace mearm::trial

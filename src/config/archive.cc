@@ -1,0 +1,109 @@
+#include "config/archive.h"
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+namespace mearm::config {
+
+YAML::Node YamlSource::Parse(const std::string& text) const {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError(name_ + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+}
+
+YAML::Node YamlSource::LoadFile() const {
+  std::error_code ec;
+  if (std::filesystem::is_directory(name_, ec)) throw ConfigError(name_ + ": is a folder, not a YAML file");
+  std::ifstream in(name_);
+  if (!in) throw ConfigError(name_ + ": cannot open the file (check the path)");
+  std::stringstream text;
+  text << in.rdbuf();
+  return Parse(text.str());
+}
+
+void YamlSource::Fail(const YAML::Node& node, const std::string& field, const std::string& what) const {
+  std::ostringstream s;
+  s << name_;
+  if (node.IsDefined() && node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
+  s << ": " << (field.empty() ? "(top level)" : field) << ": " << what;
+  throw ConfigError(s.str());
+}
+
+YAML::Node YamlSource::At(const YAML::Node& root, std::string_view path) const {
+  YAML::Node node = root;
+  std::string done;
+  while (!path.empty()) {
+    const std::size_t dot = path.find('.');
+    const std::string key(path.substr(0, dot));
+    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
+    if (!node.IsMap()) Fail(node, done, "must be a mapping");
+    const YAML::Node child = node[key];
+    if (!child) {
+      std::string keys;
+      for (const auto& kv : node) keys += (keys.empty() ? "" : ", ") + kv.first.as<std::string>();
+      Fail(node, done.empty() ? key : done + "." + key, "no such entry (have: " + keys + ")");
+    }
+    done = done.empty() ? key : done + "." + key;
+    node = child;
+  }
+  return node;
+}
+
+void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, double* v) const {
+  double d = 0.0;
+  try {
+    d = n.as<double>();
+  } catch (const YAML::Exception&) {
+    source_.Fail(n, path, "must be a number, got '" + Scalar(n) + "'");
+  }
+  if (!std::isfinite(d)) source_.Fail(n, path, "must be a finite number, got '" + Scalar(n) + "'");
+  *v = d;
+}
+
+void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, int* v) const {
+  try {
+    *v = n.as<int>();
+  } catch (const YAML::Exception&) {
+    source_.Fail(n, path, "must be a whole number, got '" + Scalar(n) + "'");
+  }
+}
+
+void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, bool* v) const {
+  try {
+    *v = n.as<bool>();
+  } catch (const YAML::Exception&) {
+    source_.Fail(n, path, "must be true or false, got '" + Scalar(n) + "'");
+  }
+}
+
+void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, std::uint64_t* v) const {
+  const std::string text = Scalar(n);
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+    source_.Fail(n, path, "must be a whole number from 0 to 2^64-1, got '" + text + "'");
+  }
+  try {
+    *v = std::stoull(text);
+  } catch (const std::exception&) {
+    source_.Fail(n, path, "must be a whole number from 0 to 2^64-1, got '" + text + "'");
+  }
+}
+
+void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, std::string* v) const {
+  if (!n.IsScalar()) source_.Fail(n, path, "must be a text value");
+  *v = n.Scalar();
+}
+
+void YamlReadArchive::RequireNoOtherKeys() const {
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (seen_.count(key)) continue;
+    std::string known;
+    for (const std::string& k : seen_) known += (known.empty() ? "" : ", ") + k;
+    source_.Fail(kv.first, Path(key.c_str()), "unknown key (expected one of: " + known + ")");
+  }
+}
+
+}  // namespace mearm::config

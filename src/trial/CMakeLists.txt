@@ -1,0 +1,30 @@
+# The trial as a library: one sorting trial on any backend (sim, hil,
+# serial), its observers and controls, its files, and campaigns of them.
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+mearm_add_library(trial
+  SOURCES
+    trial_config.cc
+    cell.cc
+    run_trial.cc
+    twin_trial.cc
+    serial_trial.cc
+    physics_judge.cc
+    frame_judge.cc
+    controller_events.cc
+    link_events.cc
+    pacer.cc
+    outputs.cc
+    video.cc
+    summary.cc
+    report.cc
+    campaign.cc
+  DEPS mearm::config mearm::control mearm::sim mearm::sim_render mearm::vision mearm::capture mearm::serial
+       mearm::stats nlohmann_json::nlohmann_json opencv_videoio)
+
+# `backend: hil` when the firmware and simavr are there.
+if(TARGET mearm_hil AND TARGET firmware)
+  target_link_libraries(mearm_trial PUBLIC mearm::hil)
+  target_compile_definitions(mearm_trial PRIVATE MEARM_HAVE_HIL)
+  add_dependencies(mearm_trial firmware)
+endif()

@@ -1,0 +1,58 @@
+#pragma once
+/// @file
+/// A Monte Carlo campaign: seeded random trials run in worker processes,
+/// merged in trial order (the same files whatever the number of workers),
+/// resumable after a kill; then its summary and report.
+///
+///   DIR/campaign.json  the seed, the error profile and file
+///   DIR/routes.csv     every route of every trial (the twin's columns)
+///   DIR/trials.csv     one line a trial: its seed, counts, times, error draw
+///   DIR/summary.json, DIR/plots/, DIR/report.html
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "trial/trial_config.h"
+
+namespace mearm::trial {
+
+struct CampaignConfig {
+  int trials = 100;
+  std::uint64_t seed = 1;  ///< trial i draws from DeriveSeed(seed, i)
+  int jobs = 1;            ///< worker processes; the results do not depend on it
+  std::string profile = "paper";
+  std::string errors_file;  ///< "": models/mearm/errors.yaml
+  std::string arm_config;   ///< "": the built-in arm
+  std::string out = "montecarlo_out";
+  bool resume = false;      ///< finish a campaign in `out` that was stopped
+  /// Refuses values out of range (std::invalid_argument naming the option).
+  void Validate() const;
+};
+
+/// Progress: once when the campaign is open (done = resumed_from, 0 s), then
+/// after each trial merged (done of total; `resumed_from` were there before;
+/// seconds since this run began).
+using CampaignProgress = std::function<void(int done, int total, int resumed_from, double elapsed_s)>;
+
+struct CampaignOutcome {
+  int resumed_from = 0;  ///< trials already in `out` when this run began
+  /// "" for a whole report; else why not (the Weibull fit failed).
+  std::string report_incomplete;
+};
+
+/// Runs (or resumes) the campaign and writes its summary and report. Throws
+/// TrialError for bad input or a campaign `out` that cannot take this run;
+/// CampaignStopped when a worker fails (the finished trials are kept).
+CampaignOutcome RunCampaign(const CampaignConfig& config, const CampaignProgress& progress = {});
+
+class CampaignStopped : public std::runtime_error {
+ public:
+  CampaignStopped(const std::string& what, int exit_code) : std::runtime_error(what), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+}  // namespace mearm::trial

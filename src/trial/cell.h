@@ -1,0 +1,24 @@
+#pragma once
+/// @file
+/// The cell a trial runs in: a scene (paper12, a random layout, an MJCF
+/// file) or a layout JSON, as a loaded twin.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "kinematics/arm_model.h"
+#include "sim/twin.h"
+#include "trial/trial_config.h"
+
+namespace mearm::trial {
+
+/// Loads the config's scene or layout (default paper12; "random" draws a
+/// layout from its seed); sets *name for logs. Throws TrialError.
+std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& config, const kinematics::ArmModel& arm, std::string* name);
+
+/// An empty cell (the arm, the table, the bins), for a twin that mirrors the
+/// real arm.
+std::unique_ptr<sim::Twin> LoadEmptyCell();
+
+}  // namespace mearm::trial

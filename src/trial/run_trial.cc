@@ -1,0 +1,141 @@
+#include "trial/run_trial.h"
+
+#include <filesystem>
+
+#include "config/error_config.h"
+#include "config/servo_calibration.h"
+#include "config/servo_config.h"
+#include "config/vision_config.h"
+#include "trial/cell.h"
+
+namespace mearm::trial {
+
+std::string_view ToString(TrialEnd end) {
+  switch (end) {
+    case TrialEnd::kDone: return "done";
+    case TrialEnd::kStopped: return "stopped";
+    case TrialEnd::kEmergencyStop: return "emergency stop";
+    case TrialEnd::kFailed: return "failed";
+  }
+  return "?";
+}
+
+TrialEnd EndOf(control::EndReason reason) {
+  switch (reason) {
+    case control::EndReason::kDone: return TrialEnd::kDone;
+    case control::EndReason::kStopped: return TrialEnd::kStopped;
+    case control::EndReason::kEmergencyStop: return TrialEnd::kEmergencyStop;
+  }
+  return TrialEnd::kDone;
+}
+
+int TrialResult::Picks() const {
+  int n = 0;
+  for (const RouteRecord& r : routes) n += r.is_pick() ? 1 : 0;
+  return n;
+}
+
+int TrialResult::Cleared() const {
+  int n = 0;
+  for (const RouteRecord& r : routes) n += r.cleared.value_or(false) ? 1 : 0;
+  return n;
+}
+
+bool TrialResult::Sorted() const {
+  if (config.backend == Backend::kSerial) {
+    return end == TrialEnd::kDone && left_on_table == 0 && sorting.skipped.empty();
+  }
+  return twin.placed == twin.objects;
+}
+
+bool HaveHilBackend() {
+#ifdef MEARM_HAVE_HIL
+  return true;
+#else
+  return false;
+#endif
+}
+
+namespace {
+
+std::string OrShipped(const std::string& path, std::string shipped) { return path.empty() ? shipped : path; }
+
+// The camera calibration: given, the one a recorded folder carries, or none
+// (the twin's scene camera).
+std::string CalibrationPath(const TrialConfig& c) {
+  if (!c.calibration.empty()) return c.calibration;
+  std::error_code ec;
+  if (c.backend == Backend::kSerial && std::filesystem::is_directory(c.camera, ec) &&
+      std::filesystem::exists(c.camera + "/calibration.yaml", ec)) {
+    return c.camera + "/calibration.yaml";
+  }
+  if (c.backend == Backend::kSerial) {
+    throw TrialError("camera " + c.camera + " needs a calibration file (the camera's intrinsics and its pose over "
+                     "the table; README: the camera calibration file)");
+  }
+  return "";
+}
+
+void CheckRecordFolder(const TrialConfig& c) {
+  if (c.record_frames.empty() || c.backend != Backend::kSerial) return;
+  std::error_code ec;
+  if (std::filesystem::equivalent(c.record_frames, c.camera, ec)) {
+    throw TrialError("record_frames " + c.record_frames + " is the folder the camera replays: record elsewhere");
+  }
+}
+
+TrialInputs LoadChecked(const TrialConfig& c) {
+  TrialInputs in;
+  in.config = c;
+  in.arm = c.arm_config.empty() ? config::ArmConfig{} : config::LoadArmConfig(c.arm_config);
+  if (c.backend != Backend::kSerial) {
+    in.errors = config::LoadErrorProfile(OrShipped(c.errors_file, config::ShippedErrorConfigPath()), c.errors);
+    in.servo_profile = c.servo_profile.empty() ? in.errors.servo_profile : c.servo_profile;
+    in.servos = config::LoadServoProfile(OrShipped(c.servo_file, config::ShippedServoConfigPath()), in.servo_profile);
+  }
+  in.detection = config::ResolveDetectionProfile(c.detection);
+  in.calibration_path = CalibrationPath(c);
+  if (!in.calibration_path.empty()) in.calibration = config::LoadCameraCalibration(in.calibration_path);
+  if (c.backend != Backend::kSim) {
+    in.servo_calibration =
+        config::LoadServoCalibration(OrShipped(c.servo_calibration, config::ShippedServoCalibrationPath()));
+  }
+  CheckRecordFolder(c);
+  return in;
+}
+
+}  // namespace
+
+TrialInputs LoadTrialInputs(const TrialConfig& config) {
+  try {
+    config.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw TrialError(e.what());
+  }
+  if (config.backend == Backend::kHil && !HaveHilBackend()) {
+    throw TrialError("backend hil is not in this build: install gcc-avr, avr-libc and libsimavr-dev, then rebuild");
+  }
+  try {
+    return LoadChecked(config);
+  } catch (const config::ConfigError& e) {
+    throw TrialError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw TrialError(e.what());
+  }
+}
+
+TrialResult RunTwinTrial(const TrialInputs& inputs, TrialObserver* observer, TrialControls* controls);
+TrialResult RunSerialTrial(const TrialInputs& inputs, TrialObserver* observer, TrialControls* controls);
+
+TrialResult RunTrial(const TrialInputs& inputs, TrialObserver* observer, TrialControls* controls) {
+  return inputs.config.backend == Backend::kSerial ? RunSerialTrial(inputs, observer, controls)
+                                                   : RunTwinTrial(inputs, observer, controls);
+}
+
+TrialResult RunTrial(const TrialInputs& inputs, TrialObserver* observer, std::stop_token stop) {
+  TrialControls controls;
+  const std::stop_callback on_stop(stop, [&controls] { controls.supervisor.Stop(); });
+  return RunTrial(inputs, observer, &controls);
+}
+
+}  // namespace mearm::trial

@@ -1,0 +1,126 @@
+// A trial on the twin: the servo model (sim) or the firmware in simavr (hil)
+// drives it, its rendered camera feeds the controller, its physics judges.
+#include <chrono>
+
+#include "capture/frame_sources.h"
+#include "config/vision_config.h"
+#include "sim/camera.h"
+#include "sim/render/rendered_camera.h"
+#include "sim/sim_backend.h"
+#include "stats/seeding.h"
+#include "trial/cell.h"
+#include "trial/controller_events.h"
+#include "trial/link_events.h"
+#include "trial/pacer.h"
+#include "trial/physics_judge.h"
+#include "trial/run_trial.h"
+#include "vision/detector.h"
+#ifdef MEARM_HAVE_HIL
+#include "hil/hil_backend.h"
+#endif
+
+namespace mearm::trial {
+
+namespace {
+
+// The arm backend of a twin trial: the servo model, or the firmware in
+// simavr over a pty (hil); `twin_servos` are the servos moving the twin.
+struct TwinBackend {
+  std::unique_ptr<sim::SimBackend> sim;
+#ifdef MEARM_HAVE_HIL
+  std::unique_ptr<hil::HilBackend> hil;
+#endif
+  backend::ArmBackend* arm = nullptr;
+  sim::SimBackend* twin_servos = nullptr;
+  serial::SerialBackend* link = nullptr;  ///< hil: the serial link to the firmware
+};
+
+TwinBackend MakeBackend(const TrialInputs& in, sim::Twin* twin) {
+  TwinBackend b;
+  b.sim = std::make_unique<sim::SimBackend>(twin, in.servos);
+  b.arm = b.twin_servos = b.sim.get();
+#ifdef MEARM_HAVE_HIL
+  if (in.config.backend == Backend::kHil) {
+    const std::string elf = in.config.firmware.empty() ? hil::DefaultFirmwareElf() : in.config.firmware;
+    b.hil = std::make_unique<hil::HilBackend>(elf, twin, in.servos, in.servo_calibration);
+    b.arm = b.hil.get();
+    b.twin_servos = b.hil->rig().twin_backend();
+    b.link = &b.hil->link();
+  }
+#endif
+  return b;
+}
+
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialControls* controls) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  TrialResult out;
+  out.config = in.config;
+  out.servo_profile = in.servo_profile;
+  std::unique_ptr<sim::Twin> twin = LoadCell(in.config, in.arm.model, &out.scene);
+  out.errors = sim::DrawErrors(in.errors, stats::DeriveSeed(in.config.seed, 1));
+  sim::ApplyToScene(in.errors, out.errors, twin.get());
+  // The controller solves with the DH table it believes in; the physics moves the true arm.
+  const kinematics::ArmModel arm = sim::BelievedArm(in.arm.model, out.errors);
+  twin->SetSleep({.enabled = in.config.sleep, .merge_idle_steps = in.merge_idle_steps});
+  twin->SetArmPose(sim::HomePose(in.arm.model));
+  TwinBackend backend = MakeBackend(in, twin.get());
+  backend.twin_servos->SetMountingOffsets(out.errors.joint_offset_deg);
+  sim::RenderedCamera camera(twin.get());
+  camera.SetPixelNoise(out.errors.pixel_noise_std, out.errors.pixel_noise_seed);
+  const vision::Detector detector(in.detection);
+  const vision::PinholeCamera pinhole = sim::BelievedCamera(
+      in.calibration ? *in.calibration : sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480),
+      out.errors);
+  const control::SortingOptions options;
+  backend::FrameSource* frames = &camera;
+  std::unique_ptr<capture::RecordingSource> recorder;
+  if (!in.config.record_frames.empty()) {
+    recorder = std::make_unique<capture::RecordingSource>(&camera, in.config.record_frames);
+    config::SaveCameraCalibration(pinhole, in.config.record_frames + "/calibration.yaml");
+    frames = recorder.get();
+  }
+  control::SortingController controller(
+      *backend.arm, *frames, detector,
+      [&](double u, double v, Eigen::Vector2d* xy) {
+        return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
+      },
+      arm, in.arm.ik, options);
+  if (observer) observer->OnStart(out.scene, *twin);
+  Pacer pacer(controls ? &controls->pace : nullptr);
+  backend.twin_servos->SetStepHook([&](const sim::Twin& t) {
+    pacer.OnStep(t.time_s());
+    if (observer) observer->OnStep(t);
+  });
+  if (backend.link && observer) {
+    serial::SerialBackend* link = backend.link;
+    link->SetStateHook([observer, link](const mearm_state& s, double t) { observer->OnLink(ToLinkState(*link, s, t)); });
+  }
+  PhysicsJudge judge(twin.get(), in.config.trial, [observer](const RouteRecord& r, bool judged) {
+    if (observer) judged ? observer->OnJudged(r) : observer->OnRoute(r);
+  });
+  ControllerEvents events(&judge, observer, twin.get());
+  out.sorting = controller.Run(&events, controls ? &controls->supervisor : nullptr);
+  out.end = EndOf(out.sorting.end);
+  out.twin = judge.Finish(options);
+  out.routes = judge.records();
+  out.sim_s = twin->time_s();
+  out.warnings = twin->WarningCount();
+  out.frames_recorded = recorder ? recorder->saved() : 0;
+  if (backend.link) {
+    out.link = backend.link->stats();
+    out.hello = backend.link->hello();
+    out.last_state = backend.link->last_state();
+  }
+  out.wall_s = Seconds(wall0);
+  if (observer) observer->OnEnd(out);
+  return out;
+}
+
+}  // namespace mearm::trial
