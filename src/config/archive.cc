@@ -33,21 +33,24 @@ void YamlSource::Fail(const YAML::Node& node, const std::string& field, const st
 }
 
 YAML::Node YamlSource::At(const YAML::Node& root, std::string_view path) const {
-  YAML::Node node = root;
+  YAML::Node node;
+  node.reset(root);  // YAML::Node assignment would overwrite what it refers to: reset rebinds
   std::string done;
   while (!path.empty()) {
     const std::size_t dot = path.find('.');
     const std::string key(path.substr(0, dot));
     path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
+    const std::string here = done.empty() ? key : done + "." + key;
     if (!node.IsMap()) Fail(node, done, "must be a mapping");
-    const YAML::Node child = node[key];
+    const YAML::Node& parent = node;
+    const YAML::Node child = parent[key];
     if (!child) {
       std::string keys;
-      for (const auto& kv : node) keys += (keys.empty() ? "" : ", ") + kv.first.as<std::string>();
-      Fail(node, done.empty() ? key : done + "." + key, "no such entry (have: " + keys + ")");
+      for (const auto& kv : parent) keys += (keys.empty() ? "" : ", ") + kv.first.as<std::string>();
+      Fail(parent, here, "no such entry (have: " + keys + ")");
     }
-    done = done.empty() ? key : done + "." + key;
-    node = child;
+    done = here;
+    node.reset(child);
   }
   return node;
 }
@@ -57,7 +60,7 @@ void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, double*
   try {
     d = n.as<double>();
   } catch (const YAML::Exception&) {
-    source_.Fail(n, path, "must be a number, got '" + Scalar(n) + "'");
+    source_.Fail(n, path, "must be a finite number, got '" + Scalar(n) + "'");
   }
   if (!std::isfinite(d)) source_.Fail(n, path, "must be a finite number, got '" + Scalar(n) + "'");
   *v = d;

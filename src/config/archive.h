@@ -80,7 +80,8 @@ class YamlReadArchive {
   template <typename T>
   void Visit(const NameValue<T>& nv) {
     seen_.insert(nv.name);
-    const YAML::Node child = node_[nv.name];
+    const YAML::Node& node = node_;  // the const operator[] never inserts a key
+    const YAML::Node child = node[nv.name];
     if (!child) {
       if (missing_ == Missing::kError) source_.Fail(node_, Path(nv.name), "is required");
       return;

@@ -26,6 +26,9 @@ const std::string kSource = MEARM_SOURCE_DIR;
 
 CommandResult Mearm(const std::string& args) { return RunCommand(kMearm + " " + args); }
 
+// A path in the test's own temporary folder.
+std::string Tmp(const std::string& name) { return ::testing::TempDir() + "/" + name; }
+
 void ExpectOneLineError(const CommandResult& r, int code, const std::string& needle) {
   EXPECT_EQ(r.exit_code, code) << r.err;
   EXPECT_EQ(r.ErrLines(), 1) << r.err;
@@ -211,15 +214,15 @@ TEST(CliVision, BadInputIsOneLineAndExitTwo) {
   const std::string junk = ::testing::TempDir() + "/junk.png";
   std::ofstream(junk) << "not an image";
   ExpectOneLineError(Mearm("detect " + junk), 2, "junk.png: cannot read the image");
-  ExpectOneLineError(Mearm("render --scene nowhere --out /tmp/x.png"), 2, "nowhere.xml: no such scene file");
+  ExpectOneLineError(Mearm("render --scene nowhere --out " + Tmp("x.png")), 2, "nowhere.xml: no such scene file");
   const std::string bad = ::testing::TempDir() + "/bad_layout.json";
   std::ofstream(bad) << R"({"objects": [{"color": "purple", "x_cm": 0, "y_cm": 40}]})";
-  ExpectOneLineError(Mearm("render --layout " + bad + " --out /tmp/x.png"), 2, "bad_layout.json: objects[0].color");
+  ExpectOneLineError(Mearm("render --layout " + bad + " --out " + Tmp("x.png")), 2, "bad_layout.json: objects[0].color");
   ExpectOneLineError(Mearm("render --out /nonexistent/dir/x.png"), 2, "/nonexistent/dir/x.png");
   ExpectOneLineError(Mearm("detect " + junk + " --profile sparkly"), 2, "");
   const std::string broken = ::testing::TempDir() + "/broken.xml";
   std::ofstream(broken) << "<mujoco><worldbody><geom size=\"x\"/></worldbody></mujoco>";
-  ExpectOneLineError(Mearm("render --scene " + broken + " --out /tmp/x.png"), 2, "broken.xml");
+  ExpectOneLineError(Mearm("render --scene " + broken + " --out " + Tmp("x.png")), 2, "broken.xml");
 }
 
 }  // namespace
@@ -366,7 +369,7 @@ TEST(CliSort, VideoIsAnMp4OfTheTrial) {
   const std::string mp4 = ReadFile(out + "/trial.mp4");
   ASSERT_GT(mp4.size(), 10000u);
   EXPECT_EQ(mp4.substr(4, 4), "ftyp");  // an ISO-BMFF (MP4) file
-  ExpectOneLineError(Mearm("sort --layout " + WriteOneObjectLayout("one_red_v2") + " --video /tmp/x.mp4 --video-camera nope"),
+  ExpectOneLineError(Mearm("sort --layout " + WriteOneObjectLayout("one_red_v2") + " --video " + Tmp("x.mp4") + " --video-camera nope"),
                      2, "video camera 'nope'");
 }
 
@@ -406,8 +409,8 @@ TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
 }
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
-  ExpectOneLineError(Mearm("sort --backend uno --out /tmp/x"), 2, "--backend 'uno': sim, hil or serial");
-  ExpectOneLineError(Mearm("sort --servo-profile fast --out /tmp/x"), 2, "profiles.fast: no such profile");
+  ExpectOneLineError(Mearm("sort --backend uno --out " + Tmp("x")), 2, "--backend 'uno': sim, hil or serial");
+  ExpectOneLineError(Mearm("sort --servo-profile fast --out " + Tmp("x")), 2, "profiles.fast: no such profile");
 }
 
 }  // namespace
@@ -493,9 +496,9 @@ TEST(CliMonteCarlo, AKilledCampaignResumedEqualsAnUninterruptedOne) {
 }
 
 TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {
-  ExpectOneLineError(MonteCarlo("--trials 0 --out /tmp/mc_bad"), 2, "--trials");
-  ExpectOneLineError(MonteCarlo("--jobs 0 --out /tmp/mc_bad"), 2, "--jobs");
-  ExpectOneLineError(MonteCarlo("--profile sloppy --out /tmp/mc_bad"), 2, "profiles.sloppy");
+  ExpectOneLineError(MonteCarlo("--trials 0 --out " + Tmp("mc_bad")), 2, "--trials");
+  ExpectOneLineError(MonteCarlo("--jobs 0 --out " + Tmp("mc_bad")), 2, "--jobs");
+  ExpectOneLineError(MonteCarlo("--profile sloppy --out " + Tmp("mc_bad")), 2, "profiles.sloppy");
 }
 
 }  // namespace
@@ -680,6 +683,14 @@ TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
   EXPECT_TRUE(std::filesystem::exists(one + "/frame_0000.png"));  // nothing lost
   ExpectOneLineError(Mearm("sort --camera 0"), 2, "--camera: is for backend serial");
   ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --errors paper"), 2, "--errors");
+  // Options a backend cannot use are refused, not ignored.
+  ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --servo-profile paper"), 2,
+                     "--servos and --servo-profile: the servo model is the twin's");
+  ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --no-sleep"), 2, "--no-sleep: is the twin's physics");
+  ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --firmware fw.elf"), 2, "--firmware: is for backend hil");
+  ExpectOneLineError(Mearm("sort --firmware fw.elf --out " + Tmp("x")), 2, "--firmware: is for backend hil");
+  ExpectOneLineError(Mearm("sort --servo-calibration s.yaml --out " + Tmp("x")), 2, "--servo-calibration: is for backends");
+  ExpectOneLineError(Mearm("sort --video-fps 0 --video " + Tmp("v.mp4") + " --out " + Tmp("x")), 2, "video fps");
 }
 
 }  // namespace
@@ -751,8 +762,8 @@ TEST(CliCalibrateCamera, ChessboardThenTableGivesTheOverheadCamera) {
 }
 
 TEST(CliCalibrateCamera, BadInputIsNamed) {
-  ExpectOneLineError(Mearm("calibrate-camera --out /tmp/x.yaml"), 2, "give --chessboard DIR");
-  ExpectOneLineError(Mearm("calibrate-camera --chessboard /tmp --corners 9by6 --out /tmp/x.yaml"), 2, "--corners '9by6'");
+  ExpectOneLineError(Mearm("calibrate-camera --out " + Tmp("x.yaml")), 2, "give --chessboard DIR");
+  ExpectOneLineError(Mearm("calibrate-camera --chessboard " + ::testing::TempDir() + " --corners 9by6 --out " + Tmp("x.yaml")), 2, "--corners '9by6'");
   const std::string dir = ::testing::TempDir() + "/calibrate_camera_bad";
   std::filesystem::create_directories(dir);
   ASSERT_EQ(Mearm("render --scene paper12 --out " + dir + "/table.png").exit_code, 0);
