@@ -11,7 +11,7 @@
 #include "app/cli_common.h"
 #include "config/servo_calibration.h"
 #ifdef MEARM_HAVE_HIL
-#include "hil/hil_backend.h"
+#include "hil/virtual_board.h"
 #endif
 
 namespace mearm::app {
@@ -33,37 +33,31 @@ int RunBoard(const BoardArgs& a) {
   throw UsageError("board: not in this build: install gcc-avr, avr-libc and libsimavr-dev, then rebuild");
 #else
   if (a.seconds < 0) throw UsageError("board: --seconds must be 0 (until Ctrl-C) or positive");
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!a.link.empty() && fs::exists(fs::symlink_status(a.link, ec)) && !fs::is_symlink(fs::symlink_status(a.link, ec))) {
-    throw UsageError("board: --link " + a.link + " exists and is not a link: name a new path");
+  std::unique_ptr<hil::VirtualBoard> board;
+  try {
+    board = std::make_unique<hil::VirtualBoard>(a.firmware.empty() ? hil::DefaultFirmwareElf() : a.firmware, a.link);
+  } catch (const hil::HilError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());
   }
-  hil::HilRig rig(a.firmware.empty() ? hil::DefaultFirmwareElf() : a.firmware, nullptr, {},
-                  serial::DefaultCalibration());
-  if (!a.link.empty()) {
-    fs::remove(a.link, ec);
-    fs::create_symlink(rig.port(), a.link, ec);
-    if (ec) throw UsageError("board: --link " + a.link + ": cannot make the link (" + ec.message() + ")");
-  }
-  std::cout << "mearm board: the firmware in simavr, its UART on " << rig.port();
-  if (!a.link.empty()) std::cout << " (linked as " << a.link << ")";
-  std::cout << "\n  connect: mearm sort --backend serial --port " << (a.link.empty() ? rig.port() : a.link)
-            << " --camera <frames>\n" << std::flush;
+  std::cout << "mearm board: the firmware in simavr, its UART on " << board->port()
+            << "\n  connect: mearm sort --backend serial --port " << board->port() << " --camera <frames>\n"
+            << std::flush;
+  // Ctrl-C and SIGTERM stop the board (a stop source a signal can reach through a flag).
   struct sigaction sa {};
   sa.sa_handler = OnBoardSignal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
-  // The MCU's clock kept at the wall clock's pace, a millisecond at a time.
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!g_board_stop && (a.seconds == 0 || rig.Now() < a.seconds)) {
-    rig.Sleep(0.001);
-    const auto due = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                              std::chrono::duration<double>(rig.Now()));
-    std::this_thread::sleep_until(due);
-  }
-  if (!a.link.empty()) fs::remove(a.link, ec);
-  std::cout << "mearm board: stopped after " << rig.Now() << " s (" << rig.dropped_bytes()
+  std::stop_source stop;
+  std::jthread watcher([&stop](std::stop_token done) {
+    while (!done.stop_requested() && !g_board_stop) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    stop.request_stop();
+  });
+  board->Run(stop.get_token(), a.seconds);
+  watcher.request_stop();
+  std::cout << "mearm board: stopped after " << board->seconds() << " s (" << board->dropped_bytes()
             << " bytes sent while no host listened)\n";
   return kExitOk;
 #endif

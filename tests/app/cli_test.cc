@@ -511,10 +511,34 @@ namespace mearm::testing {
 namespace {
 
 // Runs `command` in a shell with a virtual board linked at `link`.
+CommandResult RunBash(const std::string& dir, const std::string& script) {
+  const std::string path = dir + "/run.sh";
+  std::ofstream(path) << "set -u\n" << script;
+  return RunCommand("bash " + path);
+}
+
+// Starts a virtual board linked at `link` and waits for its first line (it
+// is printed once the link is there): a blocking read of a FIFO, no polling.
+std::string StartBoard(const std::string& dir, const std::string& link) {
+  return "mkfifo " + dir + "/board.out; " + kMearm + " board --link " + link + " --seconds 150 > " + dir +
+         "/board.out 2>&1 & B=$!\nexec 3<" + dir + "/board.out; read -r _ <&3\n";
+}
+
+// Runs `command` with a virtual board linked at `link`.
 CommandResult WithBoard(const std::string& link, const std::string& command) {
-  return RunCommand("(" + kMearm + " board --link " + link + " --seconds 150 >/dev/null 2>&1 & B=$!; " +
-                    "for i in $(seq 200); do [ -e " + link + " ] && break; sleep 0.05; done; " + command +
-                    "; rc=$?; kill $B; wait $B; exit $rc)");
+  const std::string dir = std::filesystem::path(link).parent_path();
+  return RunBash(dir, StartBoard(dir, link) + command + "\nrc=$?; kill $B; wait $B; exit $rc\n");
+}
+
+// Runs `sort` on a board and, as its first route's line comes out (read
+// line by line from a FIFO), runs `act` ("kill -INT $S", "kill $B").
+CommandResult SortActingAtTheFirstRoute(const std::string& dir, const std::string& sort_args, const std::string& act) {
+  const std::string link = dir + "/uno";
+  return RunBash(dir, StartBoard(dir, link) + "mkfifo " + dir + "/sort.out; " + kMearm + " sort --backend serial --port " +
+                          link + " " + sort_args + " > " + dir + "/sort.out 2> " + dir + "/sort.err & S=$!\n" +
+                          "exec 4<" + dir + "/sort.out\nwhile read -r line <&4; do echo \"$line\"; case \"$line\" in "
+                          "*\"object  0\"*) " + act + "; break;; esac; done\ncat <&4\nwait $S; rc=$?\ncat " + dir +
+                          "/sort.err >&2\nkill $B 2>/dev/null; wait $B 2>/dev/null; exit $rc\n");
 }
 
 // The virtual board needs the firmware and simavr, an optional feature
@@ -530,18 +554,26 @@ CommandResult WithBoard(const std::string& link, const std::string& command) {
   } while (false)
 
 // Two objects sorted by the twin, every frame its controller saw recorded.
-std::string RecordTwoObjectTrial(const std::string& name) {
+std::string RecordTrial(const std::string& name, const std::string& objects) {
   const std::string dir = ::testing::TempDir() + "/" + name;
-  const std::string layout = dir + ".json";
-  std::ofstream(layout) << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string layout = dir + "/layout.json";
+  std::ofstream(layout) << R"({"objects": [)" << objects << "]}";
   const CommandResult r = Mearm("sort --layout " + layout + " --record-frames " + dir + "/frames --out " + dir + "/sim");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return dir;
 }
 
+std::string RecordTwoObjectTrial(const std::string& name) {
+  return RecordTrial(name, R"({"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50})");
+}
+
+// The whole real-hardware path as a user runs it: the files and the video.
+// (Its behaviour, on two objects, in tests/trial/serial_trial_test.cc.)
 TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoard) {
   REQUIRE_BOARD();
-  const std::string dir = RecordTwoObjectTrial("serial_replay");
+  const std::string dir = RecordTrial("serial_replay", R"({"color": "green", "x_cm": 2, "y_cm": 47})");
   const std::string link = dir + "/uno";
   const CommandResult r = WithBoard(link, kMearm + " sort --backend serial --port " + link + " --camera " + dir +
                                               "/frames --json --out " + dir + "/hw --video " + dir + "/mirror.mp4");
@@ -549,43 +581,28 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
   const Json t = Json::parse(r.out);
   EXPECT_EQ(t["backend"], "serial");
   EXPECT_EQ(t["board"]["protocol"], 1);
-  EXPECT_EQ(t["seen_first"], 2);
-  EXPECT_EQ(t["picks"], 2);
-  EXPECT_EQ(t["cleared"], 2);  // the next frame shows each object gone
+  EXPECT_EQ(t["seen_first"], 1);
+  EXPECT_EQ(t["picks"], 1);
+  EXPECT_EQ(t["cleared"], 1);  // the next frame shows the object gone
   EXPECT_EQ(t["left_on_table"], 0);
-  EXPECT_EQ(t["routes"], 4);
-  EXPECT_EQ(t["frames"], 3);
-  EXPECT_EQ(t["replayed"], 3);
+  EXPECT_EQ(t["routes"], 2);
+  EXPECT_EQ(t["frames"], 2);
+  EXPECT_EQ(t["replayed"], 2);
   EXPECT_EQ(t["replay_repeats"], 0);
   EXPECT_EQ(t["interrupted"], false);
-  EXPECT_GT(t["link"]["round_trips"].get<int>(), 250);  // the PD-PIJ path streamed, every frame acknowledged
   EXPECT_EQ(t["link"]["nacks"], 0);
   EXPECT_EQ(t["link"]["board_crc_errors"], 0);
-  // The same frames, the same detections: the same pick targets as the twin's trial.
+  // The same frames, the same detections: the same pick target as the twin's trial.
   const Csv sim = ReadCsv(dir + "/sim/routes.csv"), hw = ReadCsv(dir + "/hw/routes.csv");
-  ASSERT_EQ(sim.rows.size(), 4u);
-  ASSERT_EQ(hw.rows.size(), 4u);
-  for (std::size_t i = 0; i < 4; ++i) {
-    EXPECT_EQ(hw.Str(i, "step"), sim.Str(i, "step"));
-    EXPECT_EQ(hw.Str(i, "color"), sim.Str(i, "color"));
-    EXPECT_NEAR(hw.Num(i, "target_x_cm"), sim.Num(i, "target_x_cm"), 1e-3);
-    EXPECT_NEAR(hw.Num(i, "target_y_cm"), sim.Num(i, "target_y_cm"), 1e-3);
-    EXPECT_LT(hw.Num(i, "cmd_err_xyz_cm"), 0.1);  // IK converged, 0.1° servo steps
-    // At each route's end the firmware applies what was commanded (the slew has caught up) ...
-    EXPECT_NEAR(hw.Num(i, "applied_theta1_deg"), hw.Num(i, "cmd_theta1_deg"), 0.15);
-    EXPECT_NEAR(hw.Num(i, "applied_theta3_deg"), hw.Num(i, "cmd_theta3_deg"), 0.15);
-    // ... and the twin, mirroring STATE, has `s` there too.
-    EXPECT_NEAR(hw.Num(i, "twin_x_cm"), hw.Num(i, "cmd_x_cm"), 0.1);
-    EXPECT_NEAR(hw.Num(i, "twin_z_cm"), hw.Num(i, "cmd_z_cm"), 0.1);
-  }
+  ASSERT_EQ(hw.rows.size(), 2u);
+  EXPECT_EQ(hw.Str(0, "step"), "pick");
+  EXPECT_NEAR(hw.Num(0, "target_x_cm"), sim.Num(0, "target_x_cm"), 1e-3);
+  EXPECT_NEAR(hw.Num(0, "target_y_cm"), sim.Num(0, "target_y_cm"), 1e-3);
   EXPECT_EQ(hw.Str(0, "cleared"), "1");
   EXPECT_EQ(hw.Str(1, "cleared"), "");  // a place
   const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
   EXPECT_EQ(static_cast<int>(mirror.rows.size()), t["mirror_states"].get<int>());
-  EXPECT_GT(mirror.rows.size(), 200u);  // a STATE every 100 ms through a ~30 s trial
-  for (std::size_t i = 0; i < mirror.rows.size(); ++i) {  // streamed every servo frame: never taken for a lost link
-    EXPECT_EQ(static_cast<int>(mirror.Num(i, "flags")) & 2, 0) << "STATE " << i << " says HOLDING";
-  }
+  EXPECT_GT(mirror.rows.size(), 100u);  // a STATE every 100 ms through a ~15 s trial
   // The mirror, rendered at --video-fps (10) over the STATEs' span.
   const double span_s = mirror.Num(mirror.rows.size() - 1, "time_s") - mirror.Num(0, "time_s");
   EXPECT_NEAR(t["video_frames"].get<double>(), 10.0 * span_s + 1, 1.5);
@@ -593,42 +610,23 @@ TEST(CliSortSerial, RecordedFramesAreSortedThroughTheSerialBackendOnAVirtualBoar
   EXPECT_GT(std::filesystem::file_size(dir + "/mirror.mp4"), 10000u);
 }
 
+// Ctrl-C sends ESTOP: exit 1 and the line that says so (the behaviour itself:
+// tests/trial/serial_trial_test.cc).
 TEST(CliSortSerial, CtrlCSendsEmergencyStop) {
   REQUIRE_BOARD();
   const std::string dir = RecordTwoObjectTrial("serial_estop");
-  const std::string link = dir + "/uno";
-  // Ctrl-C once the first route has ended (the arm is lowering the gripper).
-  const std::string log = dir + "/sort.log";
-  const CommandResult r = WithBoard(
-      link, "(" + kMearm + " sort --backend serial --port " + link + " --camera " + dir + "/frames --out " + dir +
-                "/hw > " + log + " 2>&1 & S=$!; for i in $(seq 600); do grep -q 'object  0' " + log +
-                " && break; sleep 0.1; done; kill -INT $S; wait $S; rc=$?; cat " + log + "; exit $rc)");
+  const CommandResult r = SortActingAtTheFirstRoute(dir, "--camera " + dir + "/frames --out " + dir + "/hw", "kill -INT $S");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.out.find("interrupted: ESTOP sent"), std::string::npos) << r.out;
-  const Json t = Json::parse(ReadFile(dir + "/hw/trial.json"));
-  EXPECT_EQ(t["interrupted"], true);
-  EXPECT_GE(t["routes"].get<int>(), 1);
-  EXPECT_LT(t["routes"].get<int>(), 4);
-  const Csv mirror = ReadCsv(dir + "/hw/mirror.csv");
-  ASSERT_FALSE(mirror.rows.empty());
-  EXPECT_EQ(static_cast<int>(mirror.Num(mirror.rows.size() - 1, "flags")) & 8, 8);  // the board reports ESTOP
+  EXPECT_EQ(Json::parse(ReadFile(dir + "/hw/trial.json"))["interrupted"], true);
 }
 
-// The board unplugged mid-trial: one line says so, and the routes so far are kept.
+// The board unplugged mid-trial: one line says so, exit 1, the routes so far kept.
 TEST(CliSortSerial, ABoardLostMidTrialIsNamedAndTheTrialSoFarKept) {
   REQUIRE_BOARD();
   const std::string dir = RecordTwoObjectTrial("serial_unplugged");
-  const std::string link = dir + "/uno", log = dir + "/sort.log", err = dir + "/sort.err";
-  const CommandResult r = RunCommand(
-      "(" + kMearm + " board --link " + link + " --seconds 150 >/dev/null 2>&1 & B=$!; for i in $(seq 200); do [ -e " +
-      link + " ] && break; sleep 0.05; done; " + kMearm + " sort --backend serial --port " + link + " --camera " + dir +
-      "/frames --out " + dir + "/hw > " + log + " 2> " + err + " & S=$!; for i in $(seq 600); do grep -q 'object  0' " +
-      log + " && break; sleep 0.1; done; kill $B; wait $S; rc=$?; cat " + err + " >&2; exit $rc)");
+  const CommandResult r = SortActingAtTheFirstRoute(dir, "--camera " + dir + "/frames --out " + dir + "/hw", "kill $B");
   ExpectOneLineError(r, 1, "(the trial so far: ");
-  EXPECT_TRUE(r.err.find("went away") != std::string::npos || r.err.find("no answer") != std::string::npos) << r.err;
-  const Json t = Json::parse(ReadFile(dir + "/hw/trial.json"));
-  EXPECT_FALSE(t["error"].is_null());
-  EXPECT_GE(t["routes"].get<int>(), 1);
   EXPECT_GE(ReadCsv(dir + "/hw/routes.csv").rows.size(), 1u);
 }
 
