@@ -7,6 +7,7 @@
 #   config (yaml-cpp) <- app (CLI11, nlohmann-json)
 #   stats (the standard library only; sim draws its error model from its seeding)
 #   protocol (one C99 header, shared with firmware/)   hil (simavr: the firmware ELF)
+add_subdirectory(core)
 add_subdirectory(backend)
 add_subdirectory(protocol)
 add_subdirectory(stats)

@@ -9,7 +9,8 @@
 #include <thread>
 
 #include "app/cli_common.h"
-#include "config/servo_calibration.h"
+#include "config/paths.h"
+#include "trial/model_files.h"
 #ifdef MEARM_HAVE_HIL
 #include "hil/virtual_board.h"
 #endif

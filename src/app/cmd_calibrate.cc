@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "app/cli_common.h"
-#include "config/servo_calibration.h"
-#include "config/servo_config.h"
+#include "config/paths.h"
+#include "trial/model_files.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #ifdef MEARM_HAVE_HIL
@@ -30,13 +30,12 @@ struct CalibrateArgs {
 };
 
 int RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
-  static const char* kNames[backend::kServoCount] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
   int joint = -1;
-  for (int i = 0; i < backend::kServoCount; ++i) joint = a.joint == kNames[i] ? i : joint;
+  for (int i = 0; i < backend::kServoCount; ++i) joint = a.joint == backend::kServoNames[i] ? i : joint;
   if (joint < 0) throw UsageError("calibrate: --joint '" + a.joint + "': one of base, shoulder, elbow, gripper_pitch, gripper");
   if (!(a.step_deg > 0) || !(a.dwell_s > 0)) throw UsageError("calibrate: --step and --dwell must be positive");
-  const config::ServoCalibration cal =
-      config::LoadServoCalibration(a.calibration.empty() ? config::ShippedServoCalibrationPath() : a.calibration);
+  const auto cal =
+      trial::LoadServoCalibration(a.calibration.empty() ? config::ShippedServoCalibrationPath() : a.calibration);
   const config::ArmConfig cfg = global.LoadConfig();
   const auto servos = sim::NominalServos(cfg.model);
   // Every joint mid-travel; the one calibrated through its travel (or --from/--to).

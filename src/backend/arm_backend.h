@@ -25,6 +25,10 @@ enum ServoIndex : int {
   kServoCount = 5,
 };
 
+/// The servos' names in files and options.
+inline constexpr std::array<const char*, kServoCount> kServoNames = {"base", "shoulder", "elbow", "gripper_pitch",
+                                                                     "gripper"};
+
 /// Five servo targets or positions in degrees: θ1..θ3 as DH joint angles,
 /// then the gripper pitch and the gripper opening.
 using ServoDegrees = std::array<double, kServoCount>;

@@ -1,5 +1,9 @@
+# Configuration files: one generic YAML archive that knows no module (each
+# struct names its fields in Serialize), the arm (kinematics) and the vision
+# files (detection profiles, camera calibrations). No MuJoCo, no serial code:
+# the trial library reads the sim's and the board's files with the same archive.
 find_package(yaml-cpp REQUIRED)
 mearm_add_library(config
-  SOURCES archive.cc yaml_reader.cc arm_config.cc vision_config.cc servo_config.cc error_config.cc servo_calibration.cc
-  DEPS mearm::kinematics mearm::vision mearm::sim mearm::serial yaml-cpp)
+  SOURCES archive.cc paths.cc arm_config.cc vision_config.cc
+  DEPS mearm::kinematics mearm::vision yaml-cpp)
 target_compile_definitions(mearm_config PRIVATE MEARM_DATA_DIR="${MEARM_DATA_DIR}")

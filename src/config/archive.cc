@@ -99,13 +99,27 @@ void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, std::st
   *v = n.Scalar();
 }
 
-void YamlReadArchive::RequireNoOtherKeys() const {
-  for (const auto& kv : node_) {
+void YamlReadArchive::Read(const YAML::Node& n, const std::string& path, NumberOrInfinity* v) const {
+  double d = 0.0;
+  try {
+    d = n.as<double>();
+  } catch (const YAML::Exception&) {
+    source_.Fail(n, path, "must be a number or .inf, got '" + Scalar(n) + "'");
+  }
+  if (std::isnan(d) || d == -std::numeric_limits<double>::infinity()) {
+    source_.Fail(n, path, "must be a number or .inf, got '" + Scalar(n) + "'");
+  }
+  v->value = d;
+}
+
+void YamlReadArchive::RequireOnlyKeys(const YAML::Node& n, const std::string& path,
+                                      const std::set<std::string>& known) const {
+  for (const auto& kv : n) {
     const std::string key = kv.first.as<std::string>();
-    if (seen_.count(key)) continue;
-    std::string known;
-    for (const std::string& k : seen_) known += (known.empty() ? "" : ", ") + k;
-    source_.Fail(kv.first, Path(key.c_str()), "unknown key (expected one of: " + known + ")");
+    if (known.count(key)) continue;
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    source_.Fail(kv.first, path.empty() ? key : path + "." + key, "unknown key (expected one of: " + list + ")");
   }
 }
 

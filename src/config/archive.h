@@ -33,20 +33,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "config/config_error.h"
+#include "core/name_value.h"
 
 namespace mearm::config {
-
-template <typename T>
-struct NameValue {
-  const char* name;
-  T* value;
-};
-template <typename T>
-NameValue<T> Nvp(const char* name, T* value) {
-  return {name, value};
-}
-/// A member as a name-value pair named after itself.
-#define MEARM_NVP(member) ::mearm::config::Nvp(#member, &(member))
 
 /// What a missing key means.
 enum class Missing {
@@ -79,7 +68,6 @@ class YamlReadArchive {
 
   template <typename T>
   void Visit(const NameValue<T>& nv) {
-    seen_.insert(nv.name);
     const YAML::Node& node = node_;  // the const operator[] never inserts a key
     const YAML::Node child = node[nv.name];
     if (!child) {
@@ -104,6 +92,7 @@ class YamlReadArchive {
   void Read(const YAML::Node& n, const std::string& path, bool* v) const;
   void Read(const YAML::Node& n, const std::string& path, std::uint64_t* v) const;
   void Read(const YAML::Node& n, const std::string& path, std::string* v) const;
+  void Read(const YAML::Node& n, const std::string& path, NumberOrInfinity* v) const;
 
   template <typename E>
     requires std::is_enum_v<E>
@@ -144,13 +133,24 @@ class YamlReadArchive {
     *v = value;
   }
 
+  // The names a struct's Serialize visits.
+  struct KeyCollector {
+    std::set<std::string> names;
+    template <typename T>
+    void Visit(const NameValue<T>& nv) {
+      names.insert(nv.name);
+    }
+  };
+
   template <typename T>
     requires std::is_class_v<T>
   void Read(const YAML::Node& n, const std::string& path, T* v) const {
     if (!n.IsMap()) source_.Fail(n, path.empty() ? "(top level)" : path, "must be a mapping");
+    KeyCollector keys;  // a typo is named before what it leaves missing
+    v->Serialize(&keys);
+    RequireOnlyKeys(n, path, keys.names);
     YamlReadArchive child(source_, n, path, missing_);
     v->Serialize(&child);
-    child.RequireNoOtherKeys();
     if constexpr (requires { v->Validate(); }) {
       try {
         v->Validate();
@@ -160,13 +160,12 @@ class YamlReadArchive {
     }
   }
 
-  void RequireNoOtherKeys() const;
+  void RequireOnlyKeys(const YAML::Node& n, const std::string& path, const std::set<std::string>& known) const;
 
   const YamlSource& source_;
   YAML::Node node_;
   std::string prefix_;
   Missing missing_;
-  std::set<std::string> seen_;
 };
 
 /// Writes a struct as YAML: every field, in its Serialize order.
@@ -187,6 +186,8 @@ class YamlWriteArchive {
   void Write(const T& v) {
     if constexpr (std::is_same_v<T, double>) {
       *out_ << v;
+    } else if constexpr (std::is_same_v<T, NumberOrInfinity>) {
+      *out_ << v.value;
     } else if constexpr (std::is_enum_v<T>) {
       for (const auto& [value, text] : EnumNames(T{})) {
         if (value == v) *out_ << std::string(text);

@@ -1,110 +1,174 @@
 #include "config/arm_config.h"
 
-#include <fstream>
-#include <sstream>
+#include <optional>
 
-#include <yaml-cpp/yaml.h>
-
-#include "config/yaml_reader.h"
-
+#include "config/archive.h"
 #include "kinematics/ik_solver.h"
 
 namespace mearm::config {
 
 namespace {
 
-using kinematics::DegToRad;
-using kinematics::Interval;
+using Range = std::optional<std::array<double, 2>>;
 
-using Reader = YamlReader;
+// arm.yaml as written: cm and degrees, every key optional (a key left out
+// keeps the built-in value, bit for bit). Each field is named once, here.
+struct DhRowFile {
+  std::optional<double> a_cm, alpha_deg, d_cm, theta_offset_deg;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(a_cm));
+    a->Visit(MEARM_NVP(alpha_deg));
+    a->Visit(MEARM_NVP(d_cm));
+    a->Visit(MEARM_NVP(theta_offset_deg));
+  }
+};
 
-void ReadModel(const Reader& r, const YAML::Node& root, kinematics::ArmModel* m) {
-  if (const YAML::Node dh = root["dh"]) {
-    if (!dh.IsSequence() || dh.size() != 4) r.Fail(dh, "dh", "must be a list of 4 DH rows");
+struct CouplingFile {
+  std::optional<double> theta4_offset_deg;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(theta4_offset_deg));
+  }
+};
+
+struct JointLimitsFile {
+  Range theta1, theta2, theta3;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(theta1));
+    a->Visit(MEARM_NVP(theta2));
+    a->Visit(MEARM_NVP(theta3));
+  }
+};
+
+struct BoxFile {
+  Range x, y, z;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(x));
+    a->Visit(MEARM_NVP(y));
+    a->Visit(MEARM_NVP(z));
+  }
+};
+
+struct IkFile {
+  std::optional<kinematics::IkSolverKind> solver;
+  std::optional<double> kp, kd, tolerance_cm, sv_cutoff, dls_damping, max_joint_step_deg;
+  std::optional<NumberOrInfinity> max_step_cm;
+  std::optional<int> max_iterations, stall_iterations;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(solver));
+    a->Visit(MEARM_NVP(kp));
+    a->Visit(MEARM_NVP(kd));
+    a->Visit(MEARM_NVP(tolerance_cm));
+    a->Visit(MEARM_NVP(max_iterations));
+    a->Visit(MEARM_NVP(sv_cutoff));
+    a->Visit(MEARM_NVP(dls_damping));
+    a->Visit(MEARM_NVP(max_step_cm));
+    a->Visit(MEARM_NVP(max_joint_step_deg));
+    a->Visit(MEARM_NVP(stall_iterations));
+  }
+};
+
+struct ArmFile {
+  std::optional<std::vector<DhRowFile>> dh;
+  CouplingFile coupling;
+  JointLimitsFile joint_limits_deg;
+  BoxFile workspace_box_cm;
+  std::optional<std::array<double, 3>> initial_pose_deg;
+  IkFile ik;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(dh));
+    a->Visit(MEARM_NVP(coupling));
+    a->Visit(MEARM_NVP(joint_limits_deg));
+    a->Visit(MEARM_NVP(workspace_box_cm));
+    a->Visit(MEARM_NVP(initial_pose_deg));
+    a->Visit(MEARM_NVP(ik));
+  }
+  void Validate() const {
+    if (dh && dh->size() != 4) throw std::invalid_argument("dh: must be a list of 4 DH rows");
+  }
+};
+
+constexpr double kRadPerDeg = kinematics::DegToRad(1.0);
+
+template <typename T, typename U>
+void Take(const std::optional<T>& from, U* to) {
+  if (from) *to = *from;
+}
+
+void Take(const std::optional<double>& from, double* to, double scale) {
+  if (from) *to = *from * scale;
+}
+
+void TakeRange(const Range& from, kinematics::Interval* to, double scale) {
+  if (from) *to = {(*from)[0] * scale, (*from)[1] * scale};
+}
+
+void ApplyModel(const ArmFile& f, kinematics::ArmModel* m) {
+  if (f.dh) {
     for (std::size_t i = 0; i < 4; ++i) {
-      const std::string f = "dh[" + std::to_string(i) + "].";
-      r.RequireMap(dh[i], "dh[" + std::to_string(i) + "]",
-                   {"a_cm", "alpha_deg", "d_cm", "theta_offset_deg"});
-      r.MaybeNumber(dh[i], "a_cm", f, &m->dh[i].a_cm);
-      r.MaybeNumber(dh[i], "alpha_deg", f, &m->dh[i].alpha_rad, DegToRad(1.0));
-      r.MaybeNumber(dh[i], "d_cm", f, &m->dh[i].d_cm);
-      r.MaybeNumber(dh[i], "theta_offset_deg", f, &m->dh[i].theta_offset_rad, DegToRad(1.0));
+      const DhRowFile& row = (*f.dh)[i];
+      Take(row.a_cm, &m->dh[i].a_cm);
+      Take(row.alpha_deg, &m->dh[i].alpha_rad, kRadPerDeg);
+      Take(row.d_cm, &m->dh[i].d_cm);
+      Take(row.theta_offset_deg, &m->dh[i].theta_offset_rad, kRadPerDeg);
     }
   }
-  if (const YAML::Node c = root["coupling"]) {
-    r.RequireMap(c, "coupling", {"theta4_offset_deg"});
-    r.MaybeNumber(c, "theta4_offset_deg", "coupling.", &m->theta4_offset_rad, DegToRad(1.0));
-  }
-  if (const YAML::Node lim = root["joint_limits_deg"]) {
-    r.RequireMap(lim, "joint_limits_deg", {"theta1", "theta2", "theta3"});
-    for (int i = 0; i < 3; ++i) {
-      const std::string key = "theta" + std::to_string(i + 1);
-      if (lim[key]) m->joint_limits_rad[i] = r.Range(lim[key], "joint_limits_deg." + key, DegToRad(1.0));
-    }
-  }
-  if (const YAML::Node box = root["workspace_box_cm"]) {
-    r.RequireMap(box, "workspace_box_cm", {"x", "y", "z"});
-    if (box["x"]) m->workspace.x_cm = r.Range(box["x"], "workspace_box_cm.x", 1.0);
-    if (box["y"]) m->workspace.y_cm = r.Range(box["y"], "workspace_box_cm.y", 1.0);
-    if (box["z"]) m->workspace.z_cm = r.Range(box["z"], "workspace_box_cm.z", 1.0);
-  }
-  if (const YAML::Node q = root["initial_pose_deg"]) {
-    if (!q.IsSequence() || q.size() != 3) r.Fail(q, "initial_pose_deg", "must be [theta1, theta2, theta3]");
-    for (std::size_t i = 0; i < 3; ++i) {
-      m->initial_q_rad[i] = DegToRad(r.Number(q[i], "initial_pose_deg[" + std::to_string(i) + "]"));
-    }
+  Take(f.coupling.theta4_offset_deg, &m->theta4_offset_rad, kRadPerDeg);
+  TakeRange(f.joint_limits_deg.theta1, &m->joint_limits_rad[0], kRadPerDeg);
+  TakeRange(f.joint_limits_deg.theta2, &m->joint_limits_rad[1], kRadPerDeg);
+  TakeRange(f.joint_limits_deg.theta3, &m->joint_limits_rad[2], kRadPerDeg);
+  TakeRange(f.workspace_box_cm.x, &m->workspace.x_cm, 1.0);
+  TakeRange(f.workspace_box_cm.y, &m->workspace.y_cm, 1.0);
+  TakeRange(f.workspace_box_cm.z, &m->workspace.z_cm, 1.0);
+  if (f.initial_pose_deg) {
+    for (int i = 0; i < 3; ++i) m->initial_q_rad[i] = kinematics::DegToRad((*f.initial_pose_deg)[i]);
   }
 }
 
-void ReadIk(const Reader& r, const YAML::Node& ik, kinematics::IkOptions* o) {
-  r.RequireMap(ik, "ik",
-               {"solver", "kp", "kd", "tolerance_cm", "max_iterations", "sv_cutoff", "dls_damping",
-                "max_step_cm", "max_joint_step_deg", "stall_iterations"});
-  if (ik["solver"]) {
-    const std::string name = ik["solver"].as<std::string>();
-    const auto kind = kinematics::ParseSolverKind(name);
-    if (!kind) r.Fail(ik["solver"], "ik.solver", "unknown solver '" + name + "' (pdpij, dls, analytic)");
-    o->solver = *kind;
+void ApplyIk(const IkFile& f, kinematics::IkOptions* o) {
+  Take(f.solver, &o->solver);
+  Take(f.kp, &o->kp);
+  Take(f.kd, &o->kd);
+  Take(f.tolerance_cm, &o->tolerance_cm);
+  Take(f.max_iterations, &o->max_iterations);
+  Take(f.sv_cutoff, &o->sv_cutoff);
+  Take(f.dls_damping, &o->dls_damping);
+  if (f.max_step_cm) o->max_step_cm = f.max_step_cm->value;
+  Take(f.max_joint_step_deg, &o->max_joint_step_deg);
+  Take(f.stall_iterations, &o->stall_iterations);
+}
+
+ArmConfig FromRoot(const YamlSource& src, const YAML::Node& root) {
+  ArmConfig cfg;
+  if (root.IsNull()) return cfg;
+  const ArmFile file = ReadYaml<ArmFile>(src, root, "");
+  ApplyModel(file, &cfg.model);
+  ApplyIk(file.ik, &cfg.ik);
+  try {
+    cfg.model.Validate();
+    cfg.ik.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(src.name() + ": " + e.what());
   }
-  r.MaybeNumber(ik, "kp", "ik.", &o->kp);
-  r.MaybeNumber(ik, "kd", "ik.", &o->kd);
-  r.MaybeNumber(ik, "tolerance_cm", "ik.", &o->tolerance_cm);
-  r.MaybeNumber(ik, "sv_cutoff", "ik.", &o->sv_cutoff);
-  r.MaybeNumber(ik, "dls_damping", "ik.", &o->dls_damping);
-  r.MaybeNumber(ik, "max_step_cm", "ik.", &o->max_step_cm);
-  r.MaybeNumber(ik, "max_joint_step_deg", "ik.", &o->max_joint_step_deg);
-  if (ik["max_iterations"]) o->max_iterations = r.Integer(ik["max_iterations"], "ik.max_iterations");
-  if (ik["stall_iterations"]) o->stall_iterations = r.Integer(ik["stall_iterations"], "ik.stall_iterations");
+  return cfg;
 }
 
 }  // namespace
 
 ArmConfig ParseArmConfig(const std::string& yaml_text, const std::string& source) {
-  const Reader r(source);
-  const YAML::Node root = r.Parse(yaml_text);
-  ArmConfig cfg;
-  if (root.IsNull()) return cfg;
-  r.RequireMap(root, "",
-               {"dh", "coupling", "joint_limits_deg", "workspace_box_cm", "initial_pose_deg", "ik"});
-  ReadModel(r, root, &cfg.model);
-  if (root["ik"]) ReadIk(r, root["ik"], &cfg.ik);
-  try {
-    cfg.model.Validate();
-    cfg.ik.Validate();
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(source + ": " + e.what());
-  }
-  return cfg;
+  const YamlSource src(source);
+  return FromRoot(src, src.Parse(yaml_text));
 }
 
 ArmConfig LoadArmConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the arm configuration (check the path)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseArmConfig(text.str(), path);
+  const YamlSource src(path);
+  return FromRoot(src, src.LoadFile());
 }
 
-std::string ShippedArmConfigPath() { return std::string(MEARM_DATA_DIR) + "/models/mearm/arm.yaml"; }
 
 }  // namespace mearm::config

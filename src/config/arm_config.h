@@ -6,6 +6,7 @@
 #include <string>
 
 #include "config/config_error.h"
+#include "config/paths.h"
 #include "kinematics/arm_model.h"
 #include "kinematics/ik_types.h"
 
@@ -25,7 +26,5 @@ ArmConfig ParseArmConfig(const std::string& yaml_text, const std::string& source
 /// Reads and parses a file. Throws ConfigError (also for a missing file).
 ArmConfig LoadArmConfig(const std::string& path);
 
-/// The shipped configuration file in the source tree.
-std::string ShippedArmConfigPath();
 
 }  // namespace mearm::config

@@ -4,49 +4,125 @@
 #include <set>
 #include <sstream>
 
-#include <yaml-cpp/yaml.h>
+#include <optional>
 
-#include "config/yaml_reader.h"
+#include "config/archive.h"
 
 namespace mearm::config {
 
 namespace {
 
-using Reader = YamlReader;
+// A detection profile file as written (hue in degrees, S and V in [0, 1]).
+struct ColorClassFile {
+  std::string name;
+  std::vector<std::array<double, 2>> hue_deg;
+  std::optional<double> s_min, s_max, v_min, v_max;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(name));
+    a->Visit(MEARM_NVP(hue_deg));
+    a->Visit(MEARM_NVP(s_min));
+    a->Visit(MEARM_NVP(s_max));
+    a->Visit(MEARM_NVP(v_min));
+    a->Visit(MEARM_NVP(v_max));
+  }
+  void Validate() const {
+    if (name.empty()) throw std::invalid_argument("name is required");
+    if (hue_deg.empty()) throw std::invalid_argument("hue_deg must be a list of [lo, hi] ranges");
+  }
+};
+
+struct DetectionProfileFile {
+  std::optional<std::string> name;
+  std::optional<int> median_kernel_px, min_area_px;
+  std::optional<std::array<int, 4>> roi_px;  // x, y, width, height
+  std::vector<ColorClassFile> classes;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(name));
+    a->Visit(MEARM_NVP(median_kernel_px));
+    a->Visit(MEARM_NVP(min_area_px));
+    a->Visit(MEARM_NVP(roi_px));
+    a->Visit(MEARM_NVP(classes));
+  }
+  void Validate() const {
+    if (classes.empty()) throw std::invalid_argument("classes must be a list of colour classes");
+  }
+};
+
+// A camera calibration file as written (px; the pose in the base frame, cm).
+struct CameraFile {
+  int width_px = 0, height_px = 0;
+  double fx_px = 0, fy_px = 0, cx_px = 0, cy_px = 0;
+  std::optional<std::array<double, 5>> distortion;
+  std::array<double, 3> position_cm{};
+  std::optional<std::array<std::array<double, 3>, 3>> rotation_B_C;
+  std::optional<bool> look_down;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(width_px));
+    a->Visit(MEARM_NVP(height_px));
+    a->Visit(MEARM_NVP(fx_px));
+    a->Visit(MEARM_NVP(fy_px));
+    a->Visit(MEARM_NVP(cx_px));
+    a->Visit(MEARM_NVP(cy_px));
+    a->Visit(MEARM_NVP(distortion));
+    a->Visit(MEARM_NVP(position_cm));
+    a->Visit(MEARM_NVP(rotation_B_C));
+    a->Visit(MEARM_NVP(look_down));
+  }
+};
+
+// The camera fields a file must have (the rest are optional).
+void RequireCameraKeys(const YamlSource& src, const YAML::Node& root) {
+  if (!root.IsMap()) src.Fail(root, "", "must be a mapping");
+  for (const char* key : {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "position_cm"}) {
+    if (!root[key]) src.Fail(root, key, "is required");
+  }
+  if (!root["rotation_B_C"] && !(root["look_down"] && root["look_down"].IsScalar() && root["look_down"].as<std::string>() == "true")) {
+    src.Fail(root, "rotation_B_C", "is required (or look_down: true)");
+  }
+}
+
+vision::PinholeCamera ToCamera(const CameraFile& f) {
+  vision::PinholeCamera c;
+  c.width_px = f.width_px;
+  c.height_px = f.height_px;
+  c.fx_px = f.fx_px;
+  c.fy_px = f.fy_px;
+  c.cx_px = f.cx_px;
+  c.cy_px = f.cy_px;
+  if (f.distortion) c.distortion = *f.distortion;
+  c.X_BC.translation() = Eigen::Vector3d(f.position_cm[0], f.position_cm[1], f.position_cm[2]);
+  Eigen::Matrix3d R;
+  if (f.rotation_B_C) {
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) R(i, j) = (*f.rotation_B_C)[i][j];
+    }
+  } else {
+    R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // looking straight down
+  }
+  c.X_BC.linear() = R;
+  return c;
+}
 
 }  // namespace
 
 vision::DetectionProfile LoadDetectionProfile(const std::string& path) {
-  const Reader r(path);
-  const YAML::Node root = r.LoadFile();
-  r.RequireMap(root, "", {"name", "median_kernel_px", "min_area_px", "roi_px", "classes"});
+  const DetectionProfileFile f = LoadYamlFile<DetectionProfileFile>(path);
   vision::DetectionProfile p;
-  p.name = root["name"] ? root["name"].as<std::string>() : path;
-  if (root["median_kernel_px"]) p.median_kernel_px = r.Integer(root["median_kernel_px"], "median_kernel_px");
-  if (root["min_area_px"]) p.min_area_px = r.Integer(root["min_area_px"], "min_area_px");
-  if (root["roi_px"]) {
-    const auto v = r.Numbers(root["roi_px"], "roi_px", 4);
-    p.roi_px = cv::Rect(static_cast<int>(v[0]), static_cast<int>(v[1]), static_cast<int>(v[2]), static_cast<int>(v[3]));
-  }
-  const YAML::Node classes = root["classes"];
-  if (!classes || !classes.IsSequence()) r.Fail(root, "classes", "must be a list of colour classes");
-  for (std::size_t i = 0; i < classes.size(); ++i) {
-    const std::string f = "classes[" + std::to_string(i) + "]";
-    const YAML::Node c = classes[i];
-    r.RequireMap(c, f, {"name", "hue_deg", "s_min", "s_max", "v_min", "v_max"});
+  p.name = f.name.value_or(path);
+  if (f.median_kernel_px) p.median_kernel_px = *f.median_kernel_px;
+  if (f.min_area_px) p.min_area_px = *f.min_area_px;
+  if (f.roi_px) p.roi_px = cv::Rect((*f.roi_px)[0], (*f.roi_px)[1], (*f.roi_px)[2], (*f.roi_px)[3]);
+  for (const ColorClassFile& cf : f.classes) {
     vision::ColorClass cc;
-    if (!c["name"]) r.Fail(c, f + ".name", "is required");
-    cc.name = c["name"].as<std::string>();
-    const YAML::Node hue = c["hue_deg"];
-    if (!hue || !hue.IsSequence() || hue.size() == 0) r.Fail(c, f + ".hue_deg", "must be a list of [lo, hi] ranges");
-    for (std::size_t k = 0; k < hue.size(); ++k) {
-      const auto v = r.Numbers(hue[k], f + ".hue_deg[" + std::to_string(k) + "]", 2);
-      cc.hue_deg.push_back({v[0], v[1]});
-    }
-    if (c["s_min"]) cc.s_min = r.Number(c["s_min"], f + ".s_min");
-    if (c["s_max"]) cc.s_max = r.Number(c["s_max"], f + ".s_max");
-    if (c["v_min"]) cc.v_min = r.Number(c["v_min"], f + ".v_min");
-    if (c["v_max"]) cc.v_max = r.Number(c["v_max"], f + ".v_max");
+    cc.name = cf.name;
+    for (const auto& h : cf.hue_deg) cc.hue_deg.push_back({h[0], h[1]});
+    if (cf.s_min) cc.s_min = *cf.s_min;
+    if (cf.s_max) cc.s_max = *cf.s_max;
+    if (cf.v_min) cc.v_min = *cf.v_min;
+    if (cf.v_max) cc.v_max = *cf.v_max;
     p.classes.push_back(cc);
   }
   try {
@@ -66,40 +142,10 @@ vision::DetectionProfile ResolveDetectionProfile(const std::string& name_or_file
 }
 
 vision::PinholeCamera LoadCameraCalibration(const std::string& path) {
-  const Reader r(path);
-  const YAML::Node root = r.LoadFile();
-  r.RequireMap(root, "", {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "distortion", "position_cm",
-                    "rotation_B_C", "look_down"});
-  vision::PinholeCamera c;
-  for (const char* key : {"width_px", "height_px", "fx_px", "fy_px", "cx_px", "cy_px", "position_cm"}) {
-    if (!root[key]) r.Fail(root, key, "is required");
-  }
-  c.width_px = r.Integer(root["width_px"], "width_px");
-  c.height_px = r.Integer(root["height_px"], "height_px");
-  c.fx_px = r.Number(root["fx_px"], "fx_px");
-  c.fy_px = r.Number(root["fy_px"], "fy_px");
-  c.cx_px = r.Number(root["cx_px"], "cx_px");
-  c.cy_px = r.Number(root["cy_px"], "cy_px");
-  if (root["distortion"]) {
-    const auto d = r.Numbers(root["distortion"], "distortion", 5);
-    std::copy(d.begin(), d.end(), c.distortion.begin());
-  }
-  const auto p = r.Numbers(root["position_cm"], "position_cm", 3);
-  c.X_BC.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
-  Eigen::Matrix3d R;
-  if (root["rotation_B_C"]) {
-    const YAML::Node rot = root["rotation_B_C"];
-    if (!rot.IsSequence() || rot.size() != 3) r.Fail(rot, "rotation_B_C", "must be 3 rows of 3 numbers");
-    for (int i = 0; i < 3; ++i) {
-      const auto row = r.Numbers(rot[i], "rotation_B_C[" + std::to_string(i) + "]", 3);
-      for (int j = 0; j < 3; ++j) R(i, j) = row[j];
-    }
-  } else if (root["look_down"] && root["look_down"].as<bool>()) {
-    R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  } else {
-    r.Fail(root, "rotation_B_C", "is required (or look_down: true)");
-  }
-  c.X_BC.linear() = R;
+  const YamlSource src(path);
+  const YAML::Node root = src.LoadFile();
+  RequireCameraKeys(src, root);
+  const vision::PinholeCamera c = ToCamera(ReadYaml<CameraFile>(src, root, ""));
   try {
     c.Validate();
   } catch (const std::invalid_argument& e) {

@@ -29,6 +29,12 @@ std::string_view ToString(IkStatus status) {
   return "unknown";
 }
 
+const std::array<std::pair<IkSolverKind, const char*>, 3>& EnumNames(IkSolverKind) {
+  static const std::array<std::pair<IkSolverKind, const char*>, 3> names = {
+      {{IkSolverKind::kPdPij, "pdpij"}, {IkSolverKind::kDls, "dls"}, {IkSolverKind::kAnalytic, "analytic"}}};
+  return names;
+}
+
 std::optional<IkSolverKind> ParseSolverKind(std::string_view name) {
   for (IkSolverKind k : {IkSolverKind::kPdPij, IkSolverKind::kDls, IkSolverKind::kAnalytic}) {
     if (name == ToString(k)) return k;

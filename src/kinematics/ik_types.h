@@ -2,7 +2,9 @@
 /// @file
 /// Options, statuses and results shared by every IK solver.
 
+#include <array>
 #include <limits>
+#include <utility>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,6 +31,8 @@ enum class IkStatus {
 };
 
 std::string_view ToString(IkSolverKind kind);
+/// Every solver with its name (for configuration files).
+const std::array<std::pair<IkSolverKind, const char*>, 3>& EnumNames(IkSolverKind);
 std::string_view ToString(IkStatus status);
 /// Parses "pdpij", "dls" or "analytic".
 std::optional<IkSolverKind> ParseSolverKind(std::string_view name);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 #include <thread>
 
 namespace mearm::serial {
@@ -20,6 +21,13 @@ class WallClock : public LinkClock {
 }  // namespace
 
 std::unique_ptr<LinkClock> MakeWallClock() { return std::make_unique<WallClock>(); }
+
+void JointCalibration::Validate() const {
+  if (!(center_us >= 500 && center_us <= 2500)) throw std::invalid_argument("center_us must be a pulse in 500..2500 us");
+  if (!(us_per_deg > 1 && us_per_deg < 30)) throw std::invalid_argument("us_per_deg must be in (1, 30) us a degree");
+  if (direction != 1 && direction != -1) throw std::invalid_argument("direction must be 1 or -1");
+  if (!std::isfinite(center_deg)) throw std::invalid_argument("center_deg must be a finite number");
+}
 
 std::array<JointCalibration, backend::kServoCount> DefaultCalibration() {
   std::array<JointCalibration, backend::kServoCount> c;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "backend/arm_backend.h"
+#include "core/name_value.h"
 #include "protocol/protocol.h"
 #include "serial/serial_port.h"
 
@@ -25,6 +26,25 @@ struct JointCalibration {
   int direction = 1;  ///< +1 or −1 (a servo mounted the other way round)
   double ToUs(double deg) const { return center_us + direction * us_per_deg * (deg - center_deg); }
   double ToDeg(double us) const { return center_deg + (us - center_us) / (direction * us_per_deg); }
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(MEARM_NVP(center_deg));
+    a->Visit(MEARM_NVP(center_us));
+    a->Visit(MEARM_NVP(us_per_deg));
+    a->Visit(MEARM_NVP(direction));
+  }
+  /// Throws std::invalid_argument naming the field: a pulse of 500..2500 µs,
+  /// 1..30 µs a degree, direction ±1.
+  void Validate() const;
+};
+
+/// Every servo's calibration (models/mearm/servo_calibration.yaml: `joints`).
+struct ServoCalibration {
+  std::array<JointCalibration, backend::kServoCount> joints{};
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    for (int i = 0; i < backend::kServoCount; ++i) a->Visit(Nvp(backend::kServoNames[i], &joints[i]));
+  }
 };
 
 /// The MeArm's servos, 10 µs a degree (1 µs = 0.1°), centred mid-travel:

@@ -45,24 +45,23 @@ std::array<double, 3> HsvToRgb(double h, double s, double v) {
 
 void ErrorModel::Validate() const {
   const std::string p = "error profile " + name + ": ";
-  static const char* kServo[] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
   for (int i = 0; i < backend::kServoCount; ++i) {
-    NonNegative(joint_offset_std_deg[i], p + "joint_offset_std_deg." + kServo[i]);
+    NonNegative(joint_offset_std_deg[i], p + "joint_offset_std_deg." + backend::kServoNames[i]);
   }
   NonNegative(link_length_std_cm, p + "link_length_std_cm");
-  NonNegative(camera_position_std_cm, p + "camera.position_std_cm");
-  NonNegative(camera_rotation_std_deg, p + "camera.rotation_std_deg");
-  NonNegative(camera_focal_std_pct, p + "camera.focal_std_pct");
-  NonNegative(camera_principal_std_px, p + "camera.principal_point_std_px");
+  NonNegative(camera.position_std_cm, p + "camera.position_std_cm");
+  NonNegative(camera.rotation_std_deg, p + "camera.rotation_std_deg");
+  NonNegative(camera.focal_std_pct, p + "camera.focal_std_pct");
+  NonNegative(camera.principal_point_std_px, p + "camera.principal_point_std_px");
   NonNegative(pixel_noise_std, p + "pixel_noise_std");
-  NonNegative(hue_std_deg, p + "color.hue_std_deg");
-  NonNegative(saturation_std, p + "color.saturation_std");
-  NonNegative(value_std, p + "color.value_std");
-  if (!(lux_min > 0.0) || !(lux_max >= lux_min) || !std::isfinite(lux_max)) {
-    throw std::invalid_argument(p + "lux must be [min, max] with 0 < min <= max, got [" + std::to_string(lux_min) +
-                                ", " + std::to_string(lux_max) + "]");
+  NonNegative(color.hue_std_deg, p + "color.hue_std_deg");
+  NonNegative(color.saturation_std, p + "color.saturation_std");
+  NonNegative(color.value_std, p + "color.value_std");
+  if (!(lux[0] > 0.0) || !(lux[1] >= lux[0]) || !std::isfinite(lux[1])) {
+    throw std::invalid_argument(p + "lux must be [min, max] with 0 < min <= max, got [" + std::to_string(lux[0]) +
+                                ", " + std::to_string(lux[1]) + "]");
   }
-  if (camera_focal_std_pct >= 20.0) throw std::invalid_argument(p + "camera.focal_std_pct must be below 20");
+  if (camera.focal_std_pct >= 20.0) throw std::invalid_argument(p + "camera.focal_std_pct must be below 20");
 }
 
 ErrorDraw DrawErrors(const ErrorModel& m, std::uint64_t seed) {
@@ -77,15 +76,15 @@ ErrorDraw DrawErrors(const ErrorModel& m, std::uint64_t seed) {
   for (int i = 0; i < backend::kServoCount; ++i) d.joint_offset_deg[i] = normal(1, m.joint_offset_std_deg[i], i);
   for (int i = 0; i < 5; ++i) d.link_delta_cm[i] = normal(2, m.link_length_std_cm, i);
   for (int i = 0; i < 3; ++i) {
-    d.camera_offset_cm[i] = normal(3, m.camera_position_std_cm, i);
-    d.camera_rotation_deg[i] = normal(4, m.camera_rotation_std_deg, i);
+    d.camera_offset_cm[i] = normal(3, m.camera.position_std_cm, i);
+    d.camera_rotation_deg[i] = normal(4, m.camera.rotation_std_deg, i);
   }
-  d.camera_focal_scale = 1.0 + normal(5, m.camera_focal_std_pct, 0) / 100.0;
-  for (int i = 0; i < 2; ++i) d.camera_principal_offset_px[i] = normal(6, m.camera_principal_std_px, i);
+  d.camera_focal_scale = 1.0 + normal(5, m.camera.focal_std_pct, 0) / 100.0;
+  for (int i = 0; i < 2; ++i) d.camera_principal_offset_px[i] = normal(6, m.camera.principal_point_std_px, i);
   d.pixel_noise_std = m.pixel_noise_std;
   d.pixel_noise_seed = stats::DeriveSeed(seed, 7 * 16);
   std::mt19937_64 lux_rng(stats::DeriveSeed(seed, 8 * 16));
-  d.lux = m.lux_min == m.lux_max ? m.lux_min : std::uniform_real_distribution<double>(m.lux_min, m.lux_max)(lux_rng);
+  d.lux = m.lux[0] == m.lux[1] ? m.lux[0] : std::uniform_real_distribution<double>(m.lux[0], m.lux[1])(lux_rng);
   d.color_seed = stats::DeriveSeed(seed, 9 * 16);
   return d;
 }
@@ -124,12 +123,12 @@ void ApplyToScene(const ErrorModel& m, const ErrorDraw& draw, Twin* twin) {
       model->vis.headlight.diffuse[i] *= scale;
     }
   }
-  if (m.hue_std_deg == 0.0 && m.saturation_std == 0.0 && m.value_std == 0.0) return;
+  if (m.color.hue_std_deg == 0.0 && m.color.saturation_std == 0.0 && m.color.value_std == 0.0) return;
   std::mt19937_64 rng(draw.color_seed);
   std::normal_distribution<double> n01(0.0, 1.0);
   for (const ObjectState& o : twin->Objects()) {
     // Drawn in body order, three numbers an object, whatever its colour.
-    const double dh = m.hue_std_deg * n01(rng), ds = m.saturation_std * n01(rng), dv = m.value_std * n01(rng);
+    const double dh = m.color.hue_std_deg * n01(rng), ds = m.color.saturation_std * n01(rng), dv = m.color.value_std * n01(rng);
     for (int g = model->body_geomadr[o.body_id]; g < model->body_geomadr[o.body_id] + model->body_geomnum[o.body_id];
          ++g) {
       const int mat = model->geom_matid[g];

@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 
 #include "backend/arm_backend.h"
+#include "core/name_value.h"
 #include "kinematics/arm_model.h"
 #include "vision/projection.h"
 
@@ -29,27 +30,59 @@ namespace mearm::sim {
 
 class Twin;
 
+/// The camera calibration against the true camera, per trial.
+struct CameraErrors {
+  double position_std_cm = 0.0;         ///< each axis
+  double rotation_std_deg = 0.0;        ///< about each axis
+  double focal_std_pct = 0.0;           ///< fx and fy together
+  double principal_point_std_px = 0.0;  ///< cx and cy each
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(MEARM_NVP(position_std_cm));
+    a->Visit(MEARM_NVP(rotation_std_deg));
+    a->Visit(MEARM_NVP(focal_std_pct));
+    a->Visit(MEARM_NVP(principal_point_std_px));
+  }
+};
+
+/// Per object: hue (degrees), saturation and value (0..1) against its material.
+struct ColorErrors {
+  double hue_std_deg = 0.0, saturation_std = 0.0, value_std = 0.0;
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(MEARM_NVP(hue_std_deg));
+    a->Visit(MEARM_NVP(saturation_std));
+    a->Visit(MEARM_NVP(value_std));
+  }
+};
+
 /// The size of every error source; zero everywhere is the nominal twin.
+/// One profile of models/mearm/errors.yaml (its schema is Serialize).
 struct ErrorModel {
-  std::string name = "nominal";
+  std::string name = "nominal";           ///< the profile's name (not in the file: its key)
   std::string servo_profile = "nominal";  ///< a profile of models/mearm/servos.yaml
   /// Per servo (θ1, θ2, θ3, gripper pitch, gripper): standard deviation of the
   /// horn's mounting offset, drawn once per trial.
   std::array<double, backend::kServoCount> joint_offset_std_deg{};
   /// Standard deviation of each DH length (d1, a1..a4) against the table.
   double link_length_std_cm = 0.0;
-  /// Camera calibration against the true camera, per trial.
-  double camera_position_std_cm = 0.0;   ///< each axis
-  double camera_rotation_std_deg = 0.0;  ///< about each axis
-  double camera_focal_std_pct = 0.0;     ///< fx and fy together
-  double camera_principal_std_px = 0.0;  ///< cx and cy each
+  CameraErrors camera;
   /// Gaussian noise on every pixel and channel of every frame, 8-bit levels.
   double pixel_noise_std = 0.0;
-  /// Light level, uniform per trial; the shipped lights are 750 lux.
-  double lux_min = 750.0, lux_max = 750.0;
-  /// Per object: hue (degrees), saturation and value (0..1) against its material.
-  double hue_std_deg = 0.0, saturation_std = 0.0, value_std = 0.0;
+  /// Light level [min, max], uniform per trial; the shipped lights are 750 lux.
+  std::array<double, 2> lux{750.0, 750.0};
+  ColorErrors color;
 
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(MEARM_NVP(servo_profile));
+    a->Visit(MEARM_NVP(joint_offset_std_deg));
+    a->Visit(MEARM_NVP(link_length_std_cm));
+    a->Visit(MEARM_NVP(camera));
+    a->Visit(MEARM_NVP(pixel_noise_std));
+    a->Visit(MEARM_NVP(lux));
+    a->Visit(MEARM_NVP(color));
+  }
   /// Throws std::invalid_argument naming the field.
   void Validate() const;
 };

@@ -7,7 +7,9 @@
 namespace mearm::sim {
 
 void ServoParams::Validate(const std::string& name) const {
-  auto fail = [&](const std::string& what) { throw std::invalid_argument("servo " + name + ": " + what); };
+  auto fail = [&](const std::string& what) {
+    throw std::invalid_argument((name.empty() ? "" : "servo " + name + ": ") + what);
+  };
   if (!(std::isfinite(min_deg) && std::isfinite(max_deg) && min_deg < max_deg)) fail("need min_deg < max_deg");
   if (!(max_speed_deg_s > 0)) fail("max_speed_deg_s must be > 0");
   if (!(resolution_deg >= 0)) fail("resolution_deg must be >= 0");

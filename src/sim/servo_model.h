@@ -14,6 +14,7 @@
 #include <string>
 
 #include "backend/arm_backend.h"
+#include "core/name_value.h"
 #include "kinematics/arm_model.h"
 
 namespace mearm::sim {
@@ -24,8 +25,27 @@ struct ServoParams {
   double resolution_deg = 0.0;               ///< 0: continuous; 1: whole degrees
   double deadband_deg = 0.0;                 ///< full width
   double backlash_deg = 0.0;                 ///< full play
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit(MEARM_NVP(min_deg));
+    a->Visit(MEARM_NVP(max_deg));
+    a->Visit(MEARM_NVP(max_speed_deg_s));
+    a->Visit(MEARM_NVP(resolution_deg));
+    a->Visit(MEARM_NVP(deadband_deg));
+    a->Visit(MEARM_NVP(backlash_deg));
+  }
   /// Throws std::invalid_argument naming `name` and the field.
   void Validate(const std::string& name) const;
+  void Validate() const { Validate(""); }
+};
+
+/// One profile of models/mearm/servos.yaml: a servo model for each servo.
+struct ServoProfile {
+  std::array<ServoParams, backend::kServoCount> servos{};
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    for (int i = 0; i < backend::kServoCount; ++i) a->Visit(Nvp(backend::kServoNames[i], &servos[i]));
+  }
 };
 
 class ServoModel {

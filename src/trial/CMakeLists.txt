@@ -5,6 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
 mearm_add_library(trial
   SOURCES
     trial_config.cc
+    model_files.cc
     cell.cc
     run_trial.cc
     twin_trial.cc

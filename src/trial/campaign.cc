@@ -15,7 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/error_config.h"
+#include "config/paths.h"
+#include "trial/model_files.h"
 #include "stats/seeding.h"
 #include "trial/outputs.h"
 #include "trial/report.h"

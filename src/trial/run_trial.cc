@@ -2,9 +2,8 @@
 
 #include <filesystem>
 
-#include "config/error_config.h"
-#include "config/servo_calibration.h"
-#include "config/servo_config.h"
+#include "config/paths.h"
+#include "trial/model_files.h"
 #include "config/vision_config.h"
 #include "trial/cell.h"
 
@@ -89,16 +88,16 @@ TrialInputs LoadChecked(const TrialConfig& c) {
   in.config = c;
   in.arm = c.arm_config.empty() ? config::ArmConfig{} : config::LoadArmConfig(c.arm_config);
   if (c.backend != Backend::kSerial) {
-    in.errors = config::LoadErrorProfile(OrShipped(c.errors_file, config::ShippedErrorConfigPath()), c.errors);
+    in.errors = LoadErrorProfile(OrShipped(c.errors_file, config::ShippedErrorConfigPath()), c.errors);
     in.servo_profile = c.servo_profile.empty() ? in.errors.servo_profile : c.servo_profile;
-    in.servos = config::LoadServoProfile(OrShipped(c.servo_file, config::ShippedServoConfigPath()), in.servo_profile);
+    in.servos = LoadServoProfile(OrShipped(c.servo_file, config::ShippedServoConfigPath()), in.servo_profile);
   }
   in.detection = config::ResolveDetectionProfile(c.detection);
   in.calibration_path = CalibrationPath(c);
   if (!in.calibration_path.empty()) in.calibration = config::LoadCameraCalibration(in.calibration_path);
   if (c.backend != Backend::kSim) {
     in.servo_calibration =
-        config::LoadServoCalibration(OrShipped(c.servo_calibration, config::ShippedServoCalibrationPath()));
+        LoadServoCalibration(OrShipped(c.servo_calibration, config::ShippedServoCalibrationPath()));
   }
   CheckRecordFolder(c);
   return in;

@@ -410,7 +410,7 @@ TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
   ExpectOneLineError(Mearm("sort --backend uno --out " + Tmp("x")), 2, "--backend 'uno': sim, hil or serial");
-  ExpectOneLineError(Mearm("sort --servo-profile fast --out " + Tmp("x")), 2, "profiles.fast: no such profile");
+  ExpectOneLineError(Mearm("sort --servo-profile fast --out " + Tmp("x")), 2, "profiles.fast: no such entry (have: nominal, arduino, paper)");
 }
 
 }  // namespace

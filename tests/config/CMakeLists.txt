@@ -1,1 +1,1 @@
-mearm_add_test(config_test SOURCES arm_config_test.cc error_config_test.cc servo_calibration_test.cc DEPS mearm::config)
+mearm_add_test(config_test SOURCES arm_config_test.cc archive_test.cc DEPS mearm::config)

@@ -65,14 +65,14 @@ TEST(ArmConfig, UnknownKeyNamesFileLineAndKey) {
 }
 
 TEST(ArmConfig, BadValuesAreNamed) {
-  EXPECT_NE(ErrorOf("ik: {kp: fast}").find("ik.kp: must be a number, got 'fast'"), std::string::npos);
+  EXPECT_NE(ErrorOf("ik: {kp: fast}").find("ik.kp: must be a finite number, got 'fast'"), std::string::npos);
   EXPECT_NE(ErrorOf("joint_limits_deg: {theta2: [150, 30]}").find("joint_limits_deg.theta2"), std::string::npos);
-  EXPECT_NE(ErrorOf("joint_limits_deg: {theta2: [30]}").find("must be [min, max]"), std::string::npos);
+  EXPECT_NE(ErrorOf("joint_limits_deg: {theta2: [30]}").find("joint_limits_deg.theta2: must be a list of 2"), std::string::npos);
   EXPECT_NE(ErrorOf("dh: [{a_cm: 1}]").find("dh: must be a list of 4 DH rows"), std::string::npos);
-  EXPECT_NE(ErrorOf("ik: {solver: newton}").find("unknown solver 'newton'"), std::string::npos);
-  EXPECT_NE(ErrorOf("ik: {max_iterations: 2.5}").find("ik.max_iterations: must be an integer"), std::string::npos);
+  EXPECT_NE(ErrorOf("ik: {solver: newton}").find("ik.solver: 'newton' is not one of: pdpij, dls, analytic"), std::string::npos);
+  EXPECT_NE(ErrorOf("ik: {max_iterations: 2.5}").find("ik.max_iterations: must be a whole number"), std::string::npos);
   EXPECT_NE(ErrorOf("ik: {tolerance_cm: 0}").find("tolerance_cm must be > 0"), std::string::npos);
-  EXPECT_NE(ErrorOf("dh: [{a_cm: .nan}, {}, {}, {}]").find("dh[0].a_cm must be a finite number"), std::string::npos);
+  EXPECT_NE(ErrorOf("dh: [{a_cm: .nan}, {}, {}, {}]").find("dh[0].a_cm: must be a finite number"), std::string::npos);
   EXPECT_NE(ErrorOf("[1, 2").find("not valid YAML"), std::string::npos);
 }
 
@@ -99,10 +99,6 @@ TEST(ArmConfig, MissingFileSaysSo) {
 namespace mearm::config {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 std::string WriteTemp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" + name;
@@ -141,7 +137,7 @@ TEST(DetectionProfileFile, ErrorsNameFileLineAndField) {
   EXPECT_NE(error("classes:\n  - {name: red, hue_deg: [[0, 15]], smin: 1}\n").find("bad.yaml:2: classes[0].smin: unknown key"),
             std::string::npos);
   EXPECT_NE(error("classes:\n  - {name: red, hue_deg: [[20, 10]]}\n").find("hue_deg"), std::string::npos);
-  EXPECT_NE(error("name: x\n").find("classes: must be a list"), std::string::npos);
+  EXPECT_NE(error("name: x\n").find("classes must be a list of colour classes"), std::string::npos);
   EXPECT_THROW(ResolveDetectionProfile("sparkly"), ConfigError);
 }
 
@@ -198,52 +194,7 @@ TEST(CameraCalibrationFile, MissingAndBadFieldsAreNamed) {
                 .find("fx_px and fy_px must be > 0"),
             std::string::npos);
   EXPECT_NE(error("width_px: 640\nheight_px: 480\nfx_px: 1\nfy_px: 1\ncx_px: 1\ncy_px: 1\nposition_cm: [0, 0]\nlook_down: true\n")
-                .find("position_cm: must be a list of 3 numbers"),
-            std::string::npos);
-}
-
-}  // namespace
-}  // namespace mearm::config
-
-#include "config/servo_config.h"
-
-namespace mearm::config {
-namespace {
-
-TEST(ServoConfigFile, ShippedNominalProfileEqualsTheBuiltInNominalServos) {
-  const auto shipped = LoadServoProfile(ShippedServoConfigPath(), "nominal");
-  const auto built_in = sim::NominalServos(kinematics::PaperArm());
-  for (int i = 0; i < backend::kServoCount; ++i) {
-    EXPECT_DOUBLE_EQ(shipped[i].min_deg, built_in[i].min_deg) << i;
-    EXPECT_DOUBLE_EQ(shipped[i].max_deg, built_in[i].max_deg) << i;
-    EXPECT_DOUBLE_EQ(shipped[i].max_speed_deg_s, built_in[i].max_speed_deg_s) << i;
-    EXPECT_EQ(shipped[i].resolution_deg, 0.0);
-    EXPECT_EQ(shipped[i].backlash_deg, 0.0);
-  }
-  const auto arduino = LoadServoProfile(ShippedServoConfigPath(), "arduino");
-  EXPECT_DOUBLE_EQ(arduino[backend::kBase].resolution_deg, 1.0);
-  EXPECT_DOUBLE_EQ(arduino[backend::kElbow].deadband_deg, 0.4);
-}
-
-TEST(ServoConfigFile, ErrorsNameTheProfileServoAndField) {
-  auto error = [](const std::string& text, const std::string& profile) {
-    const std::string path = ::testing::TempDir() + "/servos.yaml";
-    std::ofstream(path) << text;
-    try {
-      LoadServoProfile(path, profile);
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
-  const std::string shipped = ReadAll(ShippedServoConfigPath());
-  EXPECT_NE(error(shipped, "fast").find("profiles.fast: no such profile (have: nominal, arduino, paper)"), std::string::npos);
-  EXPECT_NE(error("profiles:\n  p:\n    base: {min_deg: 1}\n", "p").find("profiles.p.base.max_deg: is required"),
-            std::string::npos);
-  EXPECT_NE(error("profiles: {p: {base: {min_deg: 10, max_deg: 0, max_speed_deg_s: 1, resolution_deg: 0, deadband_deg: 0, "
-                  "backlash_deg: 0}}}\n",
-                  "p")
-                .find("min_deg < max_deg"),
+                .find("position_cm: must be a list of 3"),
             std::string::npos);
 }
 

@@ -19,16 +19,16 @@ ErrorModel Paperish() {
   m.name = "test";
   m.joint_offset_std_deg = {0.4, 0.5, 0.6, 1.0, 1.0};
   m.link_length_std_cm = 0.05;
-  m.camera_position_std_cm = 0.2;
-  m.camera_rotation_std_deg = 0.2;
-  m.camera_focal_std_pct = 0.3;
-  m.camera_principal_std_px = 1.0;
+  m.camera.position_std_cm = 0.2;
+  m.camera.rotation_std_deg = 0.2;
+  m.camera.focal_std_pct = 0.3;
+  m.camera.principal_point_std_px = 1.0;
   m.pixel_noise_std = 3.0;
-  m.lux_min = 500;
-  m.lux_max = 1000;
-  m.hue_std_deg = 4;
-  m.saturation_std = 0.05;
-  m.value_std = 0.05;
+  m.lux[0] = 500;
+  m.lux[1] = 1000;
+  m.color.hue_std_deg = 4;
+  m.color.saturation_std = 0.05;
+  m.color.value_std = 0.05;
   return m;
 }
 
@@ -158,7 +158,7 @@ TEST(ErrorModel, LightLevelAndObjectColoursOnTheScene) {
 
 TEST(ErrorModel, UnusableParametersAreNamed) {
   ErrorModel m = Paperish();
-  m.camera_position_std_cm = -1;
+  m.camera.position_std_cm = -1;
   try {
     m.Validate();
     FAIL();
@@ -166,7 +166,7 @@ TEST(ErrorModel, UnusableParametersAreNamed) {
     EXPECT_NE(std::string(e.what()).find("camera.position_std_cm"), std::string::npos) << e.what();
   }
   m = Paperish();
-  m.lux_min = 1200;
+  m.lux[0] = 1200;
   EXPECT_THROW(m.Validate(), std::invalid_argument);
 }
 
