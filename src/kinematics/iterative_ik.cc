@@ -153,111 +153,139 @@ inline void RotateTrig(double d, double new_angle_rad, double* s, double* c) {
   }
 }
 
-// PD-PIJ on the closed-form (planar) class, in scalars. J is block-diagonal
-// in the arm frame (tangential, radial, up): J = R_z(φ1) · diag(r, B) with B
-// the 2×2 planar Jacobian, so its singular values are |r| and those of B,
-// and J⁺Δs = (Δs_tan / r, B⁻¹ (Δs_rad, Δs_z)) exactly whenever every singular
-// value exceeds the cutoff (checked by Sylvester's criterion on BᵀB − c²I);
-// otherwise the step goes through the general SVD. The sin/cos of φ1, φ2 and
-// φ2 + φ3 are carried from one iterate to the next by angle addition.
+// The planar class's iterate, in scalars: the joint angles and the sin/cos
+// of φ1, φ2 and φ2 + φ3 (carried from one iterate to the next by angle
+// addition), and e = target − s.
+struct PlanarIterate {
+  double q0, q1, q2;
+  double s1, c1, s2, c2, s23, c23;
+  double ex, ey, ez;
+};
+
+#define MEARM_INLINE [[gnu::always_inline]] inline
+
+// e at the iterate's angles; returns |e|².
+MEARM_INLINE double PlanarError(const PointJacobianEvaluator::Planar& g, const Eigen::Vector3d& t, PlanarIterate* it,
+                                double* r) {
+  *r = g.a1_cm + g.a2_cm * it->c2 + g.a3_cm * it->c23 + g.wrist_r_cm;
+  it->ex = t.x() - *r * it->c1;
+  it->ey = t.y() - *r * it->s1;
+  it->ez = t.z() - (g.d1_cm + g.a2_cm * it->s2 + g.a3_cm * it->s23 + g.wrist_z_cm);
+  return it->ex * it->ex + it->ey * it->ey + it->ez * it->ez;
+}
+
+// The PD step Δs = Kp·e + Kd·(e − e_prev), clamped to max_step_cm when finite.
+MEARM_INLINE void PdStep(const IkOptions& o, bool clamp, const PlanarIterate& it, double px, double py, double pz,
+                         double ds[3]) {
+  ds[0] = o.kp * it.ex + o.kd * (it.ex - px);
+  ds[1] = o.kp * it.ey + o.kd * (it.ey - py);
+  ds[2] = o.kp * it.ez + o.kd * (it.ez - pz);
+  if (!clamp) return;
+  const double n = std::sqrt(ds[0] * ds[0] + ds[1] * ds[1] + ds[2] * ds[2]);
+  if (n > o.max_step_cm) {
+    const double k = o.max_step_cm / n;
+    ds[0] *= k, ds[1] *= k, ds[2] *= k;
+  }
+}
+
+// J⁺Δs: J is block-diagonal in the arm frame (tangential, radial, up),
+// J = R_z(φ1) · diag(r, B) with B the 2×2 planar Jacobian, so its singular
+// values are |r| and those of B, and J⁺Δs = (Δs_tan / r, B⁻¹ (Δs_rad, Δs_z))
+// exactly whenever every singular value exceeds the cutoff (Sylvester's
+// criterion on BᵀB − c²I); otherwise the general SVD.
+MEARM_INLINE void PlanarSolve(const PointJacobianEvaluator::Planar& g, const IkOptions& o, const PlanarIterate& it,
+                              double r, const double ds[3], double dq[3], Eigen::Matrix3d* J_full) {
+  const double cut2 = o.sv_cutoff * o.sv_cutoff;
+  const double dr3 = -g.a3_cm * it.s23, dr2 = -g.a2_cm * it.s2 + dr3;
+  const double dz3 = g.a3_cm * it.c23, dz2 = g.a2_cm * it.c2 + dz3;
+  const double g11 = dr2 * dr2 + dz2 * dz2 - cut2, g22 = dr3 * dr3 + dz3 * dz3 - cut2;
+  const double g12 = dr2 * dr3 + dz2 * dz3;
+  *J_full << -r * it.s1, dr2 * it.c1, dr3 * it.c1, r * it.c1, dr2 * it.s1, dr3 * it.s1, 0.0, dz2, dz3;
+  if (r * r > cut2 && g11 > 0.0 && g11 * g22 - g12 * g12 > 0.0) [[likely]] {
+    const double ds_tan = it.c1 * ds[1] - it.s1 * ds[0], ds_rad = it.c1 * ds[0] + it.s1 * ds[1];
+    const double inv_det = 1.0 / (dr2 * dz3 - dr3 * dz2);
+    dq[0] = ds_tan / r;
+    dq[1] = (dz3 * ds_rad - dr3 * ds[2]) * inv_det;
+    dq[2] = (dr2 * ds[2] - dz2 * ds_rad) * inv_det;
+  } else {
+    const JointVector v = SolveTruncatedSvd3(*J_full, Eigen::Vector3d(ds[0], ds[1], ds[2]), o.sv_cutoff);
+    dq[0] = v[0], dq[1] = v[1], dq[2] = v[2];
+  }
+}
+
+// Moves the iterate's sin/cos by the joints' steps (angle addition, or
+// recomputed for a step beyond the small-angle range).
+MEARM_INLINE void AdvanceTrig(double d1, double d2, double d23, double off1, double off2, double off23,
+                              PlanarIterate* it) {
+  if (std::abs(d1) <= kSmallAngleMaxRad && std::abs(d2) <= kSmallAngleMaxRad && std::abs(d23) <= kSmallAngleMaxRad)
+      [[likely]] {
+    // (φ1, φ2) in one register pair, φ2 + φ3 in the other.
+    Double2 sd, cd, sd23, cd23;
+    SinCosSmall2(Double2{d1, d2}, &sd, &cd);
+    SinCosSmall2(Double2{d23, d23}, &sd23, &cd23);
+    const Double2 s0{it->s1, it->s2}, c0{it->c1, it->c2};
+    const Double2 sn = s0 * cd + c0 * sd, cn = c0 * cd - s0 * sd;
+    it->s1 = sn[0], it->s2 = sn[1], it->c1 = cn[0], it->c2 = cn[1];
+    const double s23_0 = it->s23;
+    it->s23 = s23_0 * cd23[0] + it->c23 * sd23[0];
+    it->c23 = it->c23 * cd23[0] - s23_0 * sd23[0];
+  } else {
+    RotateTrig(d1, it->q0 + off1, &it->s1, &it->c1);
+    RotateTrig(d2, it->q1 + off2, &it->s2, &it->c2);
+    RotateTrig(d23, it->q1 + it->q2 + off23, &it->s23, &it->c23);
+  }
+}
+
+// PD-PIJ on the closed-form (planar) class, in scalars (PlanarSolve says why
+// J⁺ is closed-form there).
 double PlanarPdPijLoop(const ArmModel& model, const PointJacobianEvaluator& fk,
                        const Eigen::Vector3d& p_target, const IkOptions& o, IkResult* out) {
   const PointJacobianEvaluator::Planar g = fk.planar_geometry();
-  const double kp = o.kp, kd = o.kd, cut2 = o.sv_cutoff * o.sv_cutoff;
   const double off1 = model.dh[0].theta_offset_rad, off2 = model.dh[1].theta_offset_rad;
   const double off23 = off2 + model.dh[2].theta_offset_rad;
-  const double tx = p_target.x(), ty = p_target.y(), tz = p_target.z();
   const bool clamp_step = std::isfinite(o.max_step_cm);
   const double max_step_rad = DegToRad(o.max_joint_step_deg);
   const auto& lim = model.joint_limits_rad;
-  double q0 = out->q_rad[0], q1 = out->q_rad[1], q2 = out->q_rad[2];
-  double s1, c1, s2, c2, s23, c23;
-  SinCos(q0 + off1, &s1, &c1);
-  SinCos(q1 + off2, &s2, &c2);
-  SinCos(q1 + q2 + off23, &s23, &c23);
-
-  double r, ex, ey, ez;
-  const auto evaluate = [&] {
-    r = g.a1_cm + g.a2_cm * c2 + g.a3_cm * c23 + g.wrist_r_cm;
-    ex = tx - r * c1;
-    ey = ty - r * s1;
-    ez = tz - (g.d1_cm + g.a2_cm * s2 + g.a3_cm * s23 + g.wrist_z_cm);
-    return ex * ex + ey * ey + ez * ez;
-  };
-  double err2 = evaluate();
-  double px = ex, py = ey, pz = ez;  // e of the previous iterate
+  PlanarIterate it{out->q_rad[0], out->q_rad[1], out->q_rad[2], 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  SinCos(it.q0 + off1, &it.s1, &it.c1);
+  SinCos(it.q1 + off2, &it.s2, &it.c2);
+  SinCos(it.q1 + it.q2 + off23, &it.s23, &it.c23);
+  double r;
+  double err2 = PlanarError(g, p_target, &it, &r);
+  double px = it.ex, py = it.ey, pz = it.ez;  // e of the previous iterate
   StopRule rule(o, err2);
-  for (int it = 1; !rule.Converged(err2); ++it) {
-    if (rule.CapReached(it, err2, out)) break;
-    double dsx = kp * ex + kd * (ex - px), dsy = kp * ey + kd * (ey - py), dsz = kp * ez + kd * (ez - pz);
-    if (clamp_step) {
-      const double n = std::sqrt(dsx * dsx + dsy * dsy + dsz * dsz);
-      if (n > o.max_step_cm) {
-        const double k = o.max_step_cm / n;
-        dsx *= k, dsy *= k, dsz *= k;
-      }
-    }
-    const double dr3 = -g.a3_cm * s23, dr2 = -g.a2_cm * s2 + dr3;
-    const double dz3 = g.a3_cm * c23, dz2 = g.a2_cm * c2 + dz3;
-    const double g11 = dr2 * dr2 + dz2 * dz2 - cut2, g22 = dr3 * dr3 + dz3 * dz3 - cut2;
-    const double g12 = dr2 * dr3 + dz2 * dz3;
-    const auto full_jacobian = [&] {
-      Eigen::Matrix3d J;
-      J << -r * s1, dr2 * c1, dr3 * c1, r * c1, dr2 * s1, dr3 * s1, 0.0, dz2, dz3;
-      return J;
-    };
-    // Joint angles live in scalars: no store/reload on the iteration's chain.
-    double dq0, dq1, dq2;
-    if (r * r > cut2 && g11 > 0.0 && g11 * g22 - g12 * g12 > 0.0) [[likely]] {
-      const double ds_tan = c1 * dsy - s1 * dsx, ds_rad = c1 * dsx + s1 * dsy;
-      const double inv_det = 1.0 / (dr2 * dz3 - dr3 * dz2);
-      dq0 = ds_tan / r;
-      dq1 = (dz3 * ds_rad - dr3 * dsz) * inv_det;
-      dq2 = (dr2 * dsz - dz2 * ds_rad) * inv_det;
-    } else {
-      const JointVector dq = SolveTruncatedSvd3(full_jacobian(), Eigen::Vector3d(dsx, dsy, dsz), o.sv_cutoff);
-      dq0 = dq[0], dq1 = dq[1], dq2 = dq[2];
-    }
-    const double largest = std::max({std::abs(dq0), std::abs(dq1), std::abs(dq2)});
+  for (int k = 1; !rule.Converged(err2); ++k) {
+    if (rule.CapReached(k, err2, out)) break;
+    double ds[3], dq[3];
+    Eigen::Matrix3d J;
+    PdStep(o, clamp_step, it, px, py, pz, ds);
+    PlanarSolve(g, o, it, r, ds, dq, &J);
+    const double largest = std::max({std::abs(dq[0]), std::abs(dq[1]), std::abs(dq[2])});
     if (largest > max_step_rad) [[unlikely]] {
-      const double k = max_step_rad / largest;
-      dq0 *= k, dq1 *= k, dq2 *= k;
+      const double f = max_step_rad / largest;
+      dq[0] *= f, dq[1] *= f, dq[2] *= f;
     }
-    double n0 = q0 + dq0, n1 = q1 + dq1, n2 = q2 + dq2;
+    double n0 = it.q0 + dq[0], n1 = it.q1 + dq[1], n2 = it.q2 + dq[2];
     bool limited = false;
     if (!(lim[0].Contains(n0) && lim[1].Contains(n1) && lim[2].Contains(n2))) [[unlikely]] {
-      const JointVector qn = LimitedStep(model, o, full_jacobian(), JointVector(q0, q1, q2),
-                                         Eigen::Vector3d(dsx, dsy, dsz), &limited);
+      const JointVector qn =
+          LimitedStep(model, o, J, JointVector(it.q0, it.q1, it.q2), Eigen::Vector3d(ds[0], ds[1], ds[2]), &limited);
       n0 = qn[0], n1 = qn[1], n2 = qn[2];
     }
-    const double d1 = n0 - q0, d2 = n1 - q1, d23 = d2 + (n2 - q2);
-    q0 = n0, q1 = n1, q2 = n2;
-    if (std::abs(d1) <= kSmallAngleMaxRad && std::abs(d2) <= kSmallAngleMaxRad &&
-        std::abs(d23) <= kSmallAngleMaxRad) [[likely]] {
-      // (φ1, φ2) in one register pair, φ2 + φ3 in the other.
-      Double2 sd, cd, sd23, cd23;
-      SinCosSmall2(Double2{d1, d2}, &sd, &cd);
-      SinCosSmall2(Double2{d23, d23}, &sd23, &cd23);
-      const Double2 s0{s1, s2}, c0{c1, c2};
-      const Double2 sn = s0 * cd + c0 * sd, cn = c0 * cd - s0 * sd;
-      s1 = sn[0], s2 = sn[1], c1 = cn[0], c2 = cn[1];
-      const double s23_0 = s23;
-      s23 = s23_0 * cd23[0] + c23 * sd23[0];
-      c23 = c23 * cd23[0] - s23_0 * sd23[0];
-    } else {
-      RotateTrig(d1, q0 + off1, &s1, &c1);
-      RotateTrig(d2, q1 + off2, &s2, &c2);
-      RotateTrig(d23, q1 + q2 + off23, &s23, &c23);
-    }
-    px = ex, py = ey, pz = ez;
-    err2 = evaluate();
-    out->iterations = it;
-    if (o.record_path) out->path_rad.emplace_back(q0, q1, q2);
-    if (rule.Stalled(it, err2, limited, out)) break;
+    const double d1 = n0 - it.q0, d2 = n1 - it.q1, d23 = d2 + (n2 - it.q2);
+    it.q0 = n0, it.q1 = n1, it.q2 = n2;
+    AdvanceTrig(d1, d2, d23, off1, off2, off23, &it);
+    px = it.ex, py = it.ey, pz = it.ez;
+    err2 = PlanarError(g, p_target, &it, &r);
+    out->iterations = k;
+    if (o.record_path) out->path_rad.emplace_back(it.q0, it.q1, it.q2);
+    if (rule.Stalled(k, err2, limited, out)) break;
   }
-  out->q_rad = JointVector(q0, q1, q2);
+  out->q_rad = JointVector(it.q0, it.q1, it.q2);
   return err2;
 }
+
+#undef MEARM_INLINE
 
 }  // namespace
 

@@ -25,45 +25,35 @@ std::string Trim(std::string s) {
 
 }  // namespace
 
-Twin::Twin(mjModel* m, mjData* d)
-    : model_(m), data_(d), sleep_(std::make_unique<ObjectSleep>(m, SleepOptions{})), base_dt_s_(m->opt.timestep) {
+Twin::Twin(ModelPtr m, DataPtr d)
+    : model_(std::move(m)), data_(std::move(d)), sleep_(std::make_unique<ObjectSleep>(model_.get(), SleepOptions{})),
+      base_dt_s_(model_->opt.timestep) {
   for (std::size_t i = 0; i < kJoints.size(); ++i) {
-    const int j = mj_name2id(m, mjOBJ_JOINT, kJoints[i]);
-    if (j < 0) {
-      mj_deleteData(d);
-      mj_deleteModel(m);
-      throw SimError(std::string("the model has no joint '") + kJoints[i] + "': include models/mearm/mearm.xml");
-    }
-    qadr_[i] = m->jnt_qposadr[j];
+    const int j = mj_name2id(model_.get(), mjOBJ_JOINT, kJoints[i]);
+    if (j < 0) throw SimError(std::string("the model has no joint '") + kJoints[i] + "': include models/mearm/mearm.xml");
+    qadr_[i] = model_->jnt_qposadr[j];
     joint_[i] = j;
   }
   for (std::size_t i = 0; i < kActuators.size(); ++i) {
-    actuator_[i] = mj_name2id(m, mjOBJ_ACTUATOR, kActuators[i]);
-    if (actuator_[i] < 0) {
-      mj_deleteData(d);
-      mj_deleteModel(m);
-      throw SimError(std::string("the model has no actuator '") + kActuators[i] + "'");
-    }
+    actuator_[i] = mj_name2id(model_.get(), mjOBJ_ACTUATOR, kActuators[i]);
+    if (actuator_[i] < 0) throw SimError(std::string("the model has no actuator '") + kActuators[i] + "'");
   }
 }
 
-Twin::~Twin() {
-  mj_deleteData(data_);
-  mj_deleteModel(model_);
-}
+Twin::~Twin() = default;
 
 std::unique_ptr<Twin> Twin::LoadFile(const std::string& path) {
   if (!std::filesystem::exists(path)) throw SimError(path + ": no such scene file");
   char error[1024] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
   if (!m) throw SimError(path + ": MuJoCo cannot load it: " + Trim(error));
-  if (error[0]) {
-    mj_deleteModel(m);
-    throw SimError(path + ": MuJoCo warns: " + Trim(error));
-  }
-  mjData* d = mj_makeData(m);
-  std::unique_ptr<Twin> twin(new Twin(m, d));
-  mj_forward(m, d);
+  if (error[0]) throw SimError(path + ": MuJoCo warns: " + Trim(error));
+  DataPtr d(mj_makeData(m.get()));
+  if (!d) throw SimError(path + ": MuJoCo cannot allocate its data (out of memory?)");
+  mjModel* raw_m = m.get();
+  mjData* raw_d = d.get();
+  std::unique_ptr<Twin> twin(new Twin(std::move(m), std::move(d)));
+  mj_forward(raw_m, raw_d);
   return twin;
 }
 
@@ -111,21 +101,21 @@ void Twin::SetArmPose(const ArmPose& pose) {
   data_->qpos[qadr_[5]] = data_->qpos[qadr_[6]] = pose.finger_half_gap_m;
   for (int i = 0; i < model_->nv; ++i) data_->qvel[i] = 0.0;
   SetServoTargets(pose);
-  mj_forward(model_, data_);
+  mj_forward(model_.get(), data_.get());
 }
 
 void Twin::Step(int n) {
   for (int i = 0; i < n; ++i) {
-    sleep_->BeforeStep(model_, data_);
+    sleep_->BeforeStep(model_.get(), data_.get());
     if (i == 0 && n > 1 && n == IdleStride()) {  // still so after waking whoever came near
       model_->opt.timestep = base_dt_s_ * n;
-      mj_step(model_, data_);
+      mj_step(model_.get(), data_.get());
       model_->opt.timestep = base_dt_s_;
-      sleep_->AfterStep(model_, data_, n);
+      sleep_->AfterStep(model_.get(), data_.get(), n);
       return;
     }
-    mj_step(model_, data_);
-    sleep_->AfterStep(model_, data_, 1);
+    mj_step(model_.get(), data_.get());
+    sleep_->AfterStep(model_.get(), data_.get(), 1);
   }
 }
 
@@ -141,10 +131,10 @@ int Twin::IdleStride() const {
   return gripper_still ? 2 : 1;
 }
 
-void Twin::SetSleep(const SleepOptions& options) { sleep_->Configure(model_, data_, options); }
+void Twin::SetSleep(const SleepOptions& options) { sleep_->Configure(model_.get(), data_.get(), options); }
 
 Eigen::Vector3d Twin::SitePositionCm(const std::string& site) const {
-  const int id = mj_name2id(model_, mjOBJ_SITE, site.c_str());
+  const int id = mj_name2id(model_.get(), mjOBJ_SITE, site.c_str());
   if (id < 0) throw SimError("the model has no site '" + site + "'");
   const mjtNum* p = data_->site_xpos + 3 * id;
   return Eigen::Vector3d(p[0], p[1], p[2]) * 100.0;
@@ -161,7 +151,7 @@ double Twin::FingerHalfGapM() const { return data_->qpos[qadr_[5]]; }
 std::vector<ObjectState> Twin::Objects() const {
   std::vector<ObjectState> out;
   for (int b = 0; b < model_->nbody; ++b) {
-    const char* name = mj_id2name(model_, mjOBJ_BODY, b);
+    const char* name = mj_id2name(model_.get(), mjOBJ_BODY, b);
     if (!name || std::string(name).rfind("obj", 0) != 0) continue;
     const std::string n = name;
     const std::size_t us = n.find('_');
@@ -183,14 +173,10 @@ int Twin::WarningCount() const {
 }
 
 std::string Twin::WarningSummary() const {
-  static const char* kNames[mjNWARNING] = {"inertia", "contact full", "constraint full", "vgeom full",
-                                           "bad qpos", "bad qvel", "bad qacc", "bad ctrl"};
   std::string out;
   for (int i = 0; i < mjNWARNING; ++i) {
-    if (data_->warning[i].number) {
-      out += (out.empty() ? "" : ", ") + std::string(i < 8 ? kNames[i] : "other") + " x" +
-             std::to_string(data_->warning[i].number);
-    }
+    const mjWarningStat& w = data_->warning[i];
+    if (w.number) out += (out.empty() ? "" : "; ") + Trim(mju_warningText(i, w.lastinfo)) + " (x" + std::to_string(w.number) + ")";
   }
   return out;
 }

@@ -48,9 +48,9 @@ class Twin {
   Twin(const Twin&) = delete;
   Twin& operator=(const Twin&) = delete;
 
-  const mjModel* model() const { return model_; }
-  mjData* data() { return data_; }
-  const mjData* data() const { return data_; }
+  const mjModel* model() const { return model_.get(); }
+  mjData* data() { return data_.get(); }
+  const mjData* data() const { return data_.get(); }
 
   /// Puts the arm at a pose kinematically (θ4 from the coupling), sets the
   /// servo targets to it and runs mj_forward. Objects are left where they are.
@@ -89,9 +89,17 @@ class Twin {
   std::string WarningSummary() const;
 
  private:
-  Twin(mjModel* m, mjData* d);
-  mjModel* model_;
-  mjData* data_;
+  struct ModelDeleter {
+    void operator()(mjModel* m) const { mj_deleteModel(m); }
+  };
+  struct DataDeleter {
+    void operator()(mjData* d) const { mj_deleteData(d); }
+  };
+  using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+  using DataPtr = std::unique_ptr<mjData, DataDeleter>;
+  Twin(ModelPtr m, DataPtr d);
+  ModelPtr model_;
+  DataPtr data_;
   int qadr_[7];       // theta1..4, gripper_pitch, finger_left, finger_right
   int joint_[7];      // their joint ids
   int actuator_[5];   // servo1..5

@@ -3,6 +3,7 @@
 #include <array>
 #include <fstream>
 #include <map>
+#include <set>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -88,107 +89,146 @@ std::string TrialsCsvHeader() {
          "offset_base_deg,offset_shoulder_deg,offset_elbow_deg\n";
 }
 
-Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {
-  const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
-  const Table routes = ReadCsv(routes_path);
-  const Table trials = ReadCsv(trials_path);
-  const int c_trial = routes.Column(routes_path, "trial"), c_body = routes.Column(routes_path, "body");
-  const int c_color = routes.Column(routes_path, "color"), c_step = routes.Column(routes_path, "step");
-  const int c_success = routes.Column(routes_path, "success");
-  const char* axes[] = {"err_x_cm", "err_y_cm", "err_z_cm", "err_xy_cm", "err_xyz_cm"};
-  std::map<std::string, std::vector<double>> err;
-  std::vector<double> xyz;
-  std::vector<double> pick_err;
+namespace {
+
+constexpr const char* kAxes[] = {"err_x_cm", "err_y_cm", "err_z_cm", "err_xy_cm", "err_xyz_cm"};
+
+// What a campaign's routes.csv comes to, counted in one pass.
+struct RouteCounts {
+  std::map<std::string, std::vector<double>> err;  // column → every route's value
+  std::vector<double> pick_err;                    // every pick, retries included
   std::vector<char> pick_ok;
-  std::map<std::string, std::array<int, 4>> by_color;  // first picks, ok; places, ok
-  std::map<std::pair<int, std::string>, bool> seen_pick;  // (trial, body) → its first pick already counted
+  std::map<std::string, std::array<int, 4>> by_color;  // first picks, lifted; places, ok
   std::array<int, 4> first_by_error{};  // first picks below 1.2 cm, lifted; at or above, lifted
+};
+
+void CountFirstPick(const std::string& color, double xyz_cm, bool ok, RouteCounts* c) {
+  const int bin = xyz_cm < kLiftErrorCm ? 0 : 2;
+  ++c->first_by_error[bin];
+  c->first_by_error[bin + 1] += ok;
+  for (const std::string& k : {color, std::string("total")}) {
+    ++c->by_color[k][0];
+    c->by_color[k][1] += ok;
+  }
+}
+
+RouteCounts CountRoutes(const Table& routes, const std::string& path) {
+  const int c_trial = routes.Column(path, "trial"), c_body = routes.Column(path, "body");
+  const int c_color = routes.Column(path, "color"), c_step = routes.Column(path, "step");
+  const int c_success = routes.Column(path, "success");
   int c_axis[5];
-  for (int k = 0; k < 5; ++k) c_axis[k] = routes.Column(routes_path, axes[k]);
+  for (int k = 0; k < 5; ++k) c_axis[k] = routes.Column(path, kAxes[k]);
+  RouteCounts c;
+  std::set<std::pair<int, std::string>> seen_pick;  // (trial, body): its first pick counted
   for (const auto& r : routes.rows) {
-    for (int k = 0; k < 5; ++k) err[axes[k]].push_back(Number(routes_path, r[c_axis[k]]));
+    for (int k = 0; k < 5; ++k) c.err[kAxes[k]].push_back(Number(path, r[c_axis[k]]));
     const bool ok = r[c_success] == "1";
-    const std::string& color = r[c_color];
+    const double xyz = c.err["err_xyz_cm"].back();
     if (r[c_step] == "pick") {
-      const auto key = std::make_pair(static_cast<int>(Number(routes_path, r[c_trial])), r[c_body]);
-      pick_err.push_back(err["err_xyz_cm"].back());
-      pick_ok.push_back(ok);
-      if (!seen_pick[key]) {
-        seen_pick[key] = true;
-        const int bin = err["err_xyz_cm"].back() < kLiftErrorCm ? 0 : 2;
-        ++first_by_error[bin];
-        first_by_error[bin + 1] += ok;
-        ++by_color[color][0];
-        by_color[color][1] += ok;
-        ++by_color["total"][0];
-        by_color["total"][1] += ok;
+      c.pick_err.push_back(xyz);
+      c.pick_ok.push_back(ok);
+      if (seen_pick.insert({static_cast<int>(Number(path, r[c_trial])), r[c_body]}).second) {
+        CountFirstPick(r[c_color], xyz, ok, &c);
       }
     } else if (!r[c_body].empty()) {  // a place after a missed pick carried nothing: not a place attempt
-      ++by_color[color][2];
-      by_color[color][3] += ok;
-      ++by_color["total"][2];
-      by_color["total"][3] += ok;
+      for (const std::string& k : {r[c_color], std::string("total")}) {
+        ++c.by_color[k][2];
+        c.by_color[k][3] += ok;
+      }
     }
   }
-  if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");
+  return c;
+}
+
+Json ErrorStats(RouteCounts& c) {
   Json error_cm = Json::object();
-  for (const char* a : axes) {
+  for (const char* a : kAxes) {
     std::string key = a;
     key = key.substr(4, key.size() - 7);  // err_x_cm → x
-    error_cm[key] = SummaryJson(stats::Describe(err[a]));
+    error_cm[key] = SummaryJson(stats::Describe(c.err[a]));
   }
-  const std::vector<double>& e = err["err_xyz_cm"];
-  Json weibull = nullptr, weibull_error = nullptr;
+  return error_cm;
+}
+
+// The Weibull fit of the xyz errors, or why there is none.
+std::pair<Json, Json> WeibullJson(const std::vector<double>& e) {
   try {
     const stats::WeibullFit w = stats::FitWeibull(e);
-    weibull = {{"shape", w.shape},
-               {"scale", w.scale},
-               {"confidence", w.confidence},
-               {"shape_ci", {w.shape_ci.lo, w.shape_ci.hi}},
-               {"scale_ci", {w.scale_ci.lo, w.scale_ci.hi}}};
+    return {{{"shape", w.shape},
+             {"scale", w.scale},
+             {"confidence", w.confidence},
+             {"shape_ci", {w.shape_ci.lo, w.shape_ci.hi}},
+             {"scale_ci", {w.scale_ci.lo, w.scale_ci.hi}}},
+            nullptr};
   } catch (const stats::StatsError& fit_error) {
-    weibull_error = fit_error.what();  // fewer than two routes, all equal, or one at zero: no fit
+    return {nullptr, fit_error.what()};  // fewer than two routes, all equal, or one at zero: no fit
   }
-  auto rates = [&](int n, int ok) {
-    Json j = Json::object();
-    for (const std::string& c : SummaryColors()) {
-      const auto it = by_color.find(c);
-      j[c] = it == by_color.end() || it->second[n] == 0 ? Json(nullptr)
-                                                         : Json(static_cast<double>(it->second[ok]) / it->second[n]);
-    }
-    return j;
-  };
-  auto by_error = [&](int k) {
-    const int n = first_by_error[k], lifted = first_by_error[k + 1];
+}
+
+// Success rates per colour from (count, ok) columns n and ok of by_color.
+Json Rates(const RouteCounts& c, int n, int ok) {
+  Json j = Json::object();
+  for (const std::string& color : SummaryColors()) {
+    const auto it = c.by_color.find(color);
+    j[color] = it == c.by_color.end() || it->second[n] == 0
+                   ? Json(nullptr)
+                   : Json(static_cast<double>(it->second[ok]) / it->second[n]);
+  }
+  return j;
+}
+
+Json FirstPicksByError(const RouteCounts& c) {
+  auto bin = [&](int k) {
+    const int n = c.first_by_error[k], lifted = c.first_by_error[k + 1];
     return Json{{"picks", n}, {"lifted", lifted}, {"rate", n == 0 ? Json(nullptr) : Json(static_cast<double>(lifted) / n)}};
   };
+  return {{"below_1_2cm", bin(0)}, {"at_or_above_1_2cm", bin(2)}};
+}
+
+Json ErrorPdf(const std::vector<double>& e) {
   const stats::Histogram h = stats::MakeHistogram(e, 0.05);
   Json pdf = Json::array();
   for (std::size_t k = 0; k < h.count.size(); ++k) {
     pdf.push_back({{"error_cm", h.BinCentre(k)}, {"count", h.count[k]}, {"density", h.density[k]}});
   }
-  const std::unique_ptr<bool[]> ok_arr(new bool[pick_ok.size()]);
-  for (std::size_t i = 0; i < pick_ok.size(); ++i) ok_arr[i] = pick_ok[i] != 0;
+  return {{"bin_cm", 0.05}, {"bins", pdf}};
+}
+
+Json SuccessAgainstError(const RouteCounts& c) {
+  const std::unique_ptr<bool[]> ok(new bool[c.pick_ok.size()]);
+  for (std::size_t i = 0; i < c.pick_ok.size(); ++i) ok[i] = c.pick_ok[i] != 0;
   Json vs = Json::array();
-  if (!pick_err.empty()) {
-    for (const stats::SuccessBin& b :
-         stats::SuccessAgainstError(pick_err, std::span<const bool>(ok_arr.get(), pick_ok.size()), 0.1)) {
-      vs.push_back({{"error_lo_cm", b.error_lo}, {"error_hi_cm", b.error_hi}, {"picks", b.n}, {"success", b.rate()}});
-    }
+  if (c.pick_err.empty()) return vs;
+  for (const stats::SuccessBin& b :
+       stats::SuccessAgainstError(c.pick_err, std::span<const bool>(ok.get(), c.pick_ok.size()), 0.1)) {
+    vs.push_back({{"error_lo_cm", b.error_lo}, {"error_hi_cm", b.error_hi}, {"picks", b.n}, {"success", b.rate()}});
   }
+  return vs;
+}
+
+}  // namespace
+
+Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {
+  const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
+  const Table routes = ReadCsv(routes_path);
+  const Table trials = ReadCsv(trials_path);
+  RouteCounts c = CountRoutes(routes, routes_path);
+  if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");
+  const std::vector<double>& e = c.err["err_xyz_cm"];
+  const auto [weibull, weibull_error] = WeibullJson(e);
   return {{"routes", routes.rows.size()},
           {"trials", trials.rows.size()},
           {"seed", seed},
           {"profile", profile},
-          {"error_cm", error_cm},
+          {"error_cm", ErrorStats(c)},
           {"weibull", weibull},
           {"weibull_error", weibull_error},
-          {"pick_success", rates(0, 1)},
-          {"place_success", rates(2, 3)},
+          {"pick_success", Rates(c, 0, 1)},
+          {"place_success", Rates(c, 2, 3)},
           {"p_error_below_1_2cm", stats::FractionBelow(e, kLiftErrorCm)},
-          {"first_picks_by_error", {{"below_1_2cm", by_error(0)}, {"at_or_above_1_2cm", by_error(2)}}},
-          {"pick_success_against_error", vs},
-          {"error_pdf", {{"bin_cm", 0.05}, {"bins", pdf}}}};
+          {"first_picks_by_error", FirstPicksByError(c)},
+          {"pick_success_against_error", SuccessAgainstError(c)},
+          {"error_pdf", ErrorPdf(e)}};
 }
 
 }  // namespace mearm::trial

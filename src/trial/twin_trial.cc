@@ -56,6 +56,49 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+
+// What the controller sees: the rendered camera (pixel noise on), recorded
+// when asked, and the calibration it projects with (the errors' belief).
+struct TwinCamera {
+  explicit TwinCamera(sim::Twin* twin) : rendered(twin) {}
+  sim::RenderedCamera rendered;
+  std::unique_ptr<capture::RecordingSource> recorder;
+  backend::FrameSource* frames = &rendered;
+  vision::PinholeCamera pinhole;
+};
+
+std::unique_ptr<TwinCamera> MakeCamera(const TrialInputs& in, const sim::ErrorDraw& errors, sim::Twin* twin) {
+  auto c = std::make_unique<TwinCamera>(twin);
+  c->rendered.SetPixelNoise(errors.pixel_noise_std, errors.pixel_noise_seed);
+  c->pinhole = sim::BelievedCamera(
+      in.calibration ? *in.calibration : sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480), errors);
+  if (!in.config.record_frames.empty()) {
+    c->recorder = std::make_unique<capture::RecordingSource>(&c->rendered, in.config.record_frames);
+    config::SaveCameraCalibration(c->pinhole, in.config.record_frames + "/calibration.yaml");
+    c->frames = c->recorder.get();
+  }
+  return c;
+}
+
+// Every observer the backends feed: the pace and the physics steps, the link's STATEs.
+void HookObservers(TwinBackend* backend, TrialObserver* observer, Pacer* pacer) {
+  backend->twin_servos->SetStepHook([observer, pacer](const sim::Twin& t) {
+    pacer->OnStep(t.time_s());
+    if (observer) observer->OnStep(t);
+  });
+  if (backend->link && observer) {
+    serial::SerialBackend* link = backend->link;
+    link->SetStateHook([observer, link](const mearm_state& s, double t) { observer->OnLink(ToLinkState(*link, s, t)); });
+  }
+}
+
+void TakeLink(const TwinBackend& backend, TrialResult* out) {
+  if (!backend.link) return;
+  out->link = backend.link->stats();
+  out->hello = backend.link->hello();
+  out->last_state = backend.link->last_state();
+}
+
 }  // namespace
 
 TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialControls* controls) {
@@ -72,36 +115,18 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   twin->SetArmPose(sim::HomePose(in.arm.model));
   TwinBackend backend = MakeBackend(in, twin.get());
   backend.twin_servos->SetMountingOffsets(out.errors.joint_offset_deg);
-  sim::RenderedCamera camera(twin.get());
-  camera.SetPixelNoise(out.errors.pixel_noise_std, out.errors.pixel_noise_seed);
+  const std::unique_ptr<TwinCamera> camera = MakeCamera(in, out.errors, twin.get());
   const vision::Detector detector(in.detection);
-  const vision::PinholeCamera pinhole = sim::BelievedCamera(
-      in.calibration ? *in.calibration : sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480),
-      out.errors);
   const control::SortingOptions options;
-  backend::FrameSource* frames = &camera;
-  std::unique_ptr<capture::RecordingSource> recorder;
-  if (!in.config.record_frames.empty()) {
-    recorder = std::make_unique<capture::RecordingSource>(&camera, in.config.record_frames);
-    config::SaveCameraCalibration(pinhole, in.config.record_frames + "/calibration.yaml");
-    frames = recorder.get();
-  }
   control::SortingController controller(
-      *backend.arm, *frames, detector,
+      *backend.arm, *camera->frames, detector,
       [&](double u, double v, Eigen::Vector2d* xy) {
-        return vision::CylinderCentreOnTable(pinhole, u, v, options.object_height_cm, xy);
+        return vision::CylinderCentreOnTable(camera->pinhole, u, v, options.object_height_cm, xy);
       },
       arm, in.arm.ik, options);
   if (observer) observer->OnStart(out.scene, *twin);
   Pacer pacer(controls ? &controls->pace : nullptr);
-  backend.twin_servos->SetStepHook([&](const sim::Twin& t) {
-    pacer.OnStep(t.time_s());
-    if (observer) observer->OnStep(t);
-  });
-  if (backend.link && observer) {
-    serial::SerialBackend* link = backend.link;
-    link->SetStateHook([observer, link](const mearm_state& s, double t) { observer->OnLink(ToLinkState(*link, s, t)); });
-  }
+  HookObservers(&backend, observer, &pacer);
   PhysicsJudge judge(twin.get(), in.config.trial, [observer](const RouteRecord& r, bool judged) {
     if (observer) judged ? observer->OnJudged(r) : observer->OnRoute(r);
   });
@@ -112,12 +137,8 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   out.routes = judge.records();
   out.sim_s = twin->time_s();
   out.warnings = twin->WarningCount();
-  out.frames_recorded = recorder ? recorder->saved() : 0;
-  if (backend.link) {
-    out.link = backend.link->stats();
-    out.hello = backend.link->hello();
-    out.last_state = backend.link->last_state();
-  }
+  out.frames_recorded = camera->recorder ? camera->recorder->saved() : 0;
+  TakeLink(backend, &out);
   out.wall_s = Seconds(wall0);
   if (observer) observer->OnEnd(out);
   return out;

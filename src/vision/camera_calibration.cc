@@ -81,6 +81,50 @@ Eigen::Vector2d CoarseShift(const PinholeCamera& camera, const std::vector<Detec
   return best;
 }
 
+// solvePnP from `X_BC` (the current pose: B → C is its inverse); the fitted X_BC.
+Eigen::Isometry3d SolvePose(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image,
+                            const cv::Mat& K, const cv::Mat& dist, const Eigen::Isometry3d& X_BC, cv::Mat* rvec,
+                            cv::Mat* tvec) {
+  const Eigen::Isometry3d X_CB = X_BC.inverse();
+  cv::Mat R(3, 3, CV_64F);
+  *tvec = cv::Mat(3, 1, CV_64F);
+  for (int i = 0; i < 3; ++i) {
+    tvec->at<double>(i) = X_CB.translation()[i];
+    for (int j = 0; j < 3; ++j) R.at<double>(i, j) = X_CB.linear()(i, j);
+  }
+  cv::Rodrigues(R, *rvec);
+  cv::solvePnP(object, image, K, dist, *rvec, *tvec, true, cv::SOLVEPNP_ITERATIVE);
+  cv::Rodrigues(*rvec, R);
+  Eigen::Isometry3d fitted = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < 3; ++i) {
+    fitted.translation()[i] = tvec->at<double>(i);
+    for (int j = 0; j < 3; ++j) fitted.linear()(i, j) = R.at<double>(i, j);
+  }
+  return fitted.inverse();
+}
+
+// The fit's residuals, in pixels and on the table.
+void SetResiduals(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const cv::Mat& K,
+                  const cv::Mat& dist, const cv::Mat& rvec, const cv::Mat& tvec, const std::vector<TablePoint>& known,
+                  double z_cm, PoseFit* fit) {
+  std::vector<cv::Point2d> reprojected;
+  cv::projectPoints(object, rvec, tvec, K, dist, reprojected);
+  double px2 = 0, cm2 = 0, cm_max = 0;
+  for (std::size_t i = 0; i < fit->matches.size(); ++i) {
+    px2 += std::pow(cv::norm(reprojected[i] - image[i]), 2);
+    Eigen::Vector3d p;
+    const double e = fit->camera.PixelToPlane(image[i].x, image[i].y, z_cm, &p)
+                         ? (p.head<2>() - known[static_cast<std::size_t>(fit->matches[i].first)].xy_cm).norm()
+                         : std::numeric_limits<double>::infinity();
+    cm2 += e * e;
+    cm_max = std::max(cm_max, e);
+  }
+  const double n = static_cast<double>(fit->matches.size());
+  fit->rms_reprojection_px = std::sqrt(px2 / n);
+  fit->rms_table_error_cm = std::sqrt(cm2 / n);
+  fit->max_table_error_cm = cm_max;
+}
+
 }  // namespace
 
 PoseFit FitCameraPose(const PinholeCamera& guess, const std::vector<Detection>& found,
@@ -110,38 +154,9 @@ PoseFit FitCameraPose(const PinholeCamera& guess, const std::vector<Detection>& 
       object.emplace_back(known[k].xy_cm.x(), known[k].xy_cm.y(), z_cm);
       image.emplace_back(found[f].u_px, found[f].v_px);
     }
-    // Start from the current pose: B → C is the inverse of X_BC.
-    const Eigen::Isometry3d X_CB = fit.camera.X_BC.inverse();
-    cv::Mat R(3, 3, CV_64F), rvec, tvec(3, 1, CV_64F);
-    for (int i = 0; i < 3; ++i) {
-      tvec.at<double>(i) = X_CB.translation()[i];
-      for (int j = 0; j < 3; ++j) R.at<double>(i, j) = X_CB.linear()(i, j);
-    }
-    cv::Rodrigues(R, rvec);
-    cv::solvePnP(object, image, K, dist, rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
-    cv::Rodrigues(rvec, R);
-    Eigen::Isometry3d fitted = Eigen::Isometry3d::Identity();
-    for (int i = 0; i < 3; ++i) {
-      fitted.translation()[i] = tvec.at<double>(i);
-      for (int j = 0; j < 3; ++j) fitted.linear()(i, j) = R.at<double>(i, j);
-    }
-    fit.camera.X_BC = fitted.inverse();
-    // Residuals, in pixels and on the table.
-    std::vector<cv::Point2d> reprojected;
-    cv::projectPoints(object, rvec, tvec, K, dist, reprojected);
-    double px2 = 0, cm2 = 0, cm_max = 0;
-    for (std::size_t i = 0; i < matches.size(); ++i) {
-      px2 += std::pow(cv::norm(reprojected[i] - image[i]), 2);
-      Eigen::Vector3d p;
-      const double e = fit.camera.PixelToPlane(image[i].x, image[i].y, z_cm, &p)
-                           ? (p.head<2>() - known[static_cast<std::size_t>(matches[i].first)].xy_cm).norm()
-                           : std::numeric_limits<double>::infinity();
-      cm2 += e * e;
-      cm_max = std::max(cm_max, e);
-    }
-    fit.rms_reprojection_px = std::sqrt(px2 / static_cast<double>(matches.size()));
-    fit.rms_table_error_cm = std::sqrt(cm2 / static_cast<double>(matches.size()));
-    fit.max_table_error_cm = cm_max;
+    cv::Mat rvec, tvec;
+    fit.camera.X_BC = SolvePose(object, image, K, dist, fit.camera.X_BC, &rvec, &tvec);
+    SetResiduals(object, image, K, dist, rvec, tvec, known, z_cm, &fit);
   }
   return fit;
 }

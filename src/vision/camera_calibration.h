@@ -15,15 +15,11 @@
 
 #include "vision/detector.h"
 #include "vision/projection.h"
+#include "vision/table_point.h"
 
 namespace mearm::vision {
 
 /// An object's known place: its colour and its centre on the table (B, cm).
-struct TablePoint {
-  std::string color;
-  Eigen::Vector2d xy_cm = Eigen::Vector2d::Zero();
-};
-
 struct PoseFit {
   PinholeCamera camera;  ///< the guess's intrinsics, the fitted pose X_BC
   /// (index into the known points, index into the detections).

@@ -105,172 +105,222 @@ std::uint8_t Detector::Classify(std::uint8_t b, std::uint8_t g, std::uint8_t r) 
   return 0;
 }
 
-std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
-  RequireFrame(bgr);
-  const cv::Rect roi = EffectiveRoi(bgr, profile_);
-  std::vector<Detection> out;
-  if (roi.area() == 0) return out;
+namespace {
 
-  // 1. Coarse hits on a 4-px lattice, marked per 16-px tile.
-  const int tiles_x = (roi.width + kTile - 1) / kTile, tiles_y = (roi.height + kTile - 1) / kTile;
-  std::vector<std::uint8_t> work(static_cast<std::size_t>(tiles_x) * tiles_y, 0);
-  std::vector<cv::Rect> tile_hits(work.size());  // bounding box of the hits in each tile
+// 1. Sample: coarse hits on a 4-px lattice, marked per 16-px tile, with the
+// bounding box of the hits in each tile.
+struct TileHits {
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<std::uint8_t> marks;  // 0 none, 1 hit, 2 taken into a block
+  std::vector<cv::Rect> boxes;
+};
+
+template <typename ClassifyFn>
+TileHits Sample(const cv::Mat& bgr, const cv::Rect& roi, const ClassifyFn& classify) {
+  TileHits t;
+  t.tiles_x = (roi.width + kTile - 1) / kTile;
+  t.tiles_y = (roi.height + kTile - 1) / kTile;
+  t.marks.assign(static_cast<std::size_t>(t.tiles_x) * t.tiles_y, 0);
+  t.boxes.resize(t.marks.size());
   for (int y = roi.y + kStride / 2; y < roi.y + roi.height; y += kStride) {
     const std::uint8_t* row = bgr.ptr<std::uint8_t>(y);
-    const std::size_t tile_row = static_cast<std::size_t>((y - roi.y) / kTile) * tiles_x;
+    const std::size_t tile_row = static_cast<std::size_t>((y - roi.y) / kTile) * t.tiles_x;
     for (int x = roi.x + kStride / 2; x < roi.x + roi.width; x += kStride) {
       const std::uint8_t* px = row + 3 * x;
-      if (!Classify(px[0], px[1], px[2])) continue;
-      const std::size_t t = tile_row + (x - roi.x) / kTile;
+      if (!classify(px[0], px[1], px[2])) continue;
+      const std::size_t i = tile_row + (x - roi.x) / kTile;
       const cv::Rect point(x, y, 1, 1);
-      tile_hits[t] = work[t] ? (tile_hits[t] | point) : point;
-      work[t] = 1;
+      t.boxes[i] = t.marks[i] ? (t.boxes[i] | point) : point;
+      t.marks[i] = 1;
     }
   }
-  // 2. Tiles with hits, grouped 8-connected; each group's block is the box of
-  // its hits grown by one sampling step (a region's pixels lie within a step
-  // of its hits) and one pixel for the median.
-  constexpr int kMargin = kStride + 1;
-  std::vector<cv::Rect> blocks;
-  std::vector<int> stack;
-  for (int start = 0; start < static_cast<int>(work.size()); ++start) {
-    if (work[start] != 1) continue;
-    cv::Rect box = tile_hits[start];
-    stack.assign(1, start);
-    work[start] = 2;
-    while (!stack.empty()) {
-      const int t = stack.back();
-      stack.pop_back();
-      const int tx = t % tiles_x, ty = t / tiles_x;
-      box |= tile_hits[t];
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = tx + dx, ny = ty + dy;
-          if (nx < 0 || ny < 0 || nx >= tiles_x || ny >= tiles_y) continue;
-          const int n = ny * tiles_x + nx;
-          if (work[n] == 1) {
-            work[n] = 2;
-            stack.push_back(n);
-          }
+  return t;
+}
+
+// The box of the hits of the 8-connected group of tiles from `start`.
+cv::Rect GrowGroup(TileHits* t, int start, std::vector<int>* stack) {
+  cv::Rect box = t->boxes[start];
+  stack->assign(1, start);
+  t->marks[start] = 2;
+  while (!stack->empty()) {
+    const int i = stack->back();
+    stack->pop_back();
+    const int tx = i % t->tiles_x, ty = i / t->tiles_x;
+    box |= t->boxes[i];
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = tx + dx, ny = ty + dy;
+        if (nx < 0 || ny < 0 || nx >= t->tiles_x || ny >= t->tiles_y) continue;
+        const int n = ny * t->tiles_x + nx;
+        if (t->marks[n] == 1) {
+          t->marks[n] = 2;
+          stack->push_back(n);
         }
       }
     }
+  }
+  return box;
+}
+
+// 2. Grow: each group of hit tiles becomes a block, the box of its hits
+// grown by one sampling step (a region's pixels lie within a step of its
+// hits) and one pixel for the median.
+std::vector<cv::Rect> Grow(TileHits* t, const cv::Rect& roi) {
+  constexpr int kMargin = kStride + 1;
+  std::vector<cv::Rect> blocks;
+  std::vector<int> stack;
+  for (int start = 0; start < static_cast<int>(t->marks.size()); ++start) {
+    if (t->marks[start] != 1) continue;
+    const cv::Rect box = GrowGroup(t, start, &stack);
     blocks.push_back(cv::Rect(box.x - kMargin, box.y - kMargin, box.width + 2 * kMargin, box.height + 2 * kMargin) &
                      roi);
   }
+  return blocks;
+}
 
-  // Bounding rectangles of separate tile groups can still overlap (an L-shaped
-  // group): merge them so no pixel is processed twice.
+// 3. Merge: bounding rectangles of separate groups can still overlap (an
+// L-shaped group): merged, so no pixel is processed twice.
+void Merge(std::vector<cv::Rect>* blocks) {
   for (bool merged = true; merged;) {
     merged = false;
-    for (std::size_t i = 0; i < blocks.size() && !merged; ++i) {
-      for (std::size_t j = i + 1; j < blocks.size() && !merged; ++j) {
-        if ((blocks[i] & blocks[j]).area() > 0) {
-          blocks[i] |= blocks[j];
-          blocks.erase(blocks.begin() + static_cast<long>(j));
+    for (std::size_t i = 0; i < blocks->size() && !merged; ++i) {
+      for (std::size_t j = i + 1; j < blocks->size() && !merged; ++j) {
+        if (((*blocks)[i] & (*blocks)[j]).area() > 0) {
+          (*blocks)[i] |= (*blocks)[j];
+          blocks->erase(blocks->begin() + static_cast<long>(j));
           merged = true;
         }
       }
     }
   }
+}
 
-  // 3. Each block in full: classify, median, label, measure.
+// A block's class of every pixel, with a one-pixel border: the border inside
+// the ROI classified too (so the 3×3 median sees the same neighbours as on
+// the whole frame), outside it none.
+template <typename ClassifyFn>
+void ClassifyBlock(const cv::Mat& bgr, const cv::Rect& roi, const cv::Rect& b, const ClassifyFn& classify,
+                   std::vector<std::uint8_t>* raw) {
+  const int w = b.width, h = b.height, stride = w + 2;
+  raw->assign(static_cast<std::size_t>(stride) * (h + 2), 0);
+  for (int y = -1; y <= h; ++y) {
+    const int fy = b.y + y;
+    for (int x = -1; x <= w; ++x) {
+      const int fx = b.x + x;
+      const bool inside = y >= 0 && y < h && x >= 0 && x < w;
+      if (!inside && (fx < roi.x || fy < roi.y || fx >= roi.x + roi.width || fy >= roi.y + roi.height)) continue;
+      const std::uint8_t* px = bgr.ptr<std::uint8_t>(fy) + 3 * fx;
+      (*raw)[static_cast<std::size_t>(y + 1) * stride + (x + 1)] = classify(px[0], px[1], px[2]);
+    }
+  }
+}
+
+// The class holding at least 5 of the 9 values, else none: the median of each
+// binary class mask over 3×3.
+std::uint8_t Majority(const std::uint8_t n[9]) {
+  int nonzero = 0;
+  for (int i = 0; i < 9; ++i) nonzero += n[i] != 0;
+  if (nonzero < 5) return 0;
+  for (int i = 0; i < 9; ++i) {
+    if (!n[i]) continue;
+    int count = 0;
+    for (int k = 0; k < 9; ++k) count += n[k] == n[i];
+    if (count >= 5) return n[i];
+  }
+  return 0;
+}
+
+// 4. Filter: the profile's median (3×3, or none) of a classified block.
+void Filter(const std::vector<std::uint8_t>& raw, int w, int h, int kernel, std::vector<std::uint8_t>* out) {
+  const int stride = w + 2;
+  out->assign(static_cast<std::size_t>(w) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* r0 = &raw[static_cast<std::size_t>(y) * stride];
+    const std::uint8_t* r1 = r0 + stride;
+    const std::uint8_t* r2 = r1 + stride;
+    for (int x = 0; x < w; ++x) {
+      if (kernel == 1) {
+        (*out)[static_cast<std::size_t>(y) * w + x] = r1[x + 1];
+        continue;
+      }
+      const std::uint8_t n[9] = {r0[x], r0[x + 1], r0[x + 2], r1[x], r1[x + 1], r1[x + 2], r2[x], r2[x + 1], r2[x + 2]};
+      (*out)[static_cast<std::size_t>(y) * w + x] = Majority(n);
+    }
+  }
+}
+
+// 5. Label: two-pass 8-connected labelling of equal classes; `parent` is the
+// union-find forest of the provisional labels.
+void Label(const std::vector<std::uint8_t>& cls, int w, int h, std::vector<int>* label, std::vector<int>* parent) {
+  label->assign(static_cast<std::size_t>(w) * h, -1);
+  parent->clear();
+  const int nbr[4][2] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t c = cls[static_cast<std::size_t>(y) * w + x];
+      if (!c) continue;
+      int l = -1;
+      for (const auto& d : nbr) {
+        const int nx = x + d[0], ny = y + d[1];
+        if (nx < 0 || ny < 0 || nx >= w) continue;
+        const std::size_t ni = static_cast<std::size_t>(ny) * w + nx;
+        if (cls[ni] != c) continue;
+        const int nl = Find(*parent, (*label)[ni]);
+        if (l < 0) {
+          l = nl;
+        } else if (nl != l) {
+          (*parent)[std::max(l, nl)] = std::min(l, nl);
+          l = std::min(l, nl);
+        }
+      }
+      if (l < 0) {
+        l = static_cast<int>(parent->size());
+        parent->push_back(l);
+      }
+      (*label)[static_cast<std::size_t>(y) * w + x] = l;
+    }
+  }
+}
+
+// 6. Measure: area, centroid and box of each region of a block (frame pixels).
+std::vector<RegionStats> Measure(const cv::Rect& b, const std::vector<std::uint8_t>& cls, std::vector<int>& label,
+                                 std::vector<int>& parent) {
+  std::vector<RegionStats> stats(parent.size());
+  for (int y = 0; y < b.height; ++y) {
+    for (int x = 0; x < b.width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * b.width + x;
+      if (label[i] < 0) continue;
+      RegionStats& s = stats[Find(parent, label[i])];
+      const int u = b.x + x, v = b.y + y;
+      ++s.area;
+      s.sum_u += u;
+      s.sum_v += v;
+      s.min_u = std::min(s.min_u, u), s.max_u = std::max(s.max_u, u);
+      s.min_v = std::min(s.min_v, v), s.max_v = std::max(s.max_v, v);
+      s.cls = cls[i];
+    }
+  }
+  return stats;
+}
+
+}  // namespace
+
+std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
+  RequireFrame(bgr);
+  const cv::Rect roi = EffectiveRoi(bgr, profile_);
+  std::vector<Detection> out;
+  if (roi.area() == 0) return out;
+  const auto classify = [this](std::uint8_t b, std::uint8_t g, std::uint8_t r) { return Classify(b, g, r); };
+  TileHits hits = Sample(bgr, roi, classify);
+  std::vector<cv::Rect> blocks = Grow(&hits, roi);
+  Merge(&blocks);
   std::vector<std::uint8_t> raw, filtered;
   std::vector<int> label, parent;
-  std::vector<RegionStats> stats;
   for (const cv::Rect& b : blocks) {
-    const int w = b.width, h = b.height, stride = w + 2;
-    // Raw classes with a one-pixel border of 0 (outside the ROI counts as none).
-    raw.assign(static_cast<std::size_t>(stride) * (h + 2), 0);
-    for (int y = 0; y < h; ++y) {
-      const std::uint8_t* row = bgr.ptr<std::uint8_t>(b.y + y) + 3 * b.x;
-      std::uint8_t* dst = &raw[static_cast<std::size_t>(y + 1) * stride + 1];
-      for (int x = 0; x < w; ++x) dst[x] = Classify(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
-    }
-    // The border of the block inside the ROI is classified too, so the 3×3
-    // median sees the same neighbours as on the whole frame.
-    for (int y = -1; y <= h; ++y) {
-      const int fy = b.y + y;
-      for (int x = -1; x <= w; ++x) {
-        if (y >= 0 && y < h && x >= 0 && x < w) continue;
-        const int fx = b.x + x;
-        if (fx < roi.x || fy < roi.y || fx >= roi.x + roi.width || fy >= roi.y + roi.height) continue;
-        const std::uint8_t* px = bgr.ptr<std::uint8_t>(fy) + 3 * fx;
-        raw[static_cast<std::size_t>(y + 1) * stride + (x + 1)] = Classify(px[0], px[1], px[2]);
-      }
-    }
-    filtered.assign(static_cast<std::size_t>(w) * h, 0);
-    if (profile_.median_kernel_px == 1) {
-      for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) filtered[static_cast<std::size_t>(y) * w + x] = raw[static_cast<std::size_t>(y + 1) * stride + x + 1];
-      }
-    } else {
-      // Median of each binary class mask over 3×3 = the class holding ≥ 5 of 9.
-      for (int y = 0; y < h; ++y) {
-        const std::uint8_t* r0 = &raw[static_cast<std::size_t>(y) * stride];
-        const std::uint8_t* r1 = r0 + stride;
-        const std::uint8_t* r2 = r1 + stride;
-        for (int x = 0; x < w; ++x) {
-          const std::uint8_t n[9] = {r0[x], r0[x + 1], r0[x + 2], r1[x], r1[x + 1], r1[x + 2], r2[x], r2[x + 1], r2[x + 2]};
-          int nonzero = 0;
-          for (std::uint8_t c : n) nonzero += c != 0;
-          if (nonzero < 5) continue;
-          std::uint8_t best = 0;
-          for (int i = 0; i < 9 && !best; ++i) {
-            if (!n[i]) continue;
-            int count = 0;
-            for (std::uint8_t c : n) count += c == n[i];
-            if (count >= 5) best = n[i];
-          }
-          filtered[static_cast<std::size_t>(y) * w + x] = best;
-        }
-      }
-    }
-    // Two-pass 8-connected labelling of equal classes.
-    label.assign(static_cast<std::size_t>(w) * h, -1);
-    parent.clear();
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const std::uint8_t c = filtered[static_cast<std::size_t>(y) * w + x];
-        if (!c) continue;
-        int l = -1;
-        const int nbr[4][2] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
-        for (const auto& d : nbr) {
-          const int nx = x + d[0], ny = y + d[1];
-          if (nx < 0 || ny < 0 || nx >= w) continue;
-          const std::size_t ni = static_cast<std::size_t>(ny) * w + nx;
-          if (filtered[ni] != c) continue;
-          const int nl = Find(parent, label[ni]);
-          if (l < 0) {
-            l = nl;
-          } else if (nl != l) {
-            parent[std::max(l, nl)] = std::min(l, nl);
-            l = std::min(l, nl);
-          }
-        }
-        if (l < 0) {
-          l = static_cast<int>(parent.size());
-          parent.push_back(l);
-        }
-        label[static_cast<std::size_t>(y) * w + x] = l;
-      }
-    }
-    stats.assign(parent.size(), RegionStats{});
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const std::size_t i = static_cast<std::size_t>(y) * w + x;
-        if (label[i] < 0) continue;
-        RegionStats& s = stats[Find(parent, label[i])];
-        const int u = b.x + x, v = b.y + y;
-        ++s.area;
-        s.sum_u += u;
-        s.sum_v += v;
-        s.min_u = std::min(s.min_u, u), s.max_u = std::max(s.max_u, u);
-        s.min_v = std::min(s.min_v, v), s.max_v = std::max(s.max_v, v);
-        s.cls = filtered[i];
-      }
-    }
-    for (const RegionStats& s : stats) {
+    ClassifyBlock(bgr, roi, b, classify, &raw);
+    Filter(raw, b.width, b.height, profile_.median_kernel_px, &filtered);
+    Label(filtered, b.width, b.height, &label, &parent);
+    for (const RegionStats& s : Measure(b, filtered, label, parent)) {
       if (s.area < profile_.min_area_px) continue;
       Detection d;
       d.class_index = s.cls - 1;

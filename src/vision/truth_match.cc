@@ -12,7 +12,7 @@ TruthComparison CompareWithTruth(const std::vector<TablePoint>& detected, const 
   for (std::size_t d = 0; d < detected.size(); ++d) {
     for (std::size_t t = 0; t < truth.size(); ++t) {
       if (detected[d].color != truth[t].color) continue;
-      const double dist = (detected[d].p_B_cm - truth[t].p_B_cm).norm();
+      const double dist = (detected[d].xy_cm - truth[t].xy_cm).norm();
       if (dist <= gate_cm) pairs.emplace_back(dist, static_cast<int>(d), static_cast<int>(t));
     }
   }
@@ -31,7 +31,7 @@ TruthComparison CompareWithTruth(const std::vector<TablePoint>& detected, const 
       out.extra.push_back(static_cast<int>(d));
       continue;
     }
-    const double e = (detected[d].p_B_cm - truth[truth_of[d]].p_B_cm).norm();
+    const double e = (detected[d].xy_cm - truth[truth_of[d]].xy_cm).norm();
     out.matches.push_back({static_cast<int>(d), truth_of[d], e});
     sum2 += e * e;
     out.worst_error_cm = std::max(out.worst_error_cm, e);

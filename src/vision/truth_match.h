@@ -10,13 +10,9 @@
 
 #include <Eigen/Core>
 
-namespace mearm::vision {
+#include "vision/table_point.h"
 
-/// An object on the table: its colour name and centre (x, y) in B, cm.
-struct TablePoint {
-  std::string color;
-  Eigen::Vector2d p_B_cm = Eigen::Vector2d::Zero();
-};
+namespace mearm::vision {
 
 struct TruthMatch {
   int detected = -1;  ///< index into the detections
