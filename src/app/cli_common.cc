@@ -53,7 +53,7 @@ int RunCli(int argc, const char* const* argv) {
             std::string names;
             for (const CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
             std::cerr << "mearm: unknown command '" << arg << "' (commands: " << names << ")\n";
-            return kExitUsage;
+            return Code(ExitCode::kUsage);
           }
           break;
         }
@@ -62,28 +62,28 @@ int RunCli(int argc, const char* const* argv) {
     std::string sub;
     for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
     std::cerr << "mearm" << sub << ": " << e.what() << " (see mearm" << sub << " --help)\n";
-    return kExitUsage;
+    return Code(ExitCode::kUsage);
   }
   try {
-    return selected ? selected() : kExitUsage;
+    return Code(selected ? selected() : ExitCode::kUsage);
   } catch (const UsageError& e) {
     std::cerr << "mearm: " << e.what() << "\n";
-    return kExitUsage;
+    return Code(ExitCode::kUsage);
   } catch (const trial::TrialError& e) {
     std::cerr << "mearm: " << e.what() << "\n";
-    return kExitUsage;
+    return Code(ExitCode::kUsage);
   } catch (const trial::CampaignStopped& e) {
     std::cerr << "mearm " << e.what() << "\n";
     return e.exit_code();
   } catch (const config::ConfigError& e) {
     std::cerr << "mearm: " << e.what() << "\n";
-    return kExitUsage;
+    return Code(ExitCode::kUsage);
   } catch (const std::invalid_argument& e) {
     std::cerr << "mearm: " << e.what() << "\n";
-    return kExitUsage;
+    return Code(ExitCode::kUsage);
   } catch (const std::exception& e) {
     std::cerr << "mearm: error: " << e.what() << "\n";
-    return kExitFailed;
+    return Code(ExitCode::kFailed);
   }
 }
 

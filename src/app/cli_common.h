@@ -15,7 +15,8 @@ namespace mearm::app {
 
 /// Exit codes: 0 success; 1 the task ran but failed (e.g. a target could not
 /// be reached); 2 bad usage or bad input (arguments, files, configuration).
-enum ExitCode : int { kExitOk = 0, kExitFailed = 1, kExitUsage = 2 };
+enum class ExitCode : int { kOk = 0, kFailed = 1, kUsage = 2 };
+constexpr int Code(ExitCode c) { return static_cast<int>(c); }
 
 /// Bad input from the user: printed as one line, exit code 2.
 class UsageError : public std::runtime_error {
@@ -32,7 +33,7 @@ struct GlobalOptions {
 
 /// A subcommand's body: returns an ExitCode. Exceptions are turned into one
 /// line on stderr by RunCli.
-using CommandBody = std::function<int()>;
+using CommandBody = std::function<ExitCode()>;
 
 /// Registers the kinematics commands `fk` and `ik`.
 void RegisterKinematicsCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);

@@ -28,7 +28,7 @@ struct BoardArgs {
 volatile std::sig_atomic_t g_board_stop = 0;
 void OnBoardSignal(int) { g_board_stop = 1; }
 
-int RunBoard(const BoardArgs& a) {
+ExitCode RunBoard(const BoardArgs& a) {
 #ifndef MEARM_HAVE_HIL
   (void)a;
   throw UsageError("board: not in this build: install gcc-avr, avr-libc and libsimavr-dev, then rebuild");
@@ -60,7 +60,7 @@ int RunBoard(const BoardArgs& a) {
   watcher.request_stop();
   std::cout << "mearm board: stopped after " << board->seconds() << " s (" << board->dropped_bytes()
             << " bytes sent while no host listened)\n";
-  return kExitOk;
+  return ExitCode::kOk;
 #endif
 }
 

@@ -29,7 +29,7 @@ struct CalibrateArgs {
   bool range_given = false;
 };
 
-int RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
+ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   int joint = -1;
   for (int i = 0; i < backend::kServoCount; ++i) joint = a.joint == backend::kServoNames[i] ? i : joint;
   if (joint < 0) throw UsageError("calibrate: --joint '" + a.joint + "': one of base, shoulder, elbow, gripper_pitch, gripper");
@@ -92,7 +92,7 @@ int RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   std::printf("Note where the real horn points at each step; fit center_us, us_per_deg and direction for '%s' in a copy "
               "of models/mearm/servo_calibration.yaml, and pass it with --servo-calibration.\n",
               a.joint.c_str());
-  return kExitOk;
+  return ExitCode::kOk;
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ cv::Size ParseCorners(const std::string& text) {
   return {w, h};
 }
 
-int RunCalibrateCamera(const CameraCalibrationArgs& a) {
+ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
   if (a.camera.empty() && a.chessboard.empty()) {
     throw UsageError("calibrate-camera: give --chessboard DIR (intrinsics), --camera SPEC (the pose over the table), or both");
   }
@@ -116,7 +116,7 @@ int RunCalibrateCamera(const CameraCalibrationArgs& a) {
   report["out"] = a.out;
   if (a.json) std::cout << report.dump(2) << "\n";
   log << "calibration: " << a.out << " (mearm sort --backend serial --calibration " << a.out << ")\n";
-  return kExitOk;
+  return ExitCode::kOk;
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ JointVector ToRad(const std::vector<double>& deg) {
 
 Json Vec(const Eigen::Vector3d& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
-int RunFk(const GlobalOptions& global, const FkArgs& args) {
+ExitCode RunFk(const GlobalOptions& global, const FkArgs& args) {
   const config::ArmConfig cfg = global.LoadConfig();
   const JointVector q = ToRad(args.q_deg);
   if (!q.allFinite()) throw UsageError("fk: joint angles must be finite numbers");
@@ -103,7 +103,7 @@ int RunFk(const GlobalOptions& global, const FkArgs& args) {
       }
     }
   }
-  return kExitOk;
+  return ExitCode::kOk;
 }
 
 std::vector<NamedTarget> ReadBatch(const std::string& path) {
@@ -221,7 +221,7 @@ std::ofstream OpenPathCsv(const std::string& path) {
   return out;
 }
 
-int RunIk(const GlobalOptions& global, const IkArgs& args) {
+ExitCode RunIk(const GlobalOptions& global, const IkArgs& args) {
   const config::ArmConfig cfg = IkConfig(global, args);
   const std::vector<NamedTarget> targets = IkTargets(args);
   JointVector q0 = args.from_deg.empty() ? cfg.model.initial_q_rad : ToRad(args.from_deg);
@@ -265,7 +265,7 @@ int RunIk(const GlobalOptions& global, const IkArgs& args) {
     path_out.close();
     if (!path_out) throw std::runtime_error("ik: --path " + args.path_csv + ": write failed");
   }
-  return summary.converged == summary.targets ? kExitOk : kExitFailed;
+  return summary.converged == summary.targets ? ExitCode::kOk : ExitCode::kFailed;
 }
 
 }  // namespace

@@ -28,7 +28,7 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
-int RunMonteCarlo(const GlobalOptions& global, McArgs a) {
+ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   trial::CampaignConfig& c = a.campaign;
   c.arm_config = global.config_path;
   CampaignProgressBar bar(isatty(2));
@@ -46,9 +46,9 @@ int RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   if (a.json) std::cout << ReadText(c.out + "/summary.json");
   std::cerr << "results: " << c.out << "/routes.csv, " << c.out << "/trials.csv, " << c.out << "/summary.json, "
             << c.out << "/report.html\n";
-  if (o.report_incomplete.empty()) return kExitOk;
+  if (o.report_incomplete.empty()) return ExitCode::kOk;
   std::cerr << "mearm montecarlo: " << o.report_incomplete << "\n";
-  return kExitFailed;
+  return ExitCode::kFailed;
 }
 
 }  // namespace
@@ -76,9 +76,9 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
     *selected = [dir, &global] {
       const std::string incomplete = trial::WriteReport(*dir, global.LoadConfig());
       std::cerr << "report: " << *dir << "/report.html\n";
-      if (incomplete.empty()) return kExitOk;
+      if (incomplete.empty()) return ExitCode::kOk;
       std::cerr << "mearm report: " << incomplete << "\n";
-      return kExitFailed;
+      return ExitCode::kFailed;
     };
   });
 }

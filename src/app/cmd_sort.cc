@@ -87,21 +87,21 @@ class StartLine : public trial::TrialObserver {
   const trial::TrialConfig& c_;
 };
 
-int ReportTwin(std::ostream& log, const trial::TrialResult& r, const SortArgs& a, const trial::VideoObserver* video) {
+ExitCode ReportTwin(std::ostream& log, const trial::TrialResult& r, const SortArgs& a, const trial::VideoObserver* video) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "picked %d, placed %d of %d objects (%zu skipped) in %.1f s simulated, %.1f s wall\n",
                 r.twin.picked, r.twin.placed, r.twin.objects, r.sorting.skipped.size(), r.sim_s, r.wall_s);
   log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/trial.json";
   if (video) log << ", " << a.video << " (" << video->frames() << " frames)";
   log << "\n";
-  return r.Sorted() ? kExitOk : kExitFailed;
+  return r.Sorted() ? ExitCode::kOk : ExitCode::kFailed;
 }
 
-int ReportArm(std::ostream& log, const trial::TrialResult& r, const SortArgs& a, const trial::VideoObserver* video) {
+ExitCode ReportArm(std::ostream& log, const trial::TrialResult& r, const SortArgs& a, const trial::VideoObserver* video) {
   if (r.end == trial::TrialEnd::kEmergencyStop) log << "interrupted: ESTOP sent, the servos are off until the board is reset\n";
   if (r.end == trial::TrialEnd::kFailed) {
     std::cerr << "mearm: error: " << r.error << " (the trial so far: " << a.out << "/routes.csv, trial.json)\n";
-    return kExitFailed;
+    return ExitCode::kFailed;
   }
   if (r.replayed && r.replay_repeats > 0) {
     log << "camera: all " << *r.replayed << " recorded frames used; the last one was shown " << r.replay_repeats
@@ -115,7 +115,7 @@ int ReportArm(std::ostream& log, const trial::TrialResult& r, const SortArgs& a,
   log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/mirror.csv, " << a.out << "/trial.json";
   if (video && video->frames()) log << ", " << a.video << " (the twin mirroring the arm, " << video->frames() << " frames)";
   log << "\n";
-  return r.Sorted() ? kExitOk : kExitFailed;
+  return r.Sorted() ? ExitCode::kOk : ExitCode::kFailed;
 }
 
 // The trial's field a message begins with, as the option that sets it.
@@ -138,7 +138,7 @@ trial::TrialInputs LoadInputs(const trial::TrialConfig& config) {
   }
 }
 
-int RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App& cmd) {
+ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App& cmd) {
   const trial::TrialConfig config = ResolveConfig(global, a, cmd);
   const trial::TrialInputs inputs = LoadInputs(config);
   std::unique_ptr<trial::VideoObserver> video;

@@ -59,7 +59,7 @@ void WriteImage(const std::string& path, const cv::Mat& image, const char* what)
   if (!ok) throw UsageError(std::string(what) + " " + path + ": cannot write the image (check the folder and the extension)");
 }
 
-int RunRender(const GlobalOptions& global, const RenderArgs& a) {
+ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   if (a.out.empty()) throw UsageError("render: --out FRAME.png is required");
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
@@ -95,7 +95,7 @@ int RunRender(const GlobalOptions& global, const RenderArgs& a) {
   }
   std::cout << "rendered " << renderer.width() << "x" << renderer.height() << " (" << sim::OffscreenRenderer::Backend()
             << ") -> " << a.out << "\n";
-  return kExitOk;
+  return ExitCode::kOk;
 }
 
 // The objects of a layout JSON or a `render --truth` file: each one's colour
@@ -139,7 +139,7 @@ Json CompareJson(const Json& objects, const std::vector<vision::TablePoint>& tru
           {"worst_error_cm", c.worst_error_cm}};
 }
 
-int RunDetect(const DetectArgs& a) {
+ExitCode RunDetect(const DetectArgs& a) {
   if (!std::filesystem::exists(a.image)) throw UsageError(a.image + ": no such image file");
   cv::Mat frame;
   try {
@@ -192,7 +192,7 @@ int RunDetect(const DetectArgs& a) {
                   truth["extra"].get<int>(), truth["rms_error_cm"].get<double>(), truth["worst_error_cm"].get<double>());
     }
   }
-  return kExitOk;
+  return ExitCode::kOk;
 }
 
 }  // namespace

@@ -15,23 +15,29 @@
 
 namespace mearm::backend {
 
-/// Servo order, as the paper numbers them.
-enum ServoIndex : int {
+/// The servos, in the order the paper numbers them.
+enum class Servo : int {
   kBase = 0,          ///< θ1
   kShoulder = 1,      ///< θ2
   kElbow = 2,         ///< θ3
   kGripperPitch = 3,  ///< servo 4: +30° travel, −60° grip
   kGripper = 4,       ///< servo 5: 60° open, 0° closed
-  kServoCount = 5,
 };
+inline constexpr int kServoCount = 5;
+/// A servo's place in a five-element array.
+constexpr std::size_t Index(Servo s) { return static_cast<std::size_t>(s); }
 
 /// The servos' names in files and options.
 inline constexpr std::array<const char*, kServoCount> kServoNames = {"base", "shoulder", "elbow", "gripper_pitch",
                                                                      "gripper"};
 
 /// Five servo targets or positions in degrees: θ1..θ3 as DH joint angles,
-/// then the gripper pitch and the gripper opening.
-using ServoDegrees = std::array<double, kServoCount>;
+/// then the gripper pitch and the gripper opening; indexed by Servo (or 0..4).
+struct ServoDegrees : std::array<double, kServoCount> {
+  using std::array<double, kServoCount>::operator[];
+  double& operator[](Servo s) { return (*this)[Index(s)]; }
+  const double& operator[](Servo s) const { return (*this)[Index(s)]; }
+};
 
 /// A backend that cannot do what was asked (no port, no firmware, not armed).
 class BackendError : public std::runtime_error {

@@ -259,7 +259,7 @@ void SortingController::ApplyJog(const Jog& jog) {
 }
 
 void SortingController::JogServo(const Jog& jog) {
-  const int i = jog.servo;
+  const int i = static_cast<int>(backend::Index(jog.servo));
   if (i < 0 || i >= backend::kServoCount || !std::isfinite(jog.delta_deg)) {
     Notice("jog refused: no such servo, or a step that is not a number");
     return;
@@ -275,9 +275,10 @@ void SortingController::JogServo(const Jog& jog) {
     }
     q_ = q;
   } else {
-    double& deg = i == backend::kGripperPitch ? pitch_deg_ : gripper_deg_;
-    const double lo = i == backend::kGripperPitch ? options_.pitch_min_deg : options_.gripper_min_deg;
-    const double hi = i == backend::kGripperPitch ? options_.pitch_max_deg : options_.gripper_max_deg;
+    const bool pitch = jog.servo == backend::Servo::kGripperPitch;
+    double& deg = pitch ? pitch_deg_ : gripper_deg_;
+    const double lo = pitch ? options_.pitch_min_deg : options_.gripper_min_deg;
+    const double hi = pitch ? options_.pitch_max_deg : options_.gripper_max_deg;
     if (deg + jog.delta_deg < lo || deg + jog.delta_deg > hi) {
       Notice(Format("jog refused: servo %d would be at %.1f deg, beyond its travel [%.0f, %.0f] deg", i + 1,
                     deg + jog.delta_deg, lo, hi));

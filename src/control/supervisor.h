@@ -25,7 +25,7 @@ namespace mearm::control {
 struct Jog {
   enum class Kind { kServo, kEndEffector };
   Kind kind = Kind::kServo;
-  backend::ServoIndex servo = backend::kBase;          ///< kServo
+  backend::Servo servo = backend::Servo::kBase;          ///< kServo
   double delta_deg = 0.0;                              ///< kServo
   Eigen::Vector3d delta_B_cm = Eigen::Vector3d::Zero();  ///< kEndEffector: Δs in B
 };

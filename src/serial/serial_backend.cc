@@ -31,11 +31,11 @@ void JointCalibration::Validate() const {
 
 std::array<JointCalibration, backend::kServoCount> DefaultCalibration() {
   std::array<JointCalibration, backend::kServoCount> c;
-  c[backend::kBase].center_deg = 90;
-  c[backend::kShoulder].center_deg = 90;
-  c[backend::kElbow].center_deg = -90;
-  c[backend::kGripperPitch].center_deg = 0;
-  c[backend::kGripper].center_deg = 30;
+  c[backend::Index(backend::Servo::kBase)].center_deg = 90;
+  c[backend::Index(backend::Servo::kShoulder)].center_deg = 90;
+  c[backend::Index(backend::Servo::kElbow)].center_deg = -90;
+  c[backend::Index(backend::Servo::kGripperPitch)].center_deg = 0;
+  c[backend::Index(backend::Servo::kGripper)].center_deg = 30;
   return c;
 }
 

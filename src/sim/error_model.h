@@ -90,7 +90,7 @@ struct ErrorModel {
 /// One trial's errors, drawn from its seed.
 struct ErrorDraw {
   std::uint64_t seed = 0;
-  std::array<double, backend::kServoCount> joint_offset_deg{};
+  backend::ServoDegrees joint_offset_deg{};
   std::array<double, 5> link_delta_cm{};  ///< d1, a1, a2, a3, a4: true minus table
   Eigen::Vector3d camera_offset_cm = Eigen::Vector3d::Zero();   ///< calibration minus truth, base frame
   Eigen::Vector3d camera_rotation_deg = Eigen::Vector3d::Zero();  ///< calibration's extra rotation (camera x, y, z)

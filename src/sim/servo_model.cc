@@ -64,8 +64,8 @@ std::array<ServoParams, backend::kServoCount> NominalServos(const kinematics::Ar
     s[i].max_deg = kinematics::RadToDeg(arm.joint_limits_rad[i].hi);
     s[i].max_speed_deg_s = 400.0;  // RDS3135: about 0.15 s per 60° at 6 V
   }
-  s[backend::kGripperPitch] = {-70.0, 40.0, 353.0, 0.0, 0.0, 0.0};  // MG996R: 0.17 s per 60°
-  s[backend::kGripper] = {0.0, 60.0, 353.0, 0.0, 0.0, 0.0};
+  s[backend::Index(backend::Servo::kGripperPitch)] = {-70.0, 40.0, 353.0, 0.0, 0.0, 0.0};  // MG996R: 0.17 s per 60°
+  s[backend::Index(backend::Servo::kGripper)] = {0.0, 60.0, 353.0, 0.0, 0.0, 0.0};
   return s;
 }
 

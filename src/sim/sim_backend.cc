@@ -15,9 +15,9 @@ double GripperHalfGapMToDeg(double half_gap_m) { return kOpenDeg * half_gap_m / 
 
 ArmPose PoseFromServoDegrees(const backend::ServoDegrees& deg) {
   ArmPose pose;
-  pose.q_rad = {deg[backend::kBase] * kDegToRad, deg[backend::kShoulder] * kDegToRad, deg[backend::kElbow] * kDegToRad};
-  pose.gripper_pitch_rad = deg[backend::kGripperPitch] * kDegToRad;
-  pose.finger_half_gap_m = GripperDegToHalfGapM(deg[backend::kGripper]);
+  pose.q_rad = {deg[backend::Servo::kBase] * kDegToRad, deg[backend::Servo::kShoulder] * kDegToRad, deg[backend::Servo::kElbow] * kDegToRad};
+  pose.gripper_pitch_rad = deg[backend::Servo::kGripperPitch] * kDegToRad;
+  pose.finger_half_gap_m = GripperDegToHalfGapM(deg[backend::Servo::kGripper]);
   return pose;
 }
 
@@ -86,8 +86,8 @@ backend::ServoReadback SimBackend::Read() const {
   r.commanded_deg = servos_.target();
   const Eigen::Vector4d q = twin_->ArmJointsRad();
   for (int i = 0; i < 3; ++i) r.measured_deg[i] = q[i] / kDegToRad;
-  r.measured_deg[backend::kGripperPitch] = twin_->GripperPitchRad() / kDegToRad;
-  r.measured_deg[backend::kGripper] = GripperHalfGapMToDeg(twin_->FingerHalfGapM());
+  r.measured_deg[backend::Servo::kGripperPitch] = twin_->GripperPitchRad() / kDegToRad;
+  r.measured_deg[backend::Servo::kGripper] = GripperHalfGapMToDeg(twin_->FingerHalfGapM());
   for (int i = 0; i < backend::kServoCount; ++i) r.measured_deg[i] -= offset_deg_[i];
   r.time_s = twin_->time_s();
   return r;

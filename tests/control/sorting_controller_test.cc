@@ -39,7 +39,7 @@ class RecordingBackend : public backend::ArmBackend {
   bool armed() const override { return armed_; }
   backend::ServoDegrees Send(const backend::ServoDegrees& t) override {
     if (!armed_) throw backend::BackendError("not armed");
-    if (t[backend::kGripper] < 45 && last[backend::kGripper] >= 45 && t[backend::kGripperPitch] < -50) {
+    if (t[backend::Servo::kGripper] < 45 && last[backend::Servo::kGripper] >= 45 && t[backend::Servo::kGripperPitch] < -50) {
       const kinematics::JointVector q(kinematics::DegToRad(t[0]), kinematics::DegToRad(t[1]), kinematics::DegToRad(t[2]));
       const Eigen::Vector3d s = kinematics::EndEffectorPosition(kinematics::PaperArm(), q);
       for (FakeObject& o : *world_) {
@@ -186,13 +186,13 @@ TEST(SortingController, StreamsOneIkIterationPerControlPeriod) {
   EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05, 1e-9);
   // During the route the gripper arm stays up and the gripper open.
   for (int k = 0; k < pick.iterations; ++k) {
-    EXPECT_EQ(rig.backend.sends[k][backend::kGripperPitch], 30);
-    EXPECT_EQ(rig.backend.sends[k][backend::kGripper], 60);
+    EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripperPitch], 30);
+    EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripper], 60);
   }
   // Then: lower, close, lift.
-  EXPECT_EQ(rig.backend.sends[pick.iterations][backend::kGripperPitch], -60);
-  EXPECT_EQ(rig.backend.sends[pick.iterations + 1][backend::kGripper], 30);
-  EXPECT_EQ(rig.backend.sends[pick.iterations + 2][backend::kGripperPitch], 30);
+  EXPECT_EQ(rig.backend.sends[pick.iterations][backend::Servo::kGripperPitch], -60);
+  EXPECT_EQ(rig.backend.sends[pick.iterations + 1][backend::Servo::kGripper], 30);
+  EXPECT_EQ(rig.backend.sends[pick.iterations + 2][backend::Servo::kGripperPitch], 30);
 }
 
 TEST(SortingController, SkipsAnUnreachableObjectWithItsReason) {
@@ -308,8 +308,8 @@ TEST(SortingController, AJogWhilePausedMovesOneServoWithinItsLimits) {
   };
   s.on_paused = [](Scripted& self, bool on) {
     if (!on) return;
-    self.supervisor.RequestJog({Jog::Kind::kServo, backend::kShoulder, 200.0, {}});  // beyond θ2's limit
-    self.supervisor.RequestJog({Jog::Kind::kServo, backend::kBase, 5.0, {}});
+    self.supervisor.RequestJog({Jog::Kind::kServo, backend::Servo::kShoulder, 200.0, {}});  // beyond θ2's limit
+    self.supervisor.RequestJog({Jog::Kind::kServo, backend::Servo::kBase, 5.0, {}});
   };
   const SortingResult r = rig.Run({}, &s, &s.supervisor);
   EXPECT_EQ(r.end, EndReason::kDone);
@@ -322,7 +322,7 @@ TEST(SortingController, AJogWhilePausedMovesOneServoWithinItsLimits) {
   const kinematics::JointVector q_bin =
       kinematics::SolveIk(rig.arm, SortingOptions{}.bins_cm.at("red"), rig.arm.initial_q_rad, {}).q_rad;
   for (const backend::ServoDegrees& d : rig.backend.sends) {
-    jog_sent |= std::abs(d[0] - (kinematics::RadToDeg(q_bin[0]) + 5.0)) < 0.2 && d[backend::kGripperPitch] == 30;
+    jog_sent |= std::abs(d[0] - (kinematics::RadToDeg(q_bin[0]) + 5.0)) < 0.2 && d[backend::Servo::kGripperPitch] == 30;
   }
   EXPECT_TRUE(jog_sent);
 }
@@ -338,7 +338,7 @@ TEST(SortingController, AJogInTheMiddleOfARouteIsFollowedByANewPlan) {
     if (it.route->step == Step::kPlace && it.index == 10 && self.jog_answers == 0) self.supervisor.Pause();
   };
   s.on_paused = [](Scripted& self, bool on) {
-    if (on) self.supervisor.RequestJog({Jog::Kind::kEndEffector, backend::kBase, 0.0, {0.0, 0.0, 2.0}});
+    if (on) self.supervisor.RequestJog({Jog::Kind::kEndEffector, backend::Servo::kBase, 0.0, {0.0, 0.0, 2.0}});
   };
   const SortingResult r = rig.Run({}, &s, &s.supervisor);
   ASSERT_EQ(r.routes.size(), 2u);
@@ -359,7 +359,7 @@ TEST(SortingController, AJogDuringAPickDetectsAgain) {
     if (it.route->step == Step::kPick && it.index == 10 && self.frames == 1) self.supervisor.Pause();
   };
   s.on_paused = [](Scripted& self, bool on) {
-    if (on) self.supervisor.RequestJog({Jog::Kind::kEndEffector, backend::kBase, 0.0, {1.0, 0.0, 0.0}});
+    if (on) self.supervisor.RequestJog({Jog::Kind::kEndEffector, backend::Servo::kBase, 0.0, {1.0, 0.0, 0.0}});
   };
   SortingOptions o;
   o.max_attempts = 1;

@@ -87,8 +87,8 @@ TEST(ServoCalibration, ShippedFileIsTheDefaultCalibration) {
     EXPECT_EQ(shipped[i].direction, d[i].direction) << i;
   }
   // The initial pose's elbow, −132°: 1500 − 10 · 42 = 1080 µs, and back.
-  EXPECT_DOUBLE_EQ(shipped[backend::kElbow].ToUs(-132), 1080);
-  EXPECT_DOUBLE_EQ(shipped[backend::kElbow].ToDeg(1080), -132);
+  EXPECT_DOUBLE_EQ(shipped[backend::Index(backend::Servo::kElbow)].ToUs(-132), 1080);
+  EXPECT_DOUBLE_EQ(shipped[backend::Index(backend::Servo::kElbow)].ToDeg(1080), -132);
   serial::JointCalibration reversed = shipped[0];
   reversed.direction = -1;
   EXPECT_DOUBLE_EQ(reversed.ToUs(100), 1400);
@@ -135,8 +135,8 @@ TEST(ServoConfigFile, ShippedNominalProfileEqualsTheBuiltInNominalServos) {
     EXPECT_EQ(shipped[i].backlash_deg, 0.0);
   }
   const auto arduino = LoadServoProfile(ShippedServoConfigPath(), "arduino");
-  EXPECT_DOUBLE_EQ(arduino[backend::kBase].resolution_deg, 1.0);
-  EXPECT_DOUBLE_EQ(arduino[backend::kElbow].deadband_deg, 0.4);
+  EXPECT_DOUBLE_EQ(arduino[backend::Index(backend::Servo::kBase)].resolution_deg, 1.0);
+  EXPECT_DOUBLE_EQ(arduino[backend::Index(backend::Servo::kElbow)].deadband_deg, 0.4);
 }
 
 TEST(ServoConfigFile, ErrorsNameTheProfileServoAndField) {

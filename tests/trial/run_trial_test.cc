@@ -149,7 +149,7 @@ TEST(RunTrial, AJogWhilePausedMovesTheTwinAndTheTrialGoesOn) {
   l.on_route = [&](const RouteRecord& rec) {
     if (!rec.is_pick() || once) return;
     once = true;
-    controls.supervisor.RequestJog({control::Jog::Kind::kEndEffector, backend::kBase, 0.0, {0.0, 0.0, 3.0}});
+    controls.supervisor.RequestJog({control::Jog::Kind::kEndEffector, backend::Servo::kBase, 0.0, {0.0, 0.0, 3.0}});
     controls.supervisor.Pause();
   };
   std::thread resumer([&] {
