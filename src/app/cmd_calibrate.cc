@@ -51,7 +51,7 @@ ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
 #ifdef MEARM_HAVE_HIL
     twin = sim::LoadLayoutScene(sim::Layout{}, "calibrate");
     sim::ArmPose p = sim::HomePose(cfg.model);
-    for (int i = 0; i < 3; ++i) p.q_rad[i] = hold[i] * kinematics::kPi / 180;
+    for (int i = 0; i < 3; ++i) p.q_rad[i] = DegToRad(hold[i]);
     twin->SetArmPose(p);
     auto hil = std::make_unique<hil::HilBackend>(hil::DefaultFirmwareElf(), twin.get(), servos, cal);
     twin_servos = hil->rig().twin_backend();

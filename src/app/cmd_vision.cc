@@ -71,7 +71,7 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   std::unique_ptr<sim::Twin> twin = trial::LoadCell(cell, cfg.model, &scene_name);
   sim::ArmPose pose = sim::HomePose(cfg.model);
   if (!a.pose_deg.empty()) {
-    pose.q_rad = Eigen::Vector3d(a.pose_deg[0], a.pose_deg[1], a.pose_deg[2]) * (kinematics::kPi / 180.0);
+    pose.q_rad = Eigen::Vector3d(DegToRad(a.pose_deg[0]), DegToRad(a.pose_deg[1]), DegToRad(a.pose_deg[2]));
   }
   twin->SetArmPose(pose);
   const int w = twin->model()->vis.global.offwidth, h = twin->model()->vis.global.offheight;

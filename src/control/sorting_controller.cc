@@ -47,8 +47,7 @@ SortingController::SortingController(backend::ArmBackend& arm, backend::FrameSou
 }
 
 backend::ServoDegrees SortingController::Servos() const {
-  constexpr double kRadToDeg = 180.0 / kinematics::kPi;
-  return {q_[0] * kRadToDeg, q_[1] * kRadToDeg, q_[2] * kRadToDeg, pitch_deg_, gripper_deg_};
+  return {RadToDeg(q_[0]), RadToDeg(q_[1]), RadToDeg(q_[2]), pitch_deg_, gripper_deg_};
 }
 
 SortingResult SortingController::Run(SortingObserver* observer, Supervisor* supervisor) {

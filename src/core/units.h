@@ -11,6 +11,6 @@ inline constexpr double kPi = 3.14159265358979323846;
 constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
 constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
 constexpr double MToCm(double m) { return m * 100.0; }
-constexpr double CmToM(double cm) { return cm * 0.01; }
+constexpr double CmToM(double cm) { return cm / 100.0; }
 
 }  // namespace mearm

@@ -12,11 +12,14 @@
 
 #include <Eigen/Core>
 
+#include "core/units.h"
+
 namespace mearm::kinematics {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
-constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
+// The conversions of core/units.h, also as kinematics:: names.
+using ::mearm::DegToRad;
+using ::mearm::kPi;
+using ::mearm::RadToDeg;
 
 /// Joint angles of the three actuated joints θ1..θ3, in rad.
 using JointVector = Eigen::Vector3d;

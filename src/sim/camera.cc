@@ -1,5 +1,7 @@
 #include "sim/camera.h"
 
+#include "core/units.h"
+
 #include <cmath>
 
 #include "sim/twin.h"
@@ -12,7 +14,7 @@ vision::PinholeCamera CameraFromModel(const mjModel* model, const mjData* data, 
   if (id < 0) throw SimError("the scene has no camera '" + camera + "'");
   const mjtNum* p = data->cam_xpos + 3 * id;
   const mjtNum* R = data->cam_xmat + 9 * id;  // MuJoCo camera: x right, y up, looks along −z
-  vision::PinholeCamera c = vision::OverheadCamera(Eigen::Vector3d(p[0], p[1], p[2]) * 100.0, model->cam_fovy[id],
+  vision::PinholeCamera c = vision::OverheadCamera(Eigen::Vector3d(MToCm(p[0]), MToCm(p[1]), MToCm(p[2])), model->cam_fovy[id],
                                                    width_px, height_px);
   Eigen::Matrix3d R_BM;
   R_BM << R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8];

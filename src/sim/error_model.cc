@@ -1,5 +1,7 @@
 #include "sim/error_model.h"
 
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -98,8 +100,7 @@ kinematics::ArmModel BelievedArm(const kinematics::ArmModel& truth, const ErrorD
 
 vision::PinholeCamera BelievedCamera(const vision::PinholeCamera& truth, const ErrorDraw& draw) {
   vision::PinholeCamera c = truth;
-  constexpr double kDeg = 3.14159265358979323846 / 180.0;
-  const Eigen::Vector3d r = draw.camera_rotation_deg * kDeg;
+  const Eigen::Vector3d r = draw.camera_rotation_deg.unaryExpr([](double deg) { return DegToRad(deg); });
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
                              Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
                              Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))

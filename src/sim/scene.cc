@@ -1,5 +1,7 @@
 #include "sim/scene.h"
 
+#include "core/units.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -137,7 +139,7 @@ std::string SceneXml(const Layout& layout) {
     const LayoutObject& o = layout.objects[i];
     char name[32];
     std::snprintf(name, sizeof name, "obj%02zu_%s", i, o.color.c_str());
-    x << "    <body name=\"" << name << "\" pos=\"" << o.x_cm / 100.0 << " " << o.y_cm / 100.0
+    x << "    <body name=\"" << name << "\" pos=\"" << CmToM(o.x_cm) << " " << CmToM(o.y_cm)
       << " 0.005\" childclass=\"cell\">\n"
       << "      <joint type=\"free\"/>\n"
       << "      <geom class=\"object\" material=\"" << o.color << "\"/>\n"

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/units.h"
+
 namespace mearm::sim {
 
 namespace {
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr double kOpenHalfGapM = 0.014, kOpenDeg = 60.0;
 }  // namespace
 
@@ -15,8 +16,9 @@ double GripperHalfGapMToDeg(double half_gap_m) { return kOpenDeg * half_gap_m / 
 
 ArmPose PoseFromServoDegrees(const backend::ServoDegrees& deg) {
   ArmPose pose;
-  pose.q_rad = {deg[backend::Servo::kBase] * kDegToRad, deg[backend::Servo::kShoulder] * kDegToRad, deg[backend::Servo::kElbow] * kDegToRad};
-  pose.gripper_pitch_rad = deg[backend::Servo::kGripperPitch] * kDegToRad;
+  pose.q_rad = {DegToRad(deg[backend::Servo::kBase]), DegToRad(deg[backend::Servo::kShoulder]),
+                DegToRad(deg[backend::Servo::kElbow])};
+  pose.gripper_pitch_rad = DegToRad(deg[backend::Servo::kGripperPitch]);
   pose.finger_half_gap_m = GripperDegToHalfGapM(deg[backend::Servo::kGripper]);
   return pose;
 }
@@ -24,7 +26,7 @@ ArmPose PoseFromServoDegrees(const backend::ServoDegrees& deg) {
 ArmPose HomePose(const kinematics::ArmModel& arm) {
   ArmPose p;
   p.q_rad = arm.initial_q_rad;
-  p.gripper_pitch_rad = 30.0 * kDegToRad;
+  p.gripper_pitch_rad = DegToRad(30.0);
   p.finger_half_gap_m = GripperDegToHalfGapM(60.0);
   return p;
 }
@@ -85,8 +87,8 @@ backend::ServoReadback SimBackend::Read() const {
   backend::ServoReadback r;
   r.commanded_deg = servos_.target();
   const Eigen::Vector4d q = twin_->ArmJointsRad();
-  for (int i = 0; i < 3; ++i) r.measured_deg[i] = q[i] / kDegToRad;
-  r.measured_deg[backend::Servo::kGripperPitch] = twin_->GripperPitchRad() / kDegToRad;
+  for (int i = 0; i < 3; ++i) r.measured_deg[i] = RadToDeg(q[i]);
+  r.measured_deg[backend::Servo::kGripperPitch] = RadToDeg(twin_->GripperPitchRad());
   r.measured_deg[backend::Servo::kGripper] = GripperHalfGapMToDeg(twin_->FingerHalfGapM());
   for (int i = 0; i < backend::kServoCount; ++i) r.measured_deg[i] -= offset_deg_[i];
   r.time_s = twin_->time_s();

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "core/units.h"
+
 namespace mearm::sim {
 
 namespace {
@@ -137,7 +139,7 @@ Eigen::Vector3d Twin::SitePositionCm(const std::string& site) const {
   const int id = mj_name2id(model_.get(), mjOBJ_SITE, site.c_str());
   if (id < 0) throw SimError("the model has no site '" + site + "'");
   const mjtNum* p = data_->site_xpos + 3 * id;
-  return Eigen::Vector3d(p[0], p[1], p[2]) * 100.0;
+  return Eigen::Vector3d(MToCm(p[0]), MToCm(p[1]), MToCm(p[2]));
 }
 
 Eigen::Vector4d Twin::ArmJointsRad() const {
@@ -160,7 +162,7 @@ std::vector<ObjectState> Twin::Objects() const {
     o.color = us == std::string::npos ? "" : n.substr(us + 1);
     o.body_id = b;
     const mjtNum* p = data_->xpos + 3 * b;
-    o.p_B_cm = Eigen::Vector3d(p[0], p[1], p[2]) * 100.0;
+    o.p_B_cm = Eigen::Vector3d(MToCm(p[0]), MToCm(p[1]), MToCm(p[2]));
     out.push_back(o);
   }
   return out;

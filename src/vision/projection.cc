@@ -1,5 +1,7 @@
 #include "vision/projection.h"
 
+#include "core/units.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -70,7 +72,7 @@ PinholeCamera OverheadCamera(const Eigen::Vector3d& position_cm, double fovy_deg
   PinholeCamera c;
   c.width_px = width_px;
   c.height_px = height_px;
-  c.fy_px = 0.5 * height_px / std::tan(0.5 * fovy_deg * M_PI / 180.0);
+  c.fy_px = 0.5 * height_px / std::tan(0.5 * DegToRad(fovy_deg));
   c.fx_px = c.fy_px;
   // Pixel (0, 0)'s centre at (0, 0): the optical axis passes the image centre.
   c.cx_px = 0.5 * width_px - 0.5;
