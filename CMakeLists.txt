@@ -35,3 +35,8 @@ endif()
 if(MEARM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The layering of the README's Layout section, checked now; and a test that
+# nothing below the app includes the app's headers.
+include(MearmLayering)
+mearm_check_layering()

@@ -27,3 +27,6 @@ add_subdirectory(protocol)
 add_subdirectory(firmware)
 add_subdirectory(capture)
 add_subdirectory(trial)
+
+# The layering in the sources (the link-level check runs when CMake configures).
+add_test(NAME layering.includes COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_includes.sh)

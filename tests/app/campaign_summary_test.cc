@@ -164,6 +164,14 @@ TEST(CampaignSummary, SameSeedGivesIdenticalFilesWhateverTheJobsAndItsSummaryRec
   EXPECT_EQ(s["profile"], "paper");  // the default: every error source on, pixel noise included
   EXPECT_EQ(s["error_pdf"]["bin_cm"], 0.05);
   EXPECT_EQ(Json::parse(ReadFile(two + "/summary.json")), s);
+  // In a log (stderr not a terminal) progress is a line every 10%, not a line a trial.
+  int progress_lines = 0;
+  for (std::size_t at = r.err.find(" trials  "); at != std::string::npos; at = r.err.find(" trials  ", at + 1)) {
+    ++progress_lines;
+  }
+  EXPECT_GE(progress_lines, 1) << r.err;
+  EXPECT_LE(progress_lines, 2) << r.err;  // 1 of 2, 2 of 2
+  EXPECT_EQ(r.err.find('\r'), std::string::npos);  // no redrawing outside a terminal
   const Recount c = CountRoutes(ReadCsv(two + "/routes.csv"));
   EXPECT_GE(c.routes, 44);  // 12 picks and 12 places a trial, less anything lost, more for retries
   EXPECT_EQ(c.first_picks.at("total").first, 24);  // every object's first pick

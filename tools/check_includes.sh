@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# The layering of the README's Layout section, in the sources: nothing below
+# the app includes the app's headers; kinematics, stats and protocol include
+# neither MuJoCo nor OpenCV; vision includes no MuJoCo; config no MuJoCo and
+# no serial code. Prints each offending line; exit 1 if there is one.
+set -u
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+bad=0
+check() {  # $1 = folders, $2 = pattern, $3 = why
+  local hits
+  hits=$(grep -rnE --include='*.cc' --include='*.h' --include='*.c' "$2" $1 2>/dev/null)
+  if [ -n "$hits" ]; then
+    echo "layering: $3:"
+    echo "$hits"
+    bad=1
+  fi
+}
+below_app=$(ls -d src/*/ | grep -v '^src/app/$')
+check "$below_app" '#include "app/' "only the app includes the app"
+check "src/kinematics src/stats src/protocol" '#include [<"](mujoco|opencv2)/' "kinematics, stats and protocol use neither MuJoCo nor OpenCV"
+check "src/vision" '#include [<"](mujoco/|sim/)' "vision uses no MuJoCo"
+check "src/config" '#include [<"](mujoco/|sim/|serial/|hil/)' "config uses no MuJoCo and no serial code"
+exit $bad
