@@ -91,7 +91,7 @@ void SortingController::SortObjects() {
     const Target next = SelectNext(found);
     if (!next.detection) return;
     const std::string& color = next.detection->color;
-    const auto bin = options_.bins_cm.find(color);
+    const auto bin = next.detection->color_id ? options_.bins_cm.find(*next.detection->color_id) : options_.bins_cm.end();
     if (bin == options_.bins_cm.end()) {
       Skipped({color, next.xy_cm, "no bin for colour '" + color + "'"});
       continue;
@@ -129,10 +129,10 @@ SortingController::Target SortingController::SelectNext(const std::vector<vision
   }
   if (best.detection) return best;
   // The next object: first colour in the order, then the detector's order.
-  for (const std::string& color : options_.color_order) {
+  for (const vision::Color color : options_.color_order) {
     for (const vision::Detection& d : found) {
       Eigen::Vector2d xy;
-      if (d.color != color || !projector_(d.u_px, d.v_px, &xy) || WasSkipped(color, xy)) continue;
+      if (d.color_id != color || !projector_(d.u_px, d.v_px, &xy) || WasSkipped(d.color, xy)) continue;
       return {&d, xy};
     }
   }

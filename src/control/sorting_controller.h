@@ -31,10 +31,12 @@ namespace mearm::control {
 inline constexpr double kSameObjectCm = 1.5;
 
 struct SortingOptions {
-  std::vector<std::string> color_order = {"red", "green", "blue"};
+  /// The order objects are sorted in (the paper: red first, then green, blue).
+  std::vector<vision::Color> color_order = {vision::Color::kRed, vision::Color::kGreen, vision::Color::kBlue};
   /// Placement positions of `s` per colour (paper Table 2), cm, base frame.
-  std::map<std::string, Eigen::Vector3d> bins_cm = {
-      {"red", {-20, 35, 20}}, {"green", {-20, 45, 20}}, {"blue", {-20, 55, 20}}};
+  std::map<vision::Color, Eigen::Vector3d> bins_cm = {{vision::Color::kRed, {-20, 35, 20}},
+                                                      {vision::Color::kGreen, {-20, 45, 20}},
+                                                      {vision::Color::kBlue, {-20, 55, 20}}};
   double pick_height_cm = 12.73;     ///< z of `s` when gripping (grip point 1.5 cm up)
   double object_height_cm = 1.0;     ///< for the pixel → table projection
   double control_period_s = 0.072;   ///< one PD-PIJ iteration per period (paper: 72 ms)

@@ -67,7 +67,8 @@ TwinSummary PhysicsJudge::Finish(const control::SortingOptions& options) {
   s.objects = static_cast<int>(objects.size());
   s.skipped = skipped_;
   auto in_its_bin = [&](const sim::ObjectState& o) {
-    const auto bin = options.bins_cm.find(o.color);
+    const std::optional<vision::Color> color = vision::ParseColor(o.color);
+    const auto bin = color ? options.bins_cm.find(*color) : options.bins_cm.end();
     return bin != options.bins_cm.end() && std::abs(o.p_B_cm.x() - bin->second.x()) <= bin_half_cm_ &&
            std::abs(o.p_B_cm.y() - bin->second.y()) <= bin_half_cm_ && o.p_B_cm.z() < 3.0;
   };

@@ -79,7 +79,8 @@ Json SummaryJson(const stats::Summary& s) {
 }  // namespace
 
 std::vector<std::string> SummaryColors() {
-  std::vector<std::string> colors = control::SortingOptions{}.color_order;
+  std::vector<std::string> colors;
+  for (const vision::Color c : control::SortingOptions{}.color_order) colors.emplace_back(vision::ToString(c));
   colors.push_back("total");
   return colors;
 }

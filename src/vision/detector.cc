@@ -325,6 +325,7 @@ std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
       Detection d;
       d.class_index = s.cls - 1;
       d.color = profile_.classes[d.class_index].name;
+      d.color_id = ParseColor(d.color);
       d.area_px = static_cast<int>(s.area);
       d.u_px = s.sum_u / static_cast<double>(s.area);
       d.v_px = s.sum_v / static_cast<double>(s.area);
@@ -366,6 +367,7 @@ std::vector<Detection> DetectPlainOpenCV(const cv::Mat& bgr, const DetectionProf
       Detection d;
       d.class_index = static_cast<int>(k);
       d.color = c.name;
+      d.color_id = ParseColor(c.name);
       d.area_px = area;
       d.u_px = centroids.at<double>(i, 0) + roi.x;
       d.v_px = centroids.at<double>(i, 1) + roi.y;

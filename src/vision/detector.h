@@ -5,17 +5,20 @@
 /// Pixel coordinates: u right, v down, pixel (0, 0)'s centre at (0, 0).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "vision/color.h"
 #include "vision/color_profile.h"
 
 namespace mearm::vision {
 
 struct Detection {
-  std::string color;
+  std::string color;                ///< the class's name
+  std::optional<Color> color_id;    ///< the colour it names (none: a class no bin takes)
   int class_index = 0;  ///< index into DetectionProfile::classes
   double u_px = 0.0;    ///< centroid
   double v_px = 0.0;

@@ -157,7 +157,7 @@ TEST(SortingController, RedThenGreenThenBlueWithDetectionAfterEveryObject) {
     EXPECT_EQ(r.routes[2 * k + 1].step, Step::kPlace);
     EXPECT_EQ(r.routes[2 * k].color, colors[k]) << "object " << k;
     EXPECT_EQ(r.routes[2 * k + 1].color, colors[k]);
-    EXPECT_EQ(r.routes[2 * k + 1].target_cm, SortingOptions{}.bins_cm.at(colors[k]));
+    EXPECT_EQ(r.routes[2 * k + 1].target_cm, SortingOptions{}.bins_cm.at(*vision::ParseColor(colors[k])));
     EXPECT_NEAR(r.routes[2 * k].target_cm.z(), 12.73, 1e-12);
   }
   EXPECT_EQ(rig.camera.captures, 6);  // once per object, and once to see the table empty
@@ -320,7 +320,7 @@ TEST(SortingController, AJogWhilePausedMovesOneServoWithinItsLimits) {
   // The jog was sent: the base 5 degrees on from where the place ended.
   bool jog_sent = false;
   const kinematics::JointVector q_bin =
-      kinematics::SolveIk(rig.arm, SortingOptions{}.bins_cm.at("red"), rig.arm.initial_q_rad, {}).q_rad;
+      kinematics::SolveIk(rig.arm, SortingOptions{}.bins_cm.at(vision::Color::kRed), rig.arm.initial_q_rad, {}).q_rad;
   for (const backend::ServoDegrees& d : rig.backend.sends) {
     jog_sent |= std::abs(d[0] - (kinematics::RadToDeg(q_bin[0]) + 5.0)) < 0.2 && d[backend::Servo::kGripperPitch] == 30;
   }
