@@ -15,6 +15,72 @@ vision::PinholeCamera ShippedOverheadCamera(int width_px, int height_px) {
   return vision::OverheadCamera({-0.5, 44.0, 52.0}, 32.2, width_px, height_px);
 }
 
+namespace {
+
+void RegisterCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected) {
+  RegisterKinematicsCommands(app, global, selected);
+  RegisterVisionCommands(app, global, selected);
+  RegisterSortCommands(app, global, selected);
+  RegisterMonteCarloCommands(app, global, selected);
+  RegisterCalibrateCommands(app, global, selected);
+  RegisterCameraCalibrationCommands(app, global, selected);
+  RegisterBoardCommands(app, global, selected);
+}
+
+// The first bare word names the command: true (and one line said) when it is not one.
+bool UnknownCommand(CLI::App& app, int argc, const char* const* argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--config") {
+      ++i;
+      continue;
+    }
+    if (arg.empty() || arg[0] == '-') continue;
+    try {
+      app.get_subcommand(arg);
+    } catch (const CLI::OptionNotFound&) {
+      std::string names;
+      for (const CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
+      std::cerr << "mearm: unknown command '" << arg << "' (commands: " << names << ")\n";
+      return true;
+    }
+    return false;
+  }
+  return false;
+}
+
+int ParseError(CLI::App& app, const CLI::ParseError& e, int argc, const char* const* argv) {
+  if (app.get_subcommands().empty() && UnknownCommand(app, argc, argv)) return Code(ExitCode::kUsage);
+  std::string sub;
+  for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
+  std::cerr << "mearm" << sub << ": " << e.what() << " (see mearm" << sub << " --help)\n";
+  return Code(ExitCode::kUsage);
+}
+
+// Runs the chosen command; every exception becomes one line and its exit code.
+int RunSelected(const CommandBody& selected) {
+  try {
+    return Code(selected ? selected() : ExitCode::kUsage);
+  } catch (const trial::CampaignStopped& e) {
+    std::cerr << "mearm " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const UsageError& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+  } catch (const trial::TrialError& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+  } catch (const config::ConfigError& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "mearm: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "mearm: error: " << e.what() << "\n";
+    return Code(ExitCode::kFailed);
+  }
+  return Code(ExitCode::kUsage);
+}
+
+}  // namespace
+
 int RunCli(int argc, const char* const* argv) {
   CLI::App app{
       "mearm: a digital twin of a MeArm-class colour-sorting robot arm.\n"
@@ -26,13 +92,7 @@ int RunCli(int argc, const char* const* argv) {
                  "Arm configuration (YAML); default: built-in, equal to models/mearm/arm.yaml")
       ->check(CLI::ExistingFile);
   CommandBody selected;
-  RegisterKinematicsCommands(app, global, &selected);
-  RegisterVisionCommands(app, global, &selected);
-  RegisterSortCommands(app, global, &selected);
-  RegisterMonteCarloCommands(app, global, &selected);
-  RegisterCalibrateCommands(app, global, &selected);
-  RegisterCameraCalibrationCommands(app, global, &selected);
-  RegisterBoardCommands(app, global, &selected);
+  RegisterCommands(app, global, &selected);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -40,51 +100,9 @@ int RunCli(int argc, const char* const* argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    if (app.get_subcommands().empty()) {
-      // The first bare word names the command: say so when it is not one.
-      for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        if (arg == "--config") {
-          ++i;
-        } else if (!arg.empty() && arg[0] != '-') {
-          try {
-            app.get_subcommand(arg);
-          } catch (const CLI::OptionNotFound&) {
-            std::string names;
-            for (const CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
-            std::cerr << "mearm: unknown command '" << arg << "' (commands: " << names << ")\n";
-            return Code(ExitCode::kUsage);
-          }
-          break;
-        }
-      }
-    }
-    std::string sub;
-    for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
-    std::cerr << "mearm" << sub << ": " << e.what() << " (see mearm" << sub << " --help)\n";
-    return Code(ExitCode::kUsage);
+    return ParseError(app, e, argc, argv);
   }
-  try {
-    return Code(selected ? selected() : ExitCode::kUsage);
-  } catch (const UsageError& e) {
-    std::cerr << "mearm: " << e.what() << "\n";
-    return Code(ExitCode::kUsage);
-  } catch (const trial::TrialError& e) {
-    std::cerr << "mearm: " << e.what() << "\n";
-    return Code(ExitCode::kUsage);
-  } catch (const trial::CampaignStopped& e) {
-    std::cerr << "mearm " << e.what() << "\n";
-    return e.exit_code();
-  } catch (const config::ConfigError& e) {
-    std::cerr << "mearm: " << e.what() << "\n";
-    return Code(ExitCode::kUsage);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "mearm: " << e.what() << "\n";
-    return Code(ExitCode::kUsage);
-  } catch (const std::exception& e) {
-    std::cerr << "mearm: error: " << e.what() << "\n";
-    return Code(ExitCode::kFailed);
-  }
+  return RunSelected(selected);
 }
 
 }  // namespace mearm::app

@@ -29,6 +29,41 @@ struct CalibrateArgs {
   bool range_given = false;
 };
 
+// The arm a joint is calibrated on: the firmware in simavr moving a twin
+// (hil), or a board on a port (serial).
+struct CalibrationArm {
+  std::unique_ptr<sim::Twin> twin;
+  std::unique_ptr<backend::ArmBackend> arm;
+  sim::SimBackend* twin_servos = nullptr;  ///< hil: the twin's servos, moved by the pulses
+};
+
+CalibrationArm OpenArm(const CalibrateArgs& a, const config::ArmConfig& cfg,
+                       const std::array<sim::ServoParams, backend::kServoCount>& servos,
+                       const std::array<serial::JointCalibration, backend::kServoCount>& cal,
+                       const backend::ServoDegrees& hold) {
+  CalibrationArm r;
+  if (a.backend == "hil") {
+#ifdef MEARM_HAVE_HIL
+    r.twin = sim::LoadLayoutScene(sim::Layout{}, "calibrate");
+    sim::ArmPose p = sim::HomePose(cfg.model);
+    for (int i = 0; i < 3; ++i) p.q_rad[i] = DegToRad(hold[i]);
+    r.twin->SetArmPose(p);
+    auto hil = std::make_unique<hil::HilBackend>(hil::DefaultFirmwareElf(), r.twin.get(), servos, cal);
+    r.twin_servos = hil->rig().twin_backend();
+    r.arm = std::move(hil);
+#else
+    (void)cfg, (void)servos, (void)hold;
+    throw UsageError("calibrate: --backend hil is not in this build: install gcc-avr, avr-libc and libsimavr-dev");
+#endif
+  } else if (a.backend == "serial") {
+    if (a.port.empty()) throw UsageError("calibrate: --backend serial needs --port (e.g. /dev/ttyACM0)");
+    r.arm = std::make_unique<serial::SerialBackend>(a.port, cal);
+  } else {
+    throw UsageError("calibrate: --backend '" + a.backend + "': hil or serial");
+  }
+  return r;
+}
+
 ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   int joint = -1;
   for (int i = 0; i < backend::kServoCount; ++i) joint = a.joint == backend::kServoNames[i] ? i : joint;
@@ -44,27 +79,9 @@ ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   const double from = a.range_given ? a.from_deg : servos[joint].min_deg;
   const double to = a.range_given ? a.to_deg : servos[joint].max_deg;
 
-  std::unique_ptr<sim::Twin> twin;
-  std::unique_ptr<backend::ArmBackend> arm;
-  sim::SimBackend* twin_servos = nullptr;
-  if (a.backend == "hil") {
-#ifdef MEARM_HAVE_HIL
-    twin = sim::LoadLayoutScene(sim::Layout{}, "calibrate");
-    sim::ArmPose p = sim::HomePose(cfg.model);
-    for (int i = 0; i < 3; ++i) p.q_rad[i] = DegToRad(hold[i]);
-    twin->SetArmPose(p);
-    auto hil = std::make_unique<hil::HilBackend>(hil::DefaultFirmwareElf(), twin.get(), servos, cal);
-    twin_servos = hil->rig().twin_backend();
-    arm = std::move(hil);
-#else
-    throw UsageError("calibrate: --backend hil is not in this build: install gcc-avr, avr-libc and libsimavr-dev");
-#endif
-  } else if (a.backend == "serial") {
-    if (a.port.empty()) throw UsageError("calibrate: --backend serial needs --port (e.g. /dev/ttyACM0)");
-    arm = std::make_unique<serial::SerialBackend>(a.port, cal);
-  } else {
-    throw UsageError("calibrate: --backend '" + a.backend + "': hil or serial");
-  }
+  CalibrationArm rig = OpenArm(a, cfg, servos, cal, hold);
+  backend::ArmBackend* arm = rig.arm.get();
+  sim::SimBackend* twin_servos = rig.twin_servos;
   arm->Connect();
   arm->Arm(hold);
   arm->Wait(a.dwell_s);

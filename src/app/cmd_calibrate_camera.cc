@@ -44,6 +44,67 @@ cv::Size ParseCorners(const std::string& text) {
   return {w, h};
 }
 
+// --chessboard: intrinsics and distortion from the views; the pose kept.
+void FitIntrinsics(const CameraCalibrationArgs& a, cv::Size corners, std::ostream& log, vision::PinholeCamera* camera,
+                   Json* report) {
+  std::unique_ptr<backend::FrameSource> views = capture::OpenCamera(a.chessboard);
+  auto* replay = dynamic_cast<capture::ReplaySource*>(views.get());
+  if (!replay) throw UsageError("calibrate-camera: --chessboard " + a.chessboard + ": a folder of images");
+  std::vector<cv::Mat> frames;
+  for (std::size_t i = 0; i < replay->recorded(); ++i) frames.push_back(views->Capture());
+  const vision::IntrinsicsFit fit = vision::CalibrateIntrinsics(frames, corners, a.square_cm);
+  if (!a.guess.empty() && (fit.camera.width_px != camera->width_px || fit.camera.height_px != camera->height_px)) {
+    log << "calibrate-camera: the chessboard views are " << fit.camera.width_px << "x" << fit.camera.height_px
+        << ", --guess was for " << camera->width_px << "x" << camera->height_px << ": the views' size is kept\n";
+  }
+  const Eigen::Isometry3d pose = camera->X_BC;
+  *camera = fit.camera;
+  camera->X_BC = pose;
+  (*report)["intrinsics"] = {{"views", frames.size()},          {"views_used", fit.views_used},
+                             {"rms_reprojection_px", fit.rms_reprojection_px},
+                             {"fx_px", camera->fx_px},          {"fy_px", camera->fy_px},
+                             {"cx_px", camera->cx_px},          {"cy_px", camera->cy_px},
+                             {"distortion", camera->distortion}};
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "intrinsics: %d of %zu views, fx %.1f fy %.1f cx %.1f cy %.1f px, rms %.3f px\n",
+                fit.views_used, frames.size(), camera->fx_px, camera->fy_px, camera->cx_px, camera->cy_px,
+                fit.rms_reprojection_px);
+  log << buf;
+}
+
+// --camera: the pose from one frame of objects standing on a layout's places.
+void FitPose(const CameraCalibrationArgs& a, std::ostream& log, vision::PinholeCamera* camera, Json* report) {
+  const sim::Layout layout = sim::LoadLayout(a.layout.empty() ? sim::DataDir() + "/scenes/paper12.json" : a.layout);
+  std::vector<vision::TablePoint> known;
+  for (const sim::LayoutObject& o : layout.objects) known.push_back({o.color, {o.x_cm, o.y_cm}});
+  std::unique_ptr<backend::FrameSource> source =
+      capture::OpenCamera(a.camera, {.width_px = camera->width_px, .height_px = camera->height_px});
+  const cv::Mat frame = source->Capture();
+  const vision::Detector detector(config::ResolveDetectionProfile(a.profile));
+  const std::vector<vision::Detection> found = detector.Detect(frame);
+  const vision::PoseFit fit = vision::FitCameraPose(*camera, found, known, a.object_height_cm);
+  *camera = fit.camera;
+  const Eigen::Vector3d p = camera->X_BC.translation();
+  (*report)["pose"] = {{"detections", found.size()},
+                       {"known", known.size()},
+                       {"matched", fit.matches.size()},
+                       {"rms_reprojection_px", fit.rms_reprojection_px},
+                       {"rms_table_error_cm", fit.rms_table_error_cm},
+                       {"max_table_error_cm", fit.max_table_error_cm},
+                       {"position_cm", {p.x(), p.y(), p.z()}}};
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "pose: %zu of %zu objects matched (%zu detected); camera at (%.2f, %.2f, %.2f) cm; "
+                "rms %.2f px; on the table rms %.3f cm, worst %.3f cm\n",
+                fit.matches.size(), known.size(), found.size(), p.x(), p.y(), p.z(), fit.rms_reprojection_px,
+                fit.rms_table_error_cm, fit.max_table_error_cm);
+  log << buf;
+  if (fit.max_table_error_cm > 0.3) {
+    log << "calibrate-camera: an object is " << fit.max_table_error_cm
+        << " cm off after the fit: check that every object stands on its place (and the intrinsics)\n";
+  }
+}
+
 ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
   if (a.camera.empty() && a.chessboard.empty()) {
     throw UsageError("calibrate-camera: give --chessboard DIR (intrinsics), --camera SPEC (the pose over the table), or both");
@@ -55,63 +116,11 @@ ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
   Json report = Json::object();
   std::ostream& log = a.json ? std::cerr : std::cout;
   if (!a.chessboard.empty()) {
-    std::unique_ptr<backend::FrameSource> views = capture::OpenCamera(a.chessboard);
-    auto* replay = dynamic_cast<capture::ReplaySource*>(views.get());
-    if (!replay) throw UsageError("calibrate-camera: --chessboard " + a.chessboard + ": a folder of images");
-    std::vector<cv::Mat> frames;
-    for (std::size_t i = 0; i < replay->recorded(); ++i) frames.push_back(views->Capture());
-    const vision::IntrinsicsFit fit = vision::CalibrateIntrinsics(frames, corners, a.square_cm);
-    if (!a.guess.empty() && (fit.camera.width_px != camera.width_px || fit.camera.height_px != camera.height_px)) {
-      log << "calibrate-camera: the chessboard views are " << fit.camera.width_px << "x" << fit.camera.height_px
-          << ", --guess was for " << camera.width_px << "x" << camera.height_px << ": the views' size is kept\n";
-    }
-    const Eigen::Isometry3d pose = camera.X_BC;
-    camera = fit.camera;
-    camera.X_BC = pose;
-    report["intrinsics"] = {{"views", frames.size()},          {"views_used", fit.views_used},
-                            {"rms_reprojection_px", fit.rms_reprojection_px},
-                            {"fx_px", camera.fx_px},           {"fy_px", camera.fy_px},
-                            {"cx_px", camera.cx_px},           {"cy_px", camera.cy_px},
-                            {"distortion", camera.distortion}};
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "intrinsics: %d of %zu views, fx %.1f fy %.1f cx %.1f cy %.1f px, rms %.3f px\n",
-                  fit.views_used, frames.size(), camera.fx_px, camera.fy_px, camera.cx_px, camera.cy_px,
-                  fit.rms_reprojection_px);
-    log << buf;
+    FitIntrinsics(a, corners, log, &camera, &report);
   } else if (a.guess.empty()) {
     log << "calibrate-camera: no --chessboard: the shipped camera's intrinsics (fovy 32.2 deg) are used\n";
   }
-  if (!a.camera.empty()) {
-    const sim::Layout layout = sim::LoadLayout(a.layout.empty() ? sim::DataDir() + "/scenes/paper12.json" : a.layout);
-    std::vector<vision::TablePoint> known;
-    for (const sim::LayoutObject& o : layout.objects) known.push_back({o.color, {o.x_cm, o.y_cm}});
-    std::unique_ptr<backend::FrameSource> source =
-        capture::OpenCamera(a.camera, {.width_px = camera.width_px, .height_px = camera.height_px});
-    const cv::Mat frame = source->Capture();
-    const vision::Detector detector(config::ResolveDetectionProfile(a.profile));
-    const std::vector<vision::Detection> found = detector.Detect(frame);
-    const vision::PoseFit fit = vision::FitCameraPose(camera, found, known, a.object_height_cm);
-    camera = fit.camera;
-    const Eigen::Vector3d p = camera.X_BC.translation();
-    report["pose"] = {{"detections", found.size()},
-                      {"known", known.size()},
-                      {"matched", fit.matches.size()},
-                      {"rms_reprojection_px", fit.rms_reprojection_px},
-                      {"rms_table_error_cm", fit.rms_table_error_cm},
-                      {"max_table_error_cm", fit.max_table_error_cm},
-                      {"position_cm", {p.x(), p.y(), p.z()}}};
-    char buf[240];
-    std::snprintf(buf, sizeof buf,
-                  "pose: %zu of %zu objects matched (%zu detected); camera at (%.2f, %.2f, %.2f) cm; "
-                  "rms %.2f px; on the table rms %.3f cm, worst %.3f cm\n",
-                  fit.matches.size(), known.size(), found.size(), p.x(), p.y(), p.z(), fit.rms_reprojection_px,
-                  fit.rms_table_error_cm, fit.max_table_error_cm);
-    log << buf;
-    if (fit.max_table_error_cm > 0.3) {
-      log << "calibrate-camera: an object is " << fit.max_table_error_cm
-          << " cm off after the fit: check that every object stands on its place (and the intrinsics)\n";
-    }
-  }
+  if (!a.camera.empty()) FitPose(a, log, &camera, &report);
   config::SaveCameraCalibration(camera, a.out);
   report["out"] = a.out;
   if (a.json) std::cout << report.dump(2) << "\n";
