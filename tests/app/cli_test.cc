@@ -286,23 +286,6 @@ Json SortTrial(const std::string& args, const std::string& out) {
   return Json::parse(r.out);
 }
 
-// Seeded random layouts with the paper's spacing (at least 1 cm between
-// objects), each sorted 12/12 by the physics with the nominal servos.
-class CliSortRandom : public ::testing::TestWithParam<int> {};
-
-TEST_P(CliSortRandom, IsSortedTwelveOfTwelve) {
-  const int seed = GetParam();
-  const Json t = SortTrial("--scene random --seed " + std::to_string(seed),
-                           ::testing::TempDir() + "/sort_random" + std::to_string(seed));
-  EXPECT_EQ(t["seed"], seed);
-  EXPECT_EQ(t["picked"], 12);
-  EXPECT_EQ(t["placed"], 12);
-  EXPECT_EQ(t["warnings"], 0);
-  for (const Json& o : t["final_objects"]) EXPECT_TRUE(o["in_bin"].get<bool>()) << o.dump();
-}
-
-INSTANTIATE_TEST_SUITE_P(Seeds, CliSortRandom, ::testing::Values(1, 2, 3, 4, 5, 6));
-
 std::string WriteOneObjectLayout(const std::string& name) {
   const std::string path = ::testing::TempDir() + "/" + name + ".json";
   std::ofstream(path) << R"({"objects": [{"color": "red", "x_cm": 0.0, "y_cm": 45.0}]})";
@@ -373,40 +356,6 @@ TEST(CliSort, VideoIsAnMp4OfTheTrial) {
                      2, "video camera 'nope'");
 }
 
-TEST(CliSort, SleepingObjectsChangeNothingButTheTime) {
-  const std::string layout = WriteOneObjectLayout("one_red_sleep");
-  const Json on = SortTrial("--layout " + layout, ::testing::TempDir() + "/sort_sleep_on");
-  const Json off = SortTrial("--layout " + layout + " --no-sleep", ::testing::TempDir() + "/sort_sleep_off");
-  EXPECT_EQ(on["sleep"], true);
-  EXPECT_EQ(off["sleep"], false);
-  EXPECT_EQ(on["placed"], 1);
-  EXPECT_EQ(off["placed"], 1);
-  EXPECT_NEAR(on["sim_s"].get<double>(), off["sim_s"].get<double>(), 1e-6);  // the same routes, step for step
-  for (const char* k : {"x_cm", "y_cm"}) {
-    EXPECT_NEAR(on["final_objects"][0][k].get<double>(), off["final_objects"][0][k].get<double>(), 1.0) << k;
-  }
-  // Where `s` ended on each route (ee_x_cm, ee_y_cm, ee_z_cm: columns 8-10): the
-  // arm's double steps while everything sleeps move it by a few hundredths of a mm.
-  auto ee = [](const std::string& csv) {
-    std::vector<double> v;
-    std::istringstream lines(csv);
-    std::string line;
-    std::getline(lines, line);  // header
-    while (std::getline(lines, line)) {
-      std::istringstream cells(line);
-      std::string cell;
-      for (int c = 0; std::getline(cells, cell, ','); ++c) {
-        if (c >= 7 && c <= 9) v.push_back(std::stod(cell));
-      }
-    }
-    return v;
-  };
-  const std::vector<double> a = ee(ReadFile(::testing::TempDir() + "/sort_sleep_on/routes.csv"));
-  const std::vector<double> b = ee(ReadFile(::testing::TempDir() + "/sort_sleep_off/routes.csv"));
-  ASSERT_EQ(a.size(), 6u);  // a pick and a place
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 0.01) << i;
-}
 
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
   ExpectOneLineError(Mearm("sort --backend uno --out " + Tmp("x")), 2, "--backend 'uno': sim, hil or serial");

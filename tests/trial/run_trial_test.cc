@@ -191,5 +191,39 @@ TEST(RunTrial, TheVideoIsH264) {
   EXPECT_THROW(VideoObserver(path, "perspective", std::nan("")), TrialError);
 }
 
+// Seeded random layouts with the paper's spacing (at least 1 cm between
+// objects), each sorted 12/12 by the physics with the nominal servos.
+class RandomLayouts : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomLayouts, AreSortedTwelveOfTwelve) {
+  TrialConfig c;
+  c.scene = "random";
+  c.seed = static_cast<std::uint64_t>(GetParam());
+  const TrialResult r = RunTrial(LoadTrialInputs(c));
+  EXPECT_EQ(r.twin.objects, 12);
+  EXPECT_EQ(r.twin.picked, 12);
+  EXPECT_EQ(r.twin.placed, 12);
+  EXPECT_EQ(r.warnings, 0);
+  for (const ObjectOutcome& o : r.twin.outcomes) EXPECT_TRUE(o.in_bin) << o.name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomLayouts, ::testing::Values(1, 2, 3, 4, 5, 6));
+
+// Resting objects asleep change nothing but the cost: the same routes step for
+// step; the arm's double steps while everything sleeps move `s` by hundredths of a mm.
+TEST(RunTrial, SleepingObjectsChangeNothingButTheTime) {
+  TrialInputs on = OneRed();
+  TrialInputs off = on;
+  off.config.sleep = false;
+  const TrialResult a = RunTrial(on), b = RunTrial(off);
+  EXPECT_TRUE(a.Sorted());
+  EXPECT_TRUE(b.Sorted());
+  EXPECT_NEAR(a.sim_s, b.sim_s, 1e-6);
+  ASSERT_EQ(a.routes.size(), 2u);
+  ASSERT_EQ(b.routes.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_LT((a.routes[i].ee_cm - b.routes[i].ee_cm).norm(), 0.01) << i;
+  EXPECT_LT((a.twin.outcomes[0].p_B_cm - b.twin.outcomes[0].p_B_cm).head<2>().norm(), 1.0);
+}
+
 }  // namespace
 }  // namespace mearm::trial
