@@ -6,6 +6,8 @@
 /// header needs nothing but the language.
 
 #include <limits>
+#include <optional>
+#include <string_view>
 
 namespace mearm {
 
@@ -28,5 +30,24 @@ NameValue<T> Nvp(const char* name, T* value) {
 struct NumberOrInfinity {
   double value = std::numeric_limits<double>::infinity();
 };
+
+/// An enum's name, for an enum whose namespace defines `EnumNames(E)` (its
+/// values with their names, as files and options spell them).
+template <typename E>
+std::string_view EnumName(E value) {
+  for (const auto& [v, name] : EnumNames(value)) {
+    if (v == value) return name;
+  }
+  return "?";
+}
+
+/// The value an enum's name names; none for any other text.
+template <typename E>
+std::optional<E> ParseEnum(std::string_view name) {
+  for (const auto& [v, text] : EnumNames(E{})) {
+    if (name == text) return v;
+  }
+  return std::nullopt;
+}
 
 }  // namespace mearm

@@ -1,5 +1,7 @@
 #include "kinematics/ik_solver.h"
 
+#include "core/name_value.h"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -9,14 +11,7 @@
 
 namespace mearm::kinematics {
 
-std::string_view ToString(IkSolverKind kind) {
-  switch (kind) {
-    case IkSolverKind::kPdPij: return "pdpij";
-    case IkSolverKind::kDls: return "dls";
-    case IkSolverKind::kAnalytic: return "analytic";
-  }
-  return "unknown";
-}
+std::string_view ToString(IkSolverKind kind) { return EnumName(kind); }
 
 std::string_view ToString(IkStatus status) {
   switch (status) {
@@ -35,12 +30,7 @@ const std::array<std::pair<IkSolverKind, const char*>, 3>& EnumNames(IkSolverKin
   return names;
 }
 
-std::optional<IkSolverKind> ParseSolverKind(std::string_view name) {
-  for (IkSolverKind k : {IkSolverKind::kPdPij, IkSolverKind::kDls, IkSolverKind::kAnalytic}) {
-    if (name == ToString(k)) return k;
-  }
-  return std::nullopt;
-}
+std::optional<IkSolverKind> ParseSolverKind(std::string_view name) { return ParseEnum<IkSolverKind>(name); }
 
 void IkOptions::Validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("ik options: " + what); };

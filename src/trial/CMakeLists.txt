@@ -13,6 +13,7 @@ mearm_add_library(trial
     physics_judge.cc
     frame_judge.cc
     controller_events.cc
+    wiring.cc
     link_events.cc
     pacer.cc
     outputs.cc

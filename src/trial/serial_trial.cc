@@ -8,10 +8,10 @@
 #include "config/vision_config.h"
 #include "sim/sim_backend.h"
 #include "trial/cell.h"
-#include "trial/controller_events.h"
 #include "trial/link_events.h"
 #include "trial/frame_judge.h"
 #include "trial/run_trial.h"
+#include "trial/wiring.h"
 #include "vision/detector.h"
 
 namespace mearm::trial {
@@ -104,24 +104,17 @@ TrialResult RunSerialTrial(const TrialInputs& in, TrialObserver* observer, Trial
     out.mirror.push_back(m);
     if (observer) observer->OnLink(ToLinkState(link, state, t_s));
   });
-  const vision::Detector detector(in.detection);
-  const control::SortingOptions options;
-  const vision::PinholeCamera pinhole = *in.calibration;
-  auto projector = [pinhole, h = options.object_height_cm](double u, double v, Eigen::Vector2d* xy) {
-    return vision::CylinderCentreOnTable(pinhole, u, v, h, xy);
-  };
-  control::SortingController controller(link, *camera.frames, detector, projector, in.arm.model, in.arm.ik, options);
-  FrameJudge judge(in.arm.model, &link, mirror.get(), projector, [observer](const RouteRecord& r, bool judged) {
+  ControllerWiring wiring(in, in.arm.model, link, *camera.frames, *in.calibration);
+  FrameJudge judge(in.arm.model, &link, mirror.get(), wiring.projector(), [observer](const RouteRecord& r, bool judged) {
     if (observer) judged ? observer->OnJudged(r) : observer->OnRoute(r);
   });
-  ControllerEvents events(&judge, observer, nullptr);
   if (observer) observer->OnStart(out.scene, *mirror);
   TrialControls own;
   TrialControls* c = controls ? controls : &own;
   {
     SignalScope signals(&c->supervisor);
     try {
-      out.sorting = controller.Run(&events, &c->supervisor);
+      out.sorting = wiring.Run(&judge, observer, nullptr, c);
       out.end = EndOf(out.sorting.end);
     } catch (const backend::BackendError& e) {
       if (judge.records().empty() && out.mirror.empty()) throw;  // nothing began: nothing to keep

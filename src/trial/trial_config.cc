@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "core/name_value.h"
+
 namespace mearm::trial {
 
 const std::array<std::pair<Backend, const char*>, 3>& EnumNames(Backend) {
@@ -10,12 +12,7 @@ const std::array<std::pair<Backend, const char*>, 3>& EnumNames(Backend) {
   return names;
 }
 
-std::string_view ToString(Backend backend) {
-  for (const auto& [value, name] : EnumNames(backend)) {
-    if (value == backend) return name;
-  }
-  return "?";
-}
+std::string_view ToString(Backend backend) { return EnumName(backend); }
 
 namespace {
 

@@ -9,11 +9,11 @@
 #include "sim/sim_backend.h"
 #include "stats/seeding.h"
 #include "trial/cell.h"
-#include "trial/controller_events.h"
 #include "trial/link_events.h"
 #include "trial/pacer.h"
 #include "trial/physics_judge.h"
 #include "trial/run_trial.h"
+#include "trial/wiring.h"
 #include "vision/detector.h"
 #ifdef MEARM_HAVE_HIL
 #include "hil/hil_backend.h"
@@ -116,24 +116,16 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   TwinBackend backend = MakeBackend(in, twin.get());
   backend.twin_servos->SetMountingOffsets(out.errors.joint_offset_deg);
   const std::unique_ptr<TwinCamera> camera = MakeCamera(in, out.errors, twin.get());
-  const vision::Detector detector(in.detection);
-  const control::SortingOptions options;
-  control::SortingController controller(
-      *backend.arm, *camera->frames, detector,
-      [&](double u, double v, Eigen::Vector2d* xy) {
-        return vision::CylinderCentreOnTable(camera->pinhole, u, v, options.object_height_cm, xy);
-      },
-      arm, in.arm.ik, options);
+  ControllerWiring wiring(in, arm, *backend.arm, *camera->frames, camera->pinhole);
   if (observer) observer->OnStart(out.scene, *twin);
   Pacer pacer(controls ? &controls->pace : nullptr);
   HookObservers(&backend, observer, &pacer);
   PhysicsJudge judge(twin.get(), in.config.trial, [observer](const RouteRecord& r, bool judged) {
     if (observer) judged ? observer->OnJudged(r) : observer->OnRoute(r);
   });
-  ControllerEvents events(&judge, observer, twin.get());
-  out.sorting = controller.Run(&events, controls ? &controls->supervisor : nullptr);
+  out.sorting = wiring.Run(&judge, observer, twin.get(), controls);
   out.end = EndOf(out.sorting.end);
-  out.twin = judge.Finish(options);
+  out.twin = judge.Finish(wiring.options());
   out.routes = judge.records();
   out.sim_s = twin->time_s();
   out.warnings = twin->WarningCount();

@@ -1,5 +1,7 @@
 #include "vision/color.h"
 
+#include "core/name_value.h"
+
 namespace mearm::vision {
 
 const std::array<std::pair<Color, const char*>, 3>& EnumNames(Color) {
@@ -8,18 +10,8 @@ const std::array<std::pair<Color, const char*>, 3>& EnumNames(Color) {
   return names;
 }
 
-std::string_view ToString(Color color) {
-  for (const auto& [value, name] : EnumNames(color)) {
-    if (value == color) return name;
-  }
-  return "?";
-}
+std::string_view ToString(Color color) { return EnumName(color); }
 
-std::optional<Color> ParseColor(std::string_view name) {
-  for (const auto& [value, text] : EnumNames(Color{})) {
-    if (name == text) return value;
-  }
-  return std::nullopt;
-}
+std::optional<Color> ParseColor(std::string_view name) { return ParseEnum<Color>(name); }
 
 }  // namespace mearm::vision
