@@ -8,6 +8,7 @@
 #   stats (the standard library only; sim draws its error model from its seeding)
 #   protocol (one C99 header, shared with firmware/)   hil (simavr: the firmware ELF)
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(backend)
 add_subdirectory(protocol)
 add_subdirectory(stats)

@@ -27,6 +27,7 @@ add_subdirectory(protocol)
 add_subdirectory(firmware)
 add_subdirectory(capture)
 add_subdirectory(trial)
+add_subdirectory(io)
 
 # The layering in the sources (the link-level check runs when CMake configures).
 add_test(NAME layering.includes COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_includes.sh)

@@ -1,5 +1,7 @@
 #include "app/cli_common.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "trial/campaign.h"
@@ -25,6 +27,30 @@ void RegisterCommands(CLI::App& app, const GlobalOptions& global, CommandBody* s
   RegisterCalibrateCommands(app, global, selected);
   RegisterCameraCalibrationCommands(app, global, selected);
   RegisterBoardCommands(app, global, selected);
+}
+
+// A number option's value must be finite ("nan", "inf", 1e309 refused); an
+// unsigned one (a seed) must not be negative (CLI11 would wrap -1 to 2^64-1).
+std::string FiniteNumber(std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() && *end == '\0' && !std::isfinite(v)) return "'" + text + "' is not a finite number";
+  return "";
+}
+
+std::string NotNegative(std::string& text) {
+  const std::size_t at = text.find_first_not_of(" \t");
+  if (at != std::string::npos && text[at] == '-') return "'" + text + "' is negative: give 0 or more";
+  return "";
+}
+
+void CheckNumbers(CLI::App& app) {
+  for (CLI::Option* o : app.get_options()) {
+    const std::string type = o->get_type_name();
+    if (type.find("FLOAT") != std::string::npos) o->check(CLI::Validator(FiniteNumber, "", "finite"));
+    if (type.find("UINT") != std::string::npos) o->check(CLI::Validator(NotNegative, "", "not negative"));
+  }
+  for (CLI::App* sub : app.get_subcommands({})) CheckNumbers(*sub);
 }
 
 // The first bare word names the command: true (and one line said) when it is not one.
@@ -93,6 +119,7 @@ int RunCli(int argc, const char* const* argv) {
       ->check(CLI::ExistingFile);
   CommandBody selected;
   RegisterCommands(app, global, &selected);
+  CheckNumbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -43,6 +43,7 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
     }
     bar.Update(done, total, resumed_from, elapsed_s);
   });
+  for (const std::string& note : o.notes) std::cerr << "mearm montecarlo: resumed: " << note << "\n";
   if (a.json) std::cout << ReadText(c.out + "/summary.json");
   std::cerr << "results: " << c.out << "/routes.csv, " << c.out << "/trials.csv, " << c.out << "/summary.json, "
             << c.out << "/report.html\n";
@@ -66,6 +67,8 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   mc->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
   mc->add_option("--out", c.out, "Folder for routes.csv, trials.csv, summary.json (default montecarlo_out)");
   mc->add_flag("--resume", c.resume, "Finish a campaign in --out that was stopped");
+  mc->add_flag("--force", c.force,
+               "Write into an --out holding other files, or start a stopped campaign there again (its trials are lost)");
   mc->add_flag("--json", a->json, "Print summary.json on stdout");
   mc->callback([a, &global, selected] { *selected = [a, &global] { return RunMonteCarlo(global, *a); }; });
 

@@ -8,6 +8,7 @@
 
 #include "app/cli_common.h"
 #include "app/progress.h"
+#include "io/output_dir.h"
 #include "trial/outputs.h"
 #include "trial/run_trial.h"
 #include "trial/video.h"
@@ -26,6 +27,7 @@ struct SortArgs {
   double video_fps = 10.0;
   bool json = false;
   bool no_sleep = false;
+  bool force = false;
 };
 
 // The trial: --trial FILE's, then every option given on the command line.
@@ -61,14 +63,19 @@ trial::TrialConfig ResolveConfig(const GlobalOptions& global, const SortArgs& a,
   return c;
 }
 
-// --out checked now, written after the trial: a trial that cannot start
-// leaves an earlier trial's results as they were.
-void CheckOut(const std::string& out) {
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  const std::string probe = out + "/.mearm_write_check";
-  if (!std::ofstream(probe)) throw UsageError("sort: --out " + out + ": cannot write there");
-  std::filesystem::remove(probe, ec);
+// Every output path checked before the trial writes anything: --out holds
+// nothing but an earlier trial's results (unless --force), --video and
+// --record-frames can be written.
+void CheckOutputs(const SortArgs& a, const trial::TrialConfig& c) {
+  std::vector<std::string> own = trial::TrialOutputNames();
+  const std::filesystem::path video(a.video);
+  if (!a.video.empty() && std::filesystem::path(a.out) == video.parent_path()) own.push_back(video.filename().string());
+  io::CheckOutputDir(a.out, {.option = "sort: --out", .own_names = own, .force = a.force});
+  if (!a.video.empty()) io::CheckWritableFile(a.video, "sort: --video");
+  if (!c.record_frames.empty()) {
+    io::CheckOutputDir(c.record_frames, {.option = "sort: --record-frames",
+                                         .own_names = {"frame_*.png", "calibration.yaml"}, .force = a.force});
+  }
 }
 
 class StartLine : public trial::TrialObserver {
@@ -141,13 +148,15 @@ trial::TrialInputs LoadInputs(const trial::TrialConfig& config) {
 ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App& cmd) {
   const trial::TrialConfig config = ResolveConfig(global, a, cmd);
   const trial::TrialInputs inputs = LoadInputs(config);
+  CheckOutputs(a, config);
   std::unique_ptr<trial::VideoObserver> video;
   if (!a.video.empty()) video = std::make_unique<trial::VideoObserver>(a.video, a.video_camera, a.video_fps);
-  CheckOut(a.out);
   std::ostream& log = a.json ? std::cerr : std::cout;
   StartLine start(log, config);
   TrialProgress progress(log, config.backend);
+  trial::RoutesJournal journal(a.out, config.backend);
   trial::ObserverList observers;
+  observers.Add(&journal);
   observers.Add(&start);
   observers.Add(&progress);
   observers.Add(video.get());
@@ -196,6 +205,8 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--video-fps", a->video_fps, "Frames per simulated second for --video, in (0, 100] (default 10)");
   sort->add_flag("--no-sleep", a->no_sleep,
                  "Keep every object in the contact solver all the time (slower; resting objects sleep by default)");
+  sort->add_flag("--force", a->force,
+                 "Write into --out (and --record-frames) even when it holds files other than an earlier trial's");
   sort->add_flag("--json", a->json, "Print the trial summary as JSON on stdout (progress goes to stderr)");
   sort->callback([a, &global, selected, sort] { *selected = [a, &global, sort] { return RunSort(global, *a, *sort); }; });
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "io/atomic_file.h"
 #include "core/units.h"
 
 namespace mearm::sim {
@@ -73,9 +74,11 @@ std::unique_ptr<Twin> Twin::LoadText(const std::string& xml, const std::string& 
     const std::string rel = std::filesystem::relative(abs, dir).string();
     text.replace(start, end - start, rel);
   }
-  {
-    std::ofstream out(path);
-    out << text;
+  try {
+    io::WriteFileAtomically(path, text);
+  } catch (const io::WriteError&) {
+    std::filesystem::remove_all(dir);
+    throw;
   }
   std::unique_ptr<Twin> twin;
   try {

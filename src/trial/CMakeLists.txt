@@ -21,7 +21,8 @@ mearm_add_library(trial
     summary.cc
     report.cc
     campaign.cc
-  DEPS mearm::config mearm::control mearm::sim mearm::sim_render mearm::vision mearm::capture mearm::serial
+    campaign_files.cc
+  DEPS mearm::io mearm::config mearm::control mearm::sim mearm::sim_render mearm::vision mearm::capture mearm::serial
        mearm::stats nlohmann_json::nlohmann_json opencv_videoio)
 
 # `backend: hil` when the firmware and simavr are there.

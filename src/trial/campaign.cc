@@ -1,23 +1,27 @@
 #include "trial/campaign.h"
 
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "config/paths.h"
-#include "trial/model_files.h"
+#include "io/atomic_file.h"
+#include "io/journal.h"
+#include "io/output_dir.h"
 #include "stats/seeding.h"
+#include "trial/campaign_files.h"
 #include "trial/outputs.h"
 #include "trial/report.h"
 #include "trial/run_trial.h"
@@ -31,12 +35,30 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 // A worker's exit codes.
-constexpr int kWorkerOk = 0, kWorkerBadInput = 2;
+constexpr int kWorkerOk = 0, kWorkerFailed = 1, kWorkerBadInput = 2;
 
-std::string PartialPath(const std::string& dir, int trial) {
-  char name[64];
-  std::snprintf(name, sizeof name, "/.partial/trial_%06d.csv", trial);
-  return dir + name;
+// The campaign folder's files. Rows go to the journals (NAME.partial) while
+// it runs; they are renamed over trials.csv, routes.csv, timing.csv and
+// campaign.json when every trial is in.
+struct Files {
+  explicit Files(const std::string& d)
+      : trials(d + "/trials.csv"), routes(d + "/routes.csv"), timing(d + "/timing.csv"),
+        campaign(d + "/campaign.json"), lock(d + "/campaign.lock"), workers(d + "/.workers") {}
+  std::string trials, routes, timing, campaign, lock, workers;
+  std::string WorkerFile(int trial) const {
+    char name[32];
+    std::snprintf(name, sizeof name, "/trial_%06d.csv", trial);
+    return workers + name;
+  }
+};
+
+struct Journals {
+  std::unique_ptr<io::Journal> trials, routes, timing;
+};
+
+std::vector<std::string> CampaignOutputNames() {
+  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", "campaign.lock", ".workers",
+          "summary.json", "plots", "report.html"};
 }
 
 // Trial i's inputs: the campaign's, with the trial's seed and number.
@@ -47,7 +69,7 @@ TrialInputs TrialOf(const TrialInputs& base, std::uint64_t campaign_seed, int tr
   return in;
 }
 
-// One trial: its trials.csv line, then its routes.csv lines.
+// One trial: its trials.csv line, its timing.csv line, then its routes.csv lines.
 std::string RunOneTrial(const TrialInputs& base, std::uint64_t campaign_seed, int trial) {
   const TrialInputs in = TrialOf(base, campaign_seed, trial);
   const TrialResult r = RunTrial(in);
@@ -61,57 +83,48 @@ std::string RunOneTrial(const TrialInputs& base, std::uint64_t campaign_seed, in
   }
   char line[384];
   const auto& off = r.errors.joint_offset_deg;
-  std::snprintf(line, sizeof line, "%d,%llu,%d,%d,%d,%d,%d,%d,%zu,%.3f,%.3f,%d,%llu,%.1f,%.4f,%.4f,%.4f\n", trial,
+  std::snprintf(line, sizeof line, "%d,%llu,%d,%d,%d,%d,%d,%d,%zu,%.3f,%d,%llu,%.1f,%.4f,%.4f,%.4f\n%d,%.3f\n", trial,
                 static_cast<unsigned long long>(in.config.seed), r.twin.objects, r.twin.picked, r.twin.placed, first,
-                first_ok, r.twin.skipped, r.routes.size(), r.sim_s, r.wall_s, r.warnings,
-                static_cast<unsigned long long>(r.errors.seed), r.errors.lux, off[0], off[1], off[2]);
+                first_ok, r.twin.skipped, r.routes.size(), r.sim_s, r.warnings,
+                static_cast<unsigned long long>(r.errors.seed), r.errors.lux, off[0], off[1], off[2], trial, r.wall_s);
   std::string text = line;
   for (const RouteRecord& rec : r.routes) text += RoutesCsvLine(rec, Backend::kSim);
   return text;
 }
 
 // Worker j of J runs trials i ≡ j (mod J) from `first`, each into its own
-// partial file (written whole, then renamed: a killed worker leaves none).
-[[noreturn]] void Worker(const TrialInputs& base, const CampaignConfig& c, int first, int j) {
+// file (written whole, then renamed: a killed worker leaves none). It dies
+// with the campaign's process.
+[[noreturn]] void Worker(const TrialInputs& base, const CampaignConfig& c, const Files& files, int first, int j) {
   // One rendering thread per worker (llvmpipe would start one per core in
   // each), so that J workers do not oversubscribe the cores. A user's own
   // setting wins.
   if (c.jobs > 1) setenv("LP_NUM_THREADS", "1", 0);
   try {
     for (int i = first; i < c.trials; ++i) {
-      if ((i - first) % c.jobs != j || fs::exists(PartialPath(c.out, i))) continue;
-      const std::string text = RunOneTrial(base, c.seed, i);
-      const std::string tmp = PartialPath(c.out, i) + ".tmp";
-      std::ofstream(tmp) << text;
-      fs::rename(tmp, PartialPath(c.out, i));
+      if ((i - first) % c.jobs != j || fs::exists(files.WorkerFile(i))) continue;
+      io::WriteFileAtomically(files.WorkerFile(i), RunOneTrial(base, c.seed, i));
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "mearm montecarlo: worker %d: %s\n", j, e.what());
     std::fflush(stderr);
-    _exit(kWorkerBadInput);
+    _exit(dynamic_cast<const io::WriteError*>(&e) ? kWorkerFailed : kWorkerBadInput);
   }
   std::fflush(stderr);
   _exit(kWorkerOk);
 }
 
-int CountLines(const std::string& path) {
-  std::ifstream in(path);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += line.empty() ? 0 : 1;
-  return n;
-}
-
-// Keeps the routes of trials below `done` (a campaign killed between writing
-// a trial's routes and its trials.csv line left some of the next one).
-void TruncateRoutes(const std::string& path, int done) {
-  std::ifstream in(path);
-  std::string header, line, kept;
-  std::getline(in, header);
-  while (std::getline(in, line)) {
-    if (!line.empty() && std::stoi(line.substr(0, line.find(','))) < done) kept += line + "\n";
+pid_t StartWorker(const TrialInputs& base, const CampaignConfig& c, const Files& files, int first, int j, int lock_fd) {
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw TrialError("montecarlo: cannot start a worker process");
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(kWorkerBadInput);  // the campaign died before the line above
+    close(lock_fd);
+    Worker(base, c, files, first, j);
   }
-  in.close();
-  std::ofstream(path) << header << "\n" << kept;
+  return pid;
 }
 
 TrialInputs CampaignInputs(const CampaignConfig& c) {
@@ -123,66 +136,99 @@ TrialInputs CampaignInputs(const CampaignConfig& c) {
   return LoadTrialInputs(t);
 }
 
-std::string ErrorsFile(const CampaignConfig& c) {
-  return c.errors_file.empty() ? config::ShippedErrorConfigPath() : c.errors_file;
+std::string OrShipped(const std::string& path, const std::string& shipped) { return path.empty() ? shipped : path; }
+
+// What the campaign is, with every file it reads fingerprinted by content.
+Json CampaignJson(const CampaignConfig& c) {
+  const std::string errors = OrShipped(c.errors_file, config::ShippedErrorConfigPath());
+  const std::string servos = config::ShippedServoConfigPath();
+  const Json files = {
+      {"errors", Fingerprint(ReadFileBytes(errors, "montecarlo: --errors-file"))},
+      {"arm", c.arm_config.empty() ? std::string("built-in") : Fingerprint(ReadFileBytes(c.arm_config, "--config"))},
+      {"servos", Fingerprint(ReadFileBytes(servos, "montecarlo: servo model"))}};
+  return {{"seed", c.seed}, {"profile", c.profile}, {"errors_file", errors},
+          {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files}};
 }
 
-// Starts the files, or checks that `out` holds this campaign; returns the trials done.
-int OpenCampaign(const CampaignConfig& c) {
-  const std::string trials_path = c.out + "/trials.csv", routes_path = c.out + "/routes.csv";
-  const std::string campaign_path = c.out + "/campaign.json";
-  const Json campaign = {{"seed", c.seed}, {"profile", c.profile}, {"errors_file", ErrorsFile(c)}};
-  if (!fs::exists(trials_path)) {
-    std::error_code ec;
-    fs::create_directories(c.out, ec);
-    std::ofstream t(trials_path), r(routes_path);
-    if (!t || !r) throw TrialError("montecarlo: --out " + c.out + ": cannot write there");
-    t << TrialsCsvHeader();
-    r << RoutesCsvHeader(Backend::kSim);
-    std::ofstream(campaign_path) << campaign.dump(2) << "\n";
-    return 0;
+// Refuses a resume whose configuration differs from the one the campaign began with.
+void CheckSameCampaign(const Json& before, const Json& now, const std::string& path) {
+  for (const char* key : {"seed", "profile"}) {
+    if (before.value(key, Json()) != now[key]) {
+      throw TrialError("montecarlo: --resume with " + std::string(key) + " " + now[key].dump() + ", but " + path +
+                       " began with " + before.value(key, Json()).dump() + ": give the same --" + key);
+    }
   }
-  if (!c.resume) {
-    throw TrialError("montecarlo: " + c.out + " already holds a campaign: add --resume to finish it, or pick another --out");
+  const Json was = before.value("fingerprints", Json::object());
+  for (const auto& [name, print] : now["fingerprints"].items()) {
+    if (was.value(name, Json()) != print) {
+      throw TrialError("montecarlo: --resume: the " + name + " file's content is not what " + path +
+                       " began with (fingerprint " + was.value(name, Json("none")).dump() + ", now " + print.dump() +
+                       "): restore it, or start a new campaign in another --out");
+    }
   }
-  std::ifstream in(campaign_path);
-  Json before;
+}
+
+Json ReadCampaignJson(const std::string& path) {
   try {
-    before = Json::parse(in);
-  } catch (const std::exception&) {
-    throw TrialError("montecarlo: " + campaign_path + ": missing or unreadable: cannot resume");
+    return Json::parse(ReadFileBytes(path, "montecarlo:"));
+  } catch (const nlohmann::json::exception&) {
+    throw TrialError("montecarlo: " + path + ": not the JSON a campaign writes: cannot resume; start again in another --out");
   }
-  if (before["seed"] != c.seed || before["profile"] != c.profile || before.value("errors_file", "") != ErrorsFile(c)) {
-    throw TrialError("montecarlo: --resume with --seed " + std::to_string(c.seed) + " --profile " + c.profile +
-                     " --errors-file " + ErrorsFile(c) + ", but " + c.out + " was started with " + before.dump() +
-                     ": give the same seed, profile and errors file");
-  }
-  const int done = std::max(0, CountLines(trials_path) - 1);
-  TruncateRoutes(routes_path, done);
-  return done;
 }
 
-// Appends trial `done`'s partial file to the campaign's files.
-void MergeTrial(const std::string& partial, std::ofstream* trials_out, std::ofstream* routes_out) {
-  std::ifstream in(partial);
-  std::string trial_line, rest, line;
-  std::getline(in, trial_line);
-  while (std::getline(in, line)) rest += line + "\n";
-  in.close();
-  *routes_out << rest << std::flush;  // routes first: a kill here is undone on --resume
-  *trials_out << trial_line << "\n" << std::flush;
-  fs::remove(partial);
+std::string Journalled(const std::string& path) {
+  return fs::exists(io::PartialPath(path)) ? io::PartialPath(path) : path;
+}
+
+// The journals of a new campaign.
+int StartCampaign(const Files& f, const Json& campaign, Journals* j) {
+  fs::remove_all(f.workers);
+  j->routes = std::make_unique<io::Journal>(f.routes, RoutesCsvHeader(Backend::kSim));
+  j->timing = std::make_unique<io::Journal>(f.timing, "trial,wall_s\n");
+  j->trials = std::make_unique<io::Journal>(f.trials, TrialsCsvHeader());
+  io::WriteFileAtomically(io::PartialPath(f.campaign), campaign.dump(2) + "\n");
+  return 0;
+}
+
+// The journals of a stopped campaign, holding the trials it keeps.
+int ResumeCampaign(const Files& f, const Json& campaign, Journals* j, std::vector<std::string>* notes) {
+  const std::string json_path = Journalled(f.campaign);
+  if (!fs::exists(json_path) || !fs::exists(Journalled(f.trials))) {  // killed before it wrote anything
+    notes->push_back("nothing was there to resume: the campaign starts at trial 0");
+    return StartCampaign(f, campaign, j);
+  }
+  CheckSameCampaign(ReadCampaignJson(json_path), campaign, json_path);
+  const KeptRows kept = KeepAgreeingRows(Journalled(f.trials), Journalled(f.routes), Journalled(f.timing));
+  *notes = kept.notes;
+  j->routes = std::make_unique<io::Journal>(f.routes, RoutesCsvHeader(Backend::kSim) + kept.routes_rows);
+  j->timing = std::make_unique<io::Journal>(f.timing, "trial,wall_s\n" + kept.timing_rows);
+  j->trials = std::make_unique<io::Journal>(f.trials, TrialsCsvHeader() + kept.trials_rows);
+  io::WriteFileAtomically(io::PartialPath(f.campaign), campaign.dump(2) + "\n");
+  return kept.trials;
+}
+
+// Appends a worker's trial to the journals: its routes first, its trials.csv
+// line last (a kill between them is undone on --resume).
+void MergeTrial(const std::string& worker_file, Journals* j) {
+  const std::vector<std::string> lines = io::ReadWholeLines(worker_file).lines;
+  if (lines.size() < 2) throw TrialError(worker_file + ": a worker's trial file without its rows");
+  std::string routes;
+  for (std::size_t k = 2; k < lines.size(); ++k) routes += lines[k] + "\n";
+  j->routes->Append(routes);
+  j->timing->Append(lines[1] + "\n");
+  j->trials->Append(lines[0] + "\n");
+  fs::remove(worker_file);
 }
 
 // Merges the finished trials in order, so the files are the same whatever
 // the jobs; returns the first failed worker's exit code (0: none).
-int MergeInOrder(const CampaignConfig& c, int done, int resumed_from, const CampaignProgress& progress) {
+int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_from, Journals* j,
+                 const CampaignProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::ofstream trials_out(c.out + "/trials.csv", std::ios::app), routes_out(c.out + "/routes.csv", std::ios::app);
   while (done < c.trials) {
-    const std::string partial = PartialPath(c.out, done);
-    if (fs::exists(partial)) {
-      MergeTrial(partial, &trials_out, &routes_out);
+    const std::string file = f.WorkerFile(done);
+    if (fs::exists(file)) {
+      MergeTrial(file, j);
       ++done;
       if (progress) {
         progress(done, c.trials, resumed_from,
@@ -195,17 +241,28 @@ int MergeInOrder(const CampaignConfig& c, int done, int resumed_from, const Camp
     if (exited > 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
     }
-    if (exited < 0 && !fs::exists(partial)) return 1;  // every worker is gone and the trial never came
+    if (exited < 0 && !fs::exists(file)) return 1;  // every worker is gone and the trial never came
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return 0;
 }
 
+// Every trial is in: the journals become the campaign's files.
+void CommitCampaign(const Files& f, Journals* j) {
+  j->routes->Commit();
+  j->timing->Commit();
+  j->trials->Commit();
+  io::detail::RenameOver(io::PartialPath(f.campaign), f.campaign);
+  fs::remove_all(f.workers);
+}
+
 }  // namespace
 
 void CampaignConfig::Validate() const {
-  if (trials < 1) throw std::invalid_argument("--trials must be at least 1");
-  if (jobs < 1 || jobs > 64) throw std::invalid_argument("--jobs must be in 1..64");
+  if (trials < 1 || trials > kMaxTrials) {
+    throw std::invalid_argument("--trials " + std::to_string(trials) + " must be in 1.." + std::to_string(kMaxTrials));
+  }
+  if (jobs < 1 || jobs > 64) throw std::invalid_argument("--jobs " + std::to_string(jobs) + " must be in 1..64");
 }
 
 CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress) {
@@ -215,30 +272,36 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
     throw TrialError("montecarlo: " + std::string(e.what()));
   }
   const TrialInputs base = CampaignInputs(c);
+  const Json campaign = CampaignJson(c);
+  io::CheckOutputDir(c.out, {.option = "montecarlo: --out", .own_names = CampaignOutputNames(), .force = c.force});
+  fs::create_directories(c.out);
+  const Files files(c.out);
+  const FolderLock lock(files.lock, "montecarlo: --out " + c.out);
+  if (!c.resume && fs::exists(io::PartialPath(files.trials)) && !c.force) {
+    throw TrialError("montecarlo: --out " + c.out + " holds a stopped campaign: add --resume to finish it, or --force "
+                     "to start again there");
+  }
   CampaignOutcome outcome;
-  int done = outcome.resumed_from = OpenCampaign(c);
-  fs::create_directories(c.out + "/.partial");
+  Journals journals;
+  int done = outcome.resumed_from =
+      c.resume ? ResumeCampaign(files, campaign, &journals, &outcome.notes) : StartCampaign(files, campaign, &journals);
+  fs::create_directories(files.workers);
   if (progress) progress(done, c.trials, done, 0.0);
   // The workers start before this process touches MuJoCo or GL.
   std::fflush(stdout);
   std::vector<pid_t> workers;
-  for (int j = 0; j < c.jobs && done < c.trials; ++j) {
-    const pid_t pid = fork();
-    if (pid < 0) throw TrialError("montecarlo: cannot start a worker process");
-    if (pid == 0) Worker(base, c, done, j);
-    workers.push_back(pid);
-  }
-  const int failed = MergeInOrder(c, done, outcome.resumed_from, progress);
+  for (int j = 0; j < c.jobs && done < c.trials; ++j) workers.push_back(StartWorker(base, c, files, done, j, lock.fd()));
+  const int failed = MergeInOrder(c, files, done, outcome.resumed_from, &journals, progress);
   for (pid_t pid : workers) {
     if (failed) kill(pid, SIGTERM);
     waitpid(pid, nullptr, 0);
   }
   if (failed) {
-    throw CampaignStopped("montecarlo: stopped after " + std::to_string(CountLines(c.out + "/trials.csv") - 1) +
-                              " of " + std::to_string(c.trials) + " trials; the finished trials are kept: run again with --resume",
+    throw CampaignStopped("montecarlo: stopped; the finished trials are kept in " + io::PartialPath(files.trials) +
+                              ": run again with --resume",
                           failed);
   }
-  fs::remove_all(c.out + "/.partial");
+  CommitCampaign(files, &journals);
   outcome.report_incomplete = WriteReport(c.out, base.arm);
   return outcome;
 }

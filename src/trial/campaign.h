@@ -4,14 +4,23 @@
 /// merged in trial order (the same files whatever the number of workers),
 /// resumable after a kill; then its summary and report.
 ///
-///   DIR/campaign.json  the seed, the error profile and file
+///   DIR/campaign.json  the seed, the error profile, the fingerprints of the files read
 ///   DIR/routes.csv     every route of every trial (the twin's columns)
-///   DIR/trials.csv     one line a trial: its seed, counts, times, error draw
+///   DIR/trials.csv     one line a trial: its seed, counts, simulated time, error draw
+///   DIR/timing.csv     each trial's wall time (a log: not a result)
 ///   DIR/summary.json, DIR/plots/, DIR/report.html
+///
+/// While it runs, rows go to NAME.partial journals, renamed over the files
+/// when every trial is in: a kill at any moment keeps the trials merged so
+/// far, `resume` finishes them (torn rows dropped, trials whose rows do not
+/// agree run again) and the files equal an uninterrupted run's. One process
+/// at a time writes a folder (DIR/campaign.lock); workers die with it.
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "trial/trial_config.h"
 
@@ -26,6 +35,8 @@ struct CampaignConfig {
   std::string arm_config;   ///< "": the built-in arm
   std::string out = "montecarlo_out";
   bool resume = false;      ///< finish a campaign in `out` that was stopped
+  bool force = false;       ///< write into an `out` holding other files, or start a stopped one again
+  static constexpr int kMaxTrials = 1000000;
   /// Refuses values out of range (std::invalid_argument naming the option).
   void Validate() const;
 };
@@ -39,6 +50,8 @@ struct CampaignOutcome {
   int resumed_from = 0;  ///< trials already in `out` when this run began
   /// "" for a whole report; else why not (the Weibull fit failed).
   std::string report_incomplete;
+  /// What resuming dropped and ran again, in words.
+  std::vector<std::string> notes;
 };
 
 /// Runs (or resumes) the campaign and writes its summary and report. Throws

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <string_view>
 
+#include "io/atomic_file.h"
 #include "trial/run_trial.h"
 
 namespace mearm::trial {
@@ -116,11 +117,12 @@ Json ArmJson(const TrialResult& r, const std::optional<VideoInfo>& video) {
           {"error", r.error.empty() ? Json(nullptr) : Json(r.error)}, {"wall_s", r.wall_s}};
 }
 
-void WriteFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text;
-  out.close();
-  if (!out) throw TrialError(path + ": cannot write it (check the folder, its permissions and the free space)");
+void WriteFile(const std::string& path, const std::string& text) { io::WriteFileAtomically(path, text); }
+
+void MakeFolder(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw io::WriteError(dir + ": cannot make the folder: " + ec.message());
 }
 
 }  // namespace
@@ -157,9 +159,19 @@ nlohmann::ordered_json TrialJson(const TrialResult& result, const std::optional<
   return result.config.backend == Backend::kSerial ? ArmJson(result, video) : TwinJson(result, video);
 }
 
+std::vector<std::string> TrialOutputNames() { return {"routes.csv", "trial.json", "mirror.csv", "trial.yaml"}; }
+
+void RoutesJournal::OnStart(const std::string&, sim::Twin&) {
+  MakeFolder(dir_);
+  journal_ = std::make_unique<io::Journal>(dir_ + "/routes.csv", RoutesCsvHeader(backend_));
+}
+
+void RoutesJournal::OnRoute(const RouteRecord& record) {
+  if (journal_) journal_->Append(RoutesCsvLine(record, backend_));
+}
+
 void WriteTrialOutputs(const std::string& dir, const TrialResult& result, const std::optional<VideoInfo>& video) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
+  MakeFolder(dir);
   const Backend b = result.config.backend;
   std::string routes = RoutesCsvHeader(b);
   for (const RouteRecord& r : result.routes) routes += RoutesCsvLine(r, b);
@@ -167,6 +179,7 @@ void WriteTrialOutputs(const std::string& dir, const TrialResult& result, const 
   if (b == Backend::kSerial) WriteFile(dir + "/mirror.csv", MirrorCsv(result));
   WriteFile(dir + "/trial.json", TrialJson(result, video).dump(2) + "\n");
   WriteFile(dir + "/trial.yaml", TrialConfigYaml(result.config));
+  std::remove(io::PartialPath(dir + "/routes.csv").c_str());
 }
 
 }  // namespace mearm::trial

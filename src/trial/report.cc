@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/atomic_file.h"
 #include "trial/summary.h"
 #include "trial/run_trial.h"
 #include "kinematics/forward_kinematics.h"
@@ -50,17 +51,19 @@ std::string FirstPicks(const Json& bin) { return Pct(bin["rate"]) + " of " + std
 void WriteDataFiles(const std::string& plots, const Json& summary, const config::ArmConfig& arm,
                     const std::string& routes_csv) {
   {
-    std::ofstream f(plots + "/error_pdf.dat");
+    std::ostringstream f;
     f << "# error_cm density count\n";
     for (const Json& b : summary["error_pdf"]["bins"]) f << b["error_cm"] << " " << b["density"] << " " << b["count"] << "\n";
+    io::WriteFileAtomically(plots + "/error_pdf.dat", f.str());
   }
   {
-    std::ofstream f(plots + "/success_vs_error.dat");
+    std::ostringstream f;
     f << "# error_mid_cm success picks\n";
     for (const Json& b : summary["pick_success_against_error"]) {
       f << 0.5 * (b["error_lo_cm"].get<double>() + b["error_hi_cm"].get<double>()) << " " << b["success"] << " "
         << b["picks"] << "\n";
     }
+    io::WriteFileAtomically(plots + "/success_vs_error.dat", f.str());
   }
   // One route's iterations, solved again from the paper's initial pose: the
   // first pick target of the campaign.
@@ -77,7 +80,7 @@ void WriteDataFiles(const std::string& plots, const Json& summary, const config:
   const Eigen::Vector3d target = cells.size() > 6 ? Eigen::Vector3d(cells[4], cells[5], cells[6])
                                                   : Eigen::Vector3d(-10.99, 49.70, 12.73);
   const kinematics::IkResult ik = kinematics::SolveIk(arm.model, target, arm.model.initial_q_rad, arm.ik);
-  std::ofstream f(plots + "/route_iterations.dat");
+  std::ostringstream f;
   f << "# iteration error_cm x_cm y_cm z_cm theta1_deg theta2_deg theta3_deg   target " << target.transpose() << "\n";
   for (std::size_t k = 0; k < ik.path_rad.size(); ++k) {
     const Eigen::Vector3d p = kinematics::EndEffectorPosition(arm.model, ik.path_rad[k]);
@@ -85,6 +88,7 @@ void WriteDataFiles(const std::string& plots, const Json& summary, const config:
     for (int j = 0; j < 3; ++j) f << " " << kinematics::RadToDeg(ik.path_rad[k][j]);
     f << "\n";
   }
+  io::WriteFileAtomically(plots + "/route_iterations.dat", f.str());
 }
 
 // The error PDF's plot command: the histogram, the twin's Weibull fit when
@@ -102,7 +106,7 @@ std::string ErrorPdfPlot(const Json& weibull) {
 }
 
 void RunGnuplot(const std::string& plots, const Json& summary) {
-  std::ofstream gp(plots + "/plots.gp");
+  std::ostringstream gp;
   gp << "set terminal png size 800,500\nset grid\nset key top right\n"
      << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
      << "set output 'error_pdf.png'\nset title 'Final EE-to-target error (all routes)'\n"
@@ -121,7 +125,7 @@ void RunGnuplot(const std::string& plots, const Json& summary) {
      << "set ylabel 'angle (deg)'\n"
      << "plot 'route_iterations.dat' using 1:6 with lines lw 2 title 'theta1', '' using 1:7 with lines lw 2 title "
         "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\n";
-  gp.close();
+  io::WriteFileAtomically(plots + "/plots.gp", gp.str());
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     throw TrialError("report: gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
   }
@@ -133,7 +137,7 @@ void RunGnuplot(const std::string& plots, const Json& summary) {
 }
 
 void WriteHtml(const std::string& dir, const Json& s) {
-  std::ofstream h(dir + "/report.html");
+  std::ostringstream h;
   h << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>mearm-twin Monte Carlo report</title>\n"
     << "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto}table{border-collapse:collapse}"
        "td,th{border:1px solid #bbb;padding:0.3em 0.6em;text-align:right}img{max-width:100%}</style></head><body>\n"
@@ -181,6 +185,7 @@ void WriteHtml(const std::string& dir, const Json& s) {
   }
   h << "<p>Data: <a href=\"routes.csv\">routes.csv</a>, <a href=\"trials.csv\">trials.csv</a>, "
        "<a href=\"summary.json\">summary.json</a>. Rebuild with <code>mearm report DIR</code>.</p>\n</body></html>\n";
+  io::WriteFileAtomically(dir + "/report.html", h.str());
 }
 
 }  // namespace
@@ -202,7 +207,7 @@ std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
     throw TrialError("report: " + campaign_path + ": not JSON: " + e.what());
   }
   const Json summary = SummariseCampaign(dir, campaign.value("seed", std::uint64_t{0}), campaign.value("profile", ""));
-  std::ofstream(dir + "/summary.json") << summary.dump(2) << "\n";
+  io::WriteFileAtomically(dir + "/summary.json", summary.dump(2) + "\n");
   const std::string plots = dir + "/plots";
   fs::create_directories(plots);
   WriteDataFiles(plots, summary, arm, dir + "/routes.csv");

@@ -86,7 +86,7 @@ std::vector<std::string> SummaryColors() {
 }
 
 std::string TrialsCsvHeader() {
-  return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,wall_s,warnings,error_seed,lux,"
+  return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,warnings,error_seed,lux,"
          "offset_base_deg,offset_shoulder_deg,offset_elbow_deg\n";
 }
 

@@ -1,12 +1,14 @@
 #include "trial/video.h"
 
+#include <filesystem>
+
 #include "sim/sim_backend.h"
 #include "trial/run_trial.h"
 
 namespace mearm::trial {
 
 VideoObserver::VideoObserver(std::string path, std::string camera, double fps)
-    : path_(std::move(path)), camera_(std::move(camera)), period_s_(fps > 0 ? 1.0 / fps : 0.0) {
+    : path_(std::move(path)), camera_(std::move(camera)), file_(path_), period_s_(fps > 0 ? 1.0 / fps : 0.0) {
   if (!(fps > 0 && fps <= 100)) throw TrialError("video fps " + std::to_string(fps) + " must be in (0, 100]");
 }
 
@@ -18,7 +20,10 @@ void VideoObserver::OnStart(const std::string&, sim::Twin& twin) {
   }
   twin_ = &twin;
   renderer_ = std::make_unique<sim::OffscreenRenderer>(twin.model(), 640, 480);
-  writer_.open(path_, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 1.0 / period_s_, cv::Size(640, 480));
+  const std::filesystem::path folder = std::filesystem::path(path_).parent_path();
+  std::error_code ec;
+  if (!folder.empty()) std::filesystem::create_directories(folder, ec);
+  writer_.open(file_.temp_path(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 1.0 / period_s_, cv::Size(640, 480));
   if (!writer_.isOpened()) {
     throw TrialError("video " + path_ + ": OpenCV cannot write an H.264 MP4 there (check the folder, the .mp4 "
                      "extension and that OpenCV has its FFmpeg backend)");
@@ -49,6 +54,7 @@ void VideoObserver::OnEnd(const TrialResult& result) {
     }
   }
   writer_.release();
+  file_.Commit();
 }
 
 }  // namespace mearm::trial

@@ -12,6 +12,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "io/atomic_file.h"
 #include "sim/render/offscreen_renderer.h"
 #include "trial/observer.h"
 
@@ -22,7 +23,9 @@ class VideoObserver : public TrialObserver {
   /// `fps` in (0, 100]. Throws TrialError for an fps out of range.
   VideoObserver(std::string path, std::string camera, double fps);
   ~VideoObserver() override;
-  /// Opens the file and checks the camera: throws TrialError naming either.
+  /// Opens the file (a temporary beside `path`, renamed over it when the
+  /// video is whole, in OnEnd) and checks the camera: throws TrialError
+  /// naming either.
   void OnStart(const std::string& scene, sim::Twin& twin) override;
   void OnStep(const sim::Twin& twin) override;
   void OnLink(const LinkState& state) override;
@@ -34,6 +37,7 @@ class VideoObserver : public TrialObserver {
  private:
   void Write(const sim::Twin& twin);
   std::string path_, camera_;
+  io::TempBeside file_;
   double period_s_, next_s_ = 0.0;
   sim::Twin* twin_ = nullptr;
   std::unique_ptr<sim::OffscreenRenderer> renderer_;

@@ -387,41 +387,35 @@ TEST(CliMonteCarlo, SortReplaysACampaignTrialFromItsSeed) {
   EXPECT_EQ(Json::parse(ReadFile(one + "/trial.json"))["errors"], "paper");
 }
 
-// A campaign killed after writing a trial's routes but before its trials.csv
-// line, with a worker's half-written file left behind, resumes to the same
-// files as an uninterrupted one.
-TEST(CliMonteCarlo, AKilledCampaignResumedEqualsAnUninterruptedOne) {
-  const std::string whole = ::testing::TempDir() + "/mc_whole", cut = ::testing::TempDir() + "/mc_cut";
-  RunCommand("rm -rf " + whole + " " + cut);
-  ASSERT_EQ(MonteCarlo("--trials 3 --seed 4 --jobs 2 --out " + whole).exit_code, 0);
-  ASSERT_EQ(MonteCarlo("--trials 3 --seed 4 --out " + cut).exit_code, 0);
-  // Undo trial 2's trials.csv line; keep half of its routes; leave a .tmp.
-  const std::string trials = ReadFile(cut + "/trials.csv");
-  std::ofstream(cut + "/trials.csv") << trials.substr(0, trials.rfind('\n', trials.size() - 2) + 1);
-  const std::string routes = ReadFile(cut + "/routes.csv");
-  std::ofstream(cut + "/routes.csv") << routes.substr(0, routes.find("\n2,") + 1) << "2,0,red,pick,1.0,2";
-  RunCommand("mkdir -p " + cut + "/.partial && echo junk > " + cut + "/.partial/trial_000002.csv.tmp");
-  const CommandResult again = MonteCarlo("--trials 3 --seed 4 --out " + cut);
-  EXPECT_EQ(again.exit_code, 2);  // not without --resume
-  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
-  const CommandResult other = MonteCarlo("--trials 3 --seed 5 --resume --out " + cut);
-  EXPECT_EQ(other.exit_code, 2);
-  EXPECT_NE(other.err.find("same seed"), std::string::npos) << other.err;
-  const CommandResult resumed = MonteCarlo("--trials 3 --seed 4 --resume --out " + cut);
+// A campaign stopped with its journals torn — trial 2's trials.csv line not
+// written, half its routes and a torn row in routes.csv.partial, a worker's
+// temporary file left — resumes to the same files as an uninterrupted one,
+// and only with the configuration it began with, checked by content.
+TEST(CliMonteCarlo, AStoppedCampaignResumedEqualsAnUninterruptedOne) {
+  const std::string whole = Tmp("mc_whole"), cut = Tmp("mc_cut"), errors = Tmp("mc_errors.yaml");
+  RunCommand("rm -rf " + whole + " " + cut + " && cp " + kSource + "/models/mearm/errors.yaml " + errors);
+  const std::string config = "--trials 3 --seed 4 --errors-file " + errors;
+  ASSERT_EQ(MonteCarlo(config + " --jobs 2 --out " + whole).exit_code, 0);
+  std::filesystem::create_directories(cut + "/.workers");
+  std::filesystem::copy_file(whole + "/campaign.json", cut + "/campaign.json.partial");
+  const std::string trials = ReadFile(whole + "/trials.csv"), routes = ReadFile(whole + "/routes.csv");
+  std::ofstream(cut + "/trials.csv.partial") << trials.substr(0, trials.rfind('\n', trials.size() - 2) + 1);
+  std::ofstream(cut + "/routes.csv.partial") << routes.substr(0, routes.find("\n2,") + 1)
+                                             << routes.substr(routes.find("\n2,") + 1, 300) << "\n2,0,red,pick,1.0,2";
+  std::ofstream(cut + "/.workers/.trial_000002.csv.tmp-1") << "junk";
+  ExpectOneLineError(MonteCarlo(config + " --out " + cut), 2, "--resume");
+  ExpectOneLineError(MonteCarlo("--trials 3 --seed 5 --errors-file " + errors + " --resume --out " + cut), 2, "--seed");
+  std::ofstream(errors, std::ios::app) << "# edited in place\n";
+  ExpectOneLineError(MonteCarlo(config + " --resume --out " + cut), 2, "errors file's content");
+  RunCommand("cp " + kSource + "/models/mearm/errors.yaml " + errors);
+  const CommandResult resumed = MonteCarlo(config + " --resume --out " + cut);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("resuming at trial 2"), std::string::npos) << resumed.err;
-  EXPECT_EQ(ReadFile(cut + "/routes.csv"), ReadFile(whole + "/routes.csv"));
-  auto drop_wall = [](const std::string& csv) {  // trials.csv: all but the wall time (column 11)
-    std::string out, line;
-    std::istringstream in(csv);
-    while (std::getline(in, line)) {
-      std::size_t b = 0;
-      for (int k = 0; k < 10; ++k) b = line.find(',', b) + 1;
-      out += line.substr(0, b) + line.substr(line.find(',', b) + 1) + "\n";
-    }
-    return out;
-  };
-  EXPECT_EQ(drop_wall(ReadFile(cut + "/trials.csv")), drop_wall(ReadFile(whole + "/trials.csv")));
+  EXPECT_NE(resumed.err.find("dropped a torn last line"), std::string::npos) << resumed.err;
+  EXPECT_EQ(ReadFile(cut + "/routes.csv"), routes);
+  EXPECT_EQ(ReadFile(cut + "/trials.csv"), trials);
+  EXPECT_FALSE(std::filesystem::exists(cut + "/trials.csv.partial"));
+  EXPECT_FALSE(std::filesystem::exists(cut + "/.workers"));
 
   // The 3-trial campaign's report names every plot, and gnuplot drew each.
   const char* plots[] = {"error_pdf", "success_vs_error", "error_vs_iteration", "ee_trajectory_3d", "joint_angles"};

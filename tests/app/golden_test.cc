@@ -35,23 +35,6 @@ Json TrialJson(const std::string& path) {
   return j;
 }
 
-// A CSV without one column, as text.
-std::string WithoutColumn(const std::string& path, const std::string& column) {
-  const Csv csv = ReadCsv(path);
-  const std::size_t drop = csv.Column(column);
-  auto join = [&](const std::vector<std::string>& cells) {
-    std::string line;
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      if (i == drop) continue;
-      line += (line.empty() ? "" : ",") + cells[i];
-    }
-    return line + "\n";
-  };
-  std::string text = join(csv.header);
-  for (const auto& row : csv.rows) text += join(row);
-  return text;
-}
-
 // Runs `mearm sort ARGS --json`, compares its files with the references, and
 // returns what it printed.
 Json SortAsBefore(const std::string& args, const std::string& golden, int exit_code) {
@@ -104,7 +87,7 @@ TEST(Golden, MonteCarloSixTrialsSeed3) {
   const std::string golden = kGolden + "/montecarlo_seed3";
   EXPECT_EQ(ReadFile(out + "/routes.csv"), ReadFile(golden + "/routes.csv"));
   EXPECT_EQ(ReadFile(out + "/summary.json"), ReadFile(golden + "/summary.json"));
-  EXPECT_EQ(WithoutColumn(out + "/trials.csv", "wall_s"), ReadFile(golden + "/trials_without_wall_s.csv"));
+  EXPECT_EQ(ReadFile(out + "/trials.csv"), ReadFile(golden + "/trials.csv"));  // the wall times are in timing.csv
 }
 
 }  // namespace

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// A campaign folder's files as a resumable whole: the configuration's
+/// fingerprint (by content), the rows kept from a stopped run (torn lines
+/// dropped, trials.csv and routes.csv agreeing trial by trial), and the lock
+/// that lets one process write there at a time.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace mearm::trial {
+
+/// FNV-1a, 64 bits, as 16 hex digits: a fingerprint, not a security hash.
+std::string Fingerprint(const std::string& bytes);
+
+/// Reads a whole file; throws TrialError naming `what` and the path.
+std::string ReadFileBytes(const std::string& path, const std::string& what);
+
+/// What a stopped campaign keeps: its first `trials` trials, whose rows in
+/// trials.csv and routes.csv agree (a trial's `routes` count is the number
+/// of its rows in routes.csv, trials numbered 0, 1, 2... in order), and
+/// what was dropped, in words.
+struct KeptRows {
+  int trials = 0;
+  std::string trials_rows, routes_rows, timing_rows;  ///< whole lines, each ending in '\n'
+  std::vector<std::string> notes;
+};
+
+/// `*_path`: the files to keep rows from (a journal or a complete file;
+/// `timing_path` may be missing). Throws TrialError for a file of another
+/// kind (its header is not this version's).
+KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& routes_path,
+                          const std::string& timing_path);
+
+/// An exclusive lock on `path` (created), held while this lives; throws
+/// TrialError naming `folder_option` when another process holds it.
+class FolderLock {
+ public:
+  FolderLock(const std::string& path, const std::string& folder_option);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  int fd() const { return fd_; }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace mearm::trial

@@ -1,0 +1,178 @@
+// Faults the commands must survive: kills at any moment, a second campaign
+// on a running one's folder, a full disk, a folder of someone else's files.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <functional>
+#include <sstream>
+#include <vector>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
+
+std::string Tmp(const std::string& name) {
+  const std::string p = ::testing::TempDir() + "/fault_" + name;
+  fs::remove_all(p);
+  return p;
+}
+
+void ExpectOneLineError(const CommandResult& r, int code, const std::string& needle) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_EQ(r.ErrLines(), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+// Starts `mearm ARGS` in the background, its output dropped and SIGINT
+// at its default (as in a terminal; a shell's `&` would ignore it); returns
+// its pid.
+pid_t StartMearm(const std::string& args) {
+  std::vector<std::string> words{kMearm};
+  std::istringstream in(args);
+  for (std::string w; in >> w;) words.push_back(w);
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_addopen(&files, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t defaults;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGDEF);
+  pid_t pid = -1;
+  EXPECT_EQ(posix_spawn(&pid, kMearm.c_str(), &files, &attr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&files);
+  posix_spawnattr_destroy(&attr);
+  return pid;
+}
+
+// Kills `pid` with `signal` and reaps it.
+void KillAndReap(pid_t pid, int signal) {
+  kill(pid, signal);
+  waitpid(pid, nullptr, 0);
+}
+
+bool WaitFor(const std::function<bool()>& ready, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+int LineCount(const std::string& path) {
+  const std::string text = ReadFile(path);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// Processes whose command line names `out` after --out (the campaign's
+// workers are forks of it); "[-]" keeps pgrep's own shell out of the count.
+int ProcessesWritingTo(const std::string& out) {
+  const CommandResult r = RunCommand("pgrep -c -f -- '[-]-out " + out + "'");
+  return r.out.empty() ? 0 : std::stoi(r.out);
+}
+
+// Killed (SIGKILL) at moments drawn from a seeded stream, resumed after each
+// kill, a campaign ends with the files of an uninterrupted one. While it
+// runs, a second campaign on its folder is refused; killed, it leaves no
+// worker behind.
+TEST(Faults, ACampaignKilledAtRandomMomentsAndResumedEqualsAnUninterruptedOne) {
+  const std::string whole = Tmp("mc_whole"), killed = Tmp("mc_killed");
+  const std::string config = "montecarlo --trials 3 --seed 6 --jobs 2";
+  ASSERT_EQ(RunCommand(kMearm + " " + config + " --out " + whole).exit_code, 0);
+  std::mt19937 kill_at(13);  // the kill moments' seed
+  for (int kill = 0; kill < 3; ++kill) {
+    const pid_t pid = StartMearm(config + " --resume --out " + killed);
+    // Running (its journal is there), or already done.
+    ASSERT_TRUE(WaitFor([&] { return fs::exists(killed + "/trials.csv.partial") || waitpid(pid, nullptr, WNOHANG) == pid; }, 120));
+    if (kill == 0) {
+      ExpectOneLineError(RunCommand(kMearm + " " + config + " --resume --out " + killed), 2, "another campaign");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 2500)(kill_at)));
+    KillAndReap(pid, SIGKILL);
+    EXPECT_TRUE(WaitFor([&] { return ProcessesWritingTo(killed) == 0; }, 5)) << "a worker outlived its campaign";
+  }
+  const CommandResult last = RunCommand(kMearm + " " + config + " --resume --out " + killed);
+  ASSERT_EQ(last.exit_code, 0) << last.err;
+  EXPECT_EQ(ReadFile(killed + "/routes.csv"), ReadFile(whole + "/routes.csv"));
+  EXPECT_EQ(ReadFile(killed + "/trials.csv"), ReadFile(whole + "/trials.csv"));
+  EXPECT_EQ(LineCount(killed + "/timing.csv"), 4);
+}
+
+// A sort killed mid-trial keeps every route it ran in routes.csv.partial
+// (whole rows) and leaves the earlier trial's files as they were.
+TEST(Faults, ASortKilledMidTrialKeepsItsRoutesAndTheEarlierResult) {
+  const std::string out = Tmp("sort_killed");
+  ASSERT_EQ(RunCommand(kMearm + " sort --scene paper12 --out " + out).exit_code, 0);
+  const std::string routes = ReadFile(out + "/routes.csv"), trial = ReadFile(out + "/trial.json");
+  for (const int signal : {SIGKILL, SIGINT}) {
+    const pid_t pid = StartMearm("sort --scene paper12 --out " + out);
+    ASSERT_TRUE(WaitFor([&] { return LineCount(out + "/routes.csv.partial") >= 4; }, 120)) << signal;
+    KillAndReap(pid, signal);
+    EXPECT_EQ(ReadFile(out + "/routes.csv"), routes) << signal;
+    EXPECT_EQ(ReadFile(out + "/trial.json"), trial) << signal;
+    const std::string partial = ReadFile(out + "/routes.csv.partial");
+    EXPECT_EQ(partial.substr(0, partial.find('\n')), routes.substr(0, routes.find('\n'))) << signal;
+    EXPECT_EQ(partial.back(), '\n') << signal;  // whole rows only
+    EXPECT_GE(LineCount(out + "/routes.csv.partial"), 4) << signal;
+  }
+}
+
+// A disk that fills (a file size limit: writes fail with EFBIG, as with
+// ENOSPC) is an error naming the file, exit 1; the earlier result stays.
+TEST(Faults, AFullDiskIsAnErrorNamingTheFileAndKeepsTheEarlierResult) {
+  const std::string out = Tmp("sort_full"), mc = Tmp("mc_full");
+  ASSERT_EQ(RunCommand(kMearm + " sort --scene paper12 --out " + out).exit_code, 0);
+  const std::string routes = ReadFile(out + "/routes.csv");
+  const std::string limited = "bash -c 'trap \"\" XFSZ; ulimit -f 2; ";  // 2 KiB a file
+  const CommandResult sort = RunCommand(limited + kMearm + " sort --scene paper12 --out " + out + "'");
+  EXPECT_EQ(sort.exit_code, 1) << sort.err;
+  EXPECT_NE(sort.err.find(out + "/routes.csv"), std::string::npos) << sort.err;
+  EXPECT_NE(sort.err.find("cannot write it"), std::string::npos) << sort.err;
+  EXPECT_EQ(ReadFile(out + "/routes.csv"), routes);
+  const CommandResult campaign = RunCommand(limited + kMearm + " montecarlo --trials 2 --seed 3 --out " + mc + "'");
+  EXPECT_NE(campaign.exit_code, 0) << campaign.err;
+  EXPECT_NE(campaign.err.find("cannot write it"), std::string::npos) << campaign.err;
+  EXPECT_FALSE(fs::exists(mc + "/summary.json"));
+}
+
+// --out holding a user's files, or another command's results, is refused
+// before anything runs, unless --force; the same command's results are
+// replaced.
+TEST(Faults, AnOutFolderOfOtherFilesIsRefusedUnlessForced) {
+  const std::string out = Tmp("users_folder");
+  fs::create_directories(out);
+  std::ofstream(out + "/thesis.tex") << "my work\n";
+  ExpectOneLineError(RunCommand(kMearm + " sort --scene paper12 --out " + out), 2, "thesis.tex");
+  ExpectOneLineError(RunCommand(kMearm + " montecarlo --trials 1 --out " + out), 2, "--force");
+  EXPECT_EQ(ReadFile(out + "/thesis.tex"), "my work\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  std::ofstream(out + "/thesis.tex").close();
+}
+
+}  // namespace
+}  // namespace mearm::testing
