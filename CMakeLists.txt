@@ -12,7 +12,7 @@ endif()
 option(MEARM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(MEARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(MEARM_BUILD_BENCH "Build the Google Benchmark programs" ON)
-option(MEARM_FUZZ "Build the libFuzzer target of the frame decoder (clang) and run it in CTest" OFF)
+option(MEARM_FUZZ "Build the libFuzzer targets (the frame decoder, layouts, YAML files, campaign CSVs; clang) and run them in CTest" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(MearmCompileOptions)

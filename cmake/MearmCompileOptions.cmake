@@ -11,6 +11,14 @@ if(MEARM_SANITIZE)
   target_link_options(mearm_warnings INTERFACE ${_mearm_san})
 endif()
 
+# MEARM_FUZZ: the libraries the fuzz targets reach are instrumented for
+# libFuzzer's coverage (and checked by ASan + UBSan) too.
+if(MEARM_FUZZ)
+  set(_mearm_fuzz -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  target_compile_options(mearm_warnings INTERFACE ${_mearm_fuzz})
+  target_link_options(mearm_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
 # mearm_add_library(NAME SOURCES... DEPS ...): one library target per
 # capability, alias mearm::NAME, headers included as "NAME/file.h" from src/.
 function(mearm_add_library name)

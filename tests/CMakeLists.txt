@@ -28,6 +28,9 @@ add_subdirectory(firmware)
 add_subdirectory(capture)
 add_subdirectory(trial)
 add_subdirectory(io)
+if(MEARM_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # The layering in the sources (the link-level check runs when CMake configures).
 add_test(NAME layering.includes COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_includes.sh)

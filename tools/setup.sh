@@ -92,11 +92,11 @@ case "$mode" in
       sh tools/check_avr_size.sh avr-size build-asan/firmware/mearm_fw.elf 16384 1024
     fi
     echo
-    echo "== libFuzzer on the serial frame decoder (clang, ${MEARM_FUZZ_SECONDS:-30} s) =="
+    echo "== libFuzzer on every parser: frames, layouts, YAML files, campaign CSVs (clang, ${MEARM_FUZZ_SECONDS:-20} s each) =="
     cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-      -DCMAKE_CXX_COMPILER=clang++ -DMEARM_FUZZ=ON -DMEARM_FUZZ_SECONDS="${MEARM_FUZZ_SECONDS:-30}" > /dev/null
-    cmake --build build-fuzz -j "$jobs" --target protocol_fuzz
-    ctest --test-dir build-fuzz -R protocol_fuzz --output-on-failure
+      -DCMAKE_CXX_COMPILER=clang++ -DMEARM_FUZZ=ON -DMEARM_FUZZ_SECONDS="${MEARM_FUZZ_SECONDS:-20}" > /dev/null
+    cmake --build build-fuzz -j "$jobs" --target protocol_fuzz layout_fuzz yaml_fuzz campaign_csv_fuzz
+    ctest --test-dir build-fuzz -R "fuzz" --output-on-failure
     ;;
   *)
     echo "usage: bash tools/setup.sh [run|test|build|deps]" >&2

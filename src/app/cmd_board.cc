@@ -12,6 +12,7 @@
 #include "config/paths.h"
 #include "trial/model_files.h"
 #ifdef MEARM_HAVE_HIL
+#include "hil/elf_check.h"
 #include "hil/virtual_board.h"
 #endif
 
@@ -34,9 +35,16 @@ ExitCode RunBoard(const BoardArgs& a) {
   throw UsageError("board: not in this build: install gcc-avr, avr-libc and libsimavr-dev, then rebuild");
 #else
   if (a.seconds < 0) throw UsageError("board: --seconds must be 0 (until Ctrl-C) or positive");
+  const std::string elf = a.firmware.empty() ? hil::DefaultFirmwareElf() : a.firmware;
+  if (!std::filesystem::exists(elf)) throw UsageError("board: --firmware " + elf + ": no such file");
+  try {
+    hil::CheckAvrElf(elf);
+  } catch (const hil::HilError& e) {
+    throw UsageError(std::string("board: --firmware ") + e.what());
+  }
   std::unique_ptr<hil::VirtualBoard> board;
   try {
-    board = std::make_unique<hil::VirtualBoard>(a.firmware.empty() ? hil::DefaultFirmwareElf() : a.firmware, a.link);
+    board = std::make_unique<hil::VirtualBoard>(elf, a.link);
   } catch (const hil::HilError&) {
     throw;
   } catch (const std::runtime_error& e) {

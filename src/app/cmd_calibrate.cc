@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "app/cli_common.h"
+#include "io/atomic_file.h"
+#include "io/output_dir.h"
 #include "config/paths.h"
 #include "trial/model_files.h"
 #include "sim/scene.h"
@@ -68,7 +70,13 @@ ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   int joint = -1;
   for (int i = 0; i < backend::kServoCount; ++i) joint = a.joint == backend::kServoNames[i] ? i : joint;
   if (joint < 0) throw UsageError("calibrate: --joint '" + a.joint + "': one of base, shoulder, elbow, gripper_pitch, gripper");
-  if (!(a.step_deg > 0) || !(a.dwell_s > 0)) throw UsageError("calibrate: --step and --dwell must be positive");
+  if (!(a.step_deg >= 0.1 && a.step_deg <= 180)) {
+    throw UsageError("calibrate: --step " + std::to_string(a.step_deg) + " must be in [0.1, 180] deg (the servos resolve ~0.1 deg)");
+  }
+  if (!(a.dwell_s > 0 && a.dwell_s <= 10)) {
+    throw UsageError("calibrate: --dwell " + std::to_string(a.dwell_s) + " must be in (0, 10] s (a servo settles in < 1 s)");
+  }
+  if (!a.out.empty()) io::CheckWritableFile(a.out, "calibrate: --out");
   const auto cal =
       trial::LoadServoCalibration(a.calibration.empty() ? config::ShippedServoCalibrationPath() : a.calibration);
   const config::ArmConfig cfg = global.LoadConfig();
@@ -78,6 +86,12 @@ ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   for (int i = 0; i < backend::kServoCount; ++i) hold[i] = cal[static_cast<std::size_t>(i)].center_deg;
   const double from = a.range_given ? a.from_deg : servos[joint].min_deg;
   const double to = a.range_given ? a.to_deg : servos[joint].max_deg;
+  for (const double deg : {from, to}) {
+    if (deg < servos[joint].min_deg - 1e-9 || deg > servos[joint].max_deg + 1e-9) {
+      throw UsageError("calibrate: --from/--to " + std::to_string(deg) + " deg is outside " + a.joint + "'s travel [" +
+                       std::to_string(servos[joint].min_deg) + ", " + std::to_string(servos[joint].max_deg) + "] deg");
+    }
+  }
 
   CalibrationArm rig = OpenArm(a, cfg, servos, cal, hold);
   backend::ArmBackend* arm = rig.arm.get();
@@ -85,12 +99,7 @@ ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
   arm->Connect();
   arm->Arm(hold);
   arm->Wait(a.dwell_s);
-  std::ofstream csv;
-  if (!a.out.empty()) {
-    csv.open(a.out);
-    if (!csv) throw UsageError("calibrate: --out " + a.out + ": cannot write there");
-    csv << "joint,command_deg,pulse_us,applied_deg,measured_deg\n";
-  }
+  std::string csv = "joint,command_deg,pulse_us,applied_deg,measured_deg\n";
   std::printf("%s: %s from %.1f to %.1f deg, %.1f deg steps, %.1f s each (the others at mid-travel)\n", a.backend.c_str(),
               a.joint.c_str(), from, to, a.step_deg, a.dwell_s);
   std::printf("%10s %10s %12s %12s\n", "command", "pulse_us", "applied_deg", twin_servos ? "twin_deg" : "board_deg");
@@ -103,9 +112,12 @@ ExitCode RunCalibrate(const GlobalOptions& global, const CalibrateArgs& a) {
     const double measured = twin_servos ? twin_servos->Read().measured_deg[joint] : arm->Read().measured_deg[joint];
     const double us = cal[static_cast<std::size_t>(joint)].ToUs(applied[joint]);
     std::printf("%10.1f %10.0f %12.2f %12.2f\n", deg, us, applied[joint], measured);
-    if (csv) csv << a.joint << "," << deg << "," << us << "," << applied[joint] << "," << measured << "\n";
+    char row[160];
+    std::snprintf(row, sizeof row, "%s,%.6g,%.6g,%.6g,%.6g\n", a.joint.c_str(), deg, us, applied[joint], measured);
+    csv += row;
   }
   arm->Disarm();
+  if (!a.out.empty()) io::WriteFileAtomically(a.out, csv);
   std::printf("Note where the real horn points at each step; fit center_us, us_per_deg and direction for '%s' in a copy "
               "of models/mearm/servo_calibration.yaml, and pass it with --servo-calibration.\n",
               a.joint.c_str());

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_common.h"
+#include "io/atomic_file.h"
+#include "io/output_dir.h"
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/ik_solver.h"
 
@@ -154,7 +156,7 @@ Json ResultJson(const config::ArmConfig& cfg, const NamedTarget& t, const kinema
   return j;
 }
 
-void WritePath(std::ofstream& out, const config::ArmConfig& cfg, int target_index,
+void WritePath(std::string* out, const config::ArmConfig& cfg, int target_index,
                const Eigen::Vector3d& target, const kinematics::IkResult& r) {
   for (std::size_t k = 0; k < r.path_rad.size(); ++k) {
     const JointVector& q = r.path_rad[k];
@@ -163,7 +165,7 @@ void WritePath(std::ofstream& out, const config::ArmConfig& cfg, int target_inde
     std::snprintf(buf, sizeof buf, "%d,%zu,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n",
                   target_index, k, RadToDeg(q[0]), RadToDeg(q[1]), RadToDeg(q[2]),
                   RadToDeg(cfg.model.Theta4(q)), s.x(), s.y(), s.z(), (target - s).norm());
-    out << buf;
+    *out += buf;
   }
 }
 
@@ -212,13 +214,11 @@ void PrintSummary(const BatchSummary& b, bool chain) {
               b.sum_final_cm / b.targets, b.min_iterations, b.max_iterations, b.sum_iterations / b.targets);
 }
 
-std::ofstream OpenPathCsv(const std::string& path) {
-  std::ofstream out;
-  if (path.empty()) return out;
-  out.open(path);
-  if (!out) throw UsageError("ik: --path " + path + ": cannot write this file");
-  out << "target,iteration,theta1_deg,theta2_deg,theta3_deg,theta4_deg,x_cm,y_cm,z_cm,error_cm\n";
-  return out;
+// --path's rows, written whole when every target is solved.
+std::string StartPathCsv(const std::string& path) {
+  if (path.empty()) return "";
+  io::CheckWritableFile(path, "ik: --path");
+  return "target,iteration,theta1_deg,theta2_deg,theta3_deg,theta4_deg,x_cm,y_cm,z_cm,error_cm\n";
 }
 
 ExitCode RunIk(const GlobalOptions& global, const IkArgs& args) {
@@ -226,7 +226,7 @@ ExitCode RunIk(const GlobalOptions& global, const IkArgs& args) {
   const std::vector<NamedTarget> targets = IkTargets(args);
   JointVector q0 = args.from_deg.empty() ? cfg.model.initial_q_rad : ToRad(args.from_deg);
   kinematics::RequireStartPose(cfg.model, q0);
-  std::ofstream path_out = OpenPathCsv(args.path_csv);
+  std::string path_out = StartPathCsv(args.path_csv);
   const bool batch = !args.batch_csv.empty();
   if (batch && !args.json) {
     std::printf("%-10s %27s  %-24s %5s %10s  %s\n", "target", "x, y, z (cm)", "q (deg)", "iter", "err (cm)", "status");
@@ -238,7 +238,7 @@ ExitCode RunIk(const GlobalOptions& global, const IkArgs& args) {
     const kinematics::IkResult r = kinematics::SolveIk(cfg.model, t.p_cm, q0, cfg.ik);
     if (args.chain) q0 = r.q_rad;  // the next route starts where this one ended
     summary.Add(r);
-    if (path_out.is_open()) WritePath(path_out, cfg, static_cast<int>(i), t.p_cm, r);
+    if (!path_out.empty()) WritePath(&path_out, cfg, static_cast<int>(i), t.p_cm, r);
     if (!r.ok()) {
       std::cerr << "mearm ik: " << (t.name.empty() ? "" : t.name + ": ") << kinematics::ToString(r.status) << ": "
                 << r.message << "\n";
@@ -261,10 +261,7 @@ ExitCode RunIk(const GlobalOptions& global, const IkArgs& args) {
                            : results[0];
     std::cout << out.dump(2) << "\n";
   }
-  if (path_out.is_open()) {
-    path_out.close();
-    if (!path_out) throw std::runtime_error("ik: --path " + args.path_csv + ": write failed");
-  }
+  if (!path_out.empty()) io::WriteFileAtomically(args.path_csv, path_out);
   return summary.converged == summary.targets ? ExitCode::kOk : ExitCode::kFailed;
 }
 

@@ -71,7 +71,7 @@ void CheckOutputs(const SortArgs& a, const trial::TrialConfig& c) {
   const std::filesystem::path video(a.video);
   if (!a.video.empty() && std::filesystem::path(a.out) == video.parent_path()) own.push_back(video.filename().string());
   io::CheckOutputDir(a.out, {.option = "sort: --out", .own_names = own, .force = a.force});
-  if (!a.video.empty()) io::CheckWritableFile(a.video, "sort: --video");
+  if (!a.video.empty()) io::CheckWritableFile(a.video, "sort: --video", /*folder_made_when_written=*/true);
   if (!c.record_frames.empty()) {
     io::CheckOutputDir(c.record_frames, {.option = "sort: --record-frames",
                                          .own_names = {"frame_*.png", "calibration.yaml"}, .force = a.force});

@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/cli_common.h"
+#include "io/atomic_file.h"
+#include "io/output_dir.h"
 #include "config/vision_config.h"
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
@@ -49,14 +51,17 @@ struct DetectArgs {
 // Cuts a truth comparison's detections off beyond an object's diameter.
 constexpr double kTruthGateCm = 2.0;
 
+// Encoded in memory by the path's extension, then written whole (atomically).
 void WriteImage(const std::string& path, const cv::Mat& image, const char* what) {
+  std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imwrite(path, image);
+    ok = cv::imencode(std::filesystem::path(path).extension().string(), image, bytes);
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw UsageError(std::string(what) + " " + path + ": cannot write the image (check the folder and the extension)");
+  if (!ok) throw UsageError(std::string(what) + " " + path + ": cannot encode an image of this kind (use .png)");
+  io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
@@ -64,6 +69,9 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   const config::ArmConfig cfg = global.LoadConfig();
   std::string scene_name;
   if (!a.scene.empty() && !a.layout.empty()) throw UsageError("render: give --scene or --layout, not both");
+  io::CheckWritableFile(a.out, "render: --out");
+  if (!a.ids_out.empty()) io::CheckWritableFile(a.ids_out, "render: --ids");
+  if (!a.truth_out.empty()) io::CheckWritableFile(a.truth_out, "render: --truth");
   trial::TrialConfig cell;
   cell.scene = a.scene;
   cell.layout = a.layout;
@@ -91,7 +99,7 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
       objects.push_back({{"name", o.name}, {"color", o.color}, {"body_id", o.body_id}, {"x_cm", o.p_B_cm.x()},
                          {"y_cm", o.p_B_cm.y()}, {"z_cm", o.p_B_cm.z()}, {"u_px", uv.x()}, {"v_px", uv.y()}});
     }
-    std::ofstream(a.truth_out) << Json{{"objects", objects}}.dump(2) << "\n";
+    io::WriteFileAtomically(a.truth_out, Json{{"objects", objects}}.dump(2) + "\n");
   }
   std::cout << "rendered " << renderer.width() << "x" << renderer.height() << " (" << sim::OffscreenRenderer::Backend()
             << ") -> " << a.out << "\n";

@@ -1,5 +1,9 @@
 #include "config/vision_config.h"
 
+#include <sstream>
+
+#include "io/atomic_file.h"
+
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -155,7 +159,7 @@ vision::PinholeCamera LoadCameraCalibration(const std::string& path) {
 }
 
 void SaveCameraCalibration(const vision::PinholeCamera& c, const std::string& path) {
-  std::ofstream out(path);
+  std::ostringstream out;
   out.precision(17);
   out << "# Camera calibration: intrinsics (px) and the camera's pose in the robot base frame (cm).\n"
       << "width_px: " << c.width_px << "\nheight_px: " << c.height_px << "\nfx_px: " << c.fx_px
@@ -165,8 +169,11 @@ void SaveCameraCalibration(const vision::PinholeCamera& c, const std::string& pa
   out << "]\nposition_cm: [" << p.x() << ", " << p.y() << ", " << p.z() << "]\nrotation_B_C:\n";
   const Eigen::Matrix3d R = c.X_BC.linear();
   for (int i = 0; i < 3; ++i) out << "  - [" << R(i, 0) << ", " << R(i, 1) << ", " << R(i, 2) << "]\n";
-  out.close();
-  if (!out) throw ConfigError(path + ": cannot write the camera calibration there");
+  try {
+    io::WriteFileAtomically(path, out.str());
+  } catch (const io::WriteError& e) {
+    throw ConfigError(std::string("the camera calibration: ") + e.what());
+  }
 }
 
 }  // namespace mearm::config

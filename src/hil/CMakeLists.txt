@@ -5,7 +5,7 @@ if(NOT SIMAVR_LIB OR NOT SIMAVR_INCLUDE)
   message(STATUS "hil: libsimavr not found (apt-get install libsimavr-dev simavr): not built")
   return()
 endif()
-mearm_add_library(hil SOURCES avr_sim.cc hil_backend.cc virtual_board.cc DEPS mearm::serial mearm::sim)
+mearm_add_library(hil SOURCES elf_check.cc avr_sim.cc hil_backend.cc virtual_board.cc DEPS mearm::serial mearm::sim)
 # simavr's headers include each other as "sim_irq.h": its folder on the path.
 target_include_directories(mearm_hil PRIVATE ${SIMAVR_INCLUDE}/simavr)
 target_link_libraries(mearm_hil PRIVATE ${SIMAVR_LIB} pthread)

@@ -14,9 +14,19 @@ extern "C" {
 #include <simavr/sim_io.h>
 }
 
+#include "hil/elf_check.h"
+
 namespace mearm::hil {
 
-AvrSim::AvrSim(const std::string& elf_path) {
+namespace {
+std::string Hex(unsigned v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%04x", v);
+  return buf;
+}
+}  // namespace
+
+AvrSim::AvrSim(const std::string& elf_path) : elf_path_(elf_path) {
   if (!std::filesystem::exists(elf_path)) {
     throw HilError(elf_path + ": no firmware ELF there (build the project with gcc-avr installed)");
   }
@@ -26,6 +36,7 @@ AvrSim::AvrSim(const std::string& elf_path) {
   avr_global_logger_set([](avr_t*, const int level, const char* format, va_list ap) {
     if (level <= LOG_WARNING) std::vfprintf(stderr, format, ap);
   });
+  CheckAvrElf(elf_path);
   elf_firmware_t fw{};
   if (elf_read_firmware(elf_path.c_str(), &fw) != 0) throw HilError(elf_path + ": simavr cannot read this ELF");
   avr_ = avr_make_mcu_by_name("atmega328p");
@@ -87,6 +98,12 @@ void AvrSim::RunFor(double seconds) {
   while (avr_->cycle < end && !stopped()) {
     Feed();
     avr_run(avr_);
+  }
+  // A stopped core's clock stands still: every caller waiting on it would spin.
+  if (stopped()) {
+    throw HilError(elf_path_ + ": the firmware " + (avr_->state == cpu_Crashed ? "crashed" : "stopped") +
+                   " in simavr at " + std::to_string(time_s()) + " s (PC 0x" + Hex(avr_->pc) +
+                   "): is it the mearm firmware, built for the ATmega328P?");
   }
 }
 

@@ -38,7 +38,8 @@ class AvrSim {
   AvrSim(const AvrSim&) = delete;
   AvrSim& operator=(const AvrSim&) = delete;
 
-  /// Runs the MCU for `seconds` of simulated time.
+  /// Runs the MCU for `seconds` of simulated time. Throws HilError when the
+  /// core stops or crashes (its clock would stand still).
   void RunFor(double seconds);
   double time_s() const;
   /// True once the core stopped or crashed (simavr's own states).
@@ -56,6 +57,7 @@ class AvrSim {
   double last_edge_s() const { return last_edge_s_; }
 
  private:
+  std::string elf_path_;
   static void OnUartOut(::avr_irq_t*, uint32_t value, void* self);
   static void OnXon(::avr_irq_t*, uint32_t value, void* self);
   static void OnXoff(::avr_irq_t*, uint32_t value, void* self);

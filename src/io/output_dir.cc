@@ -71,7 +71,7 @@ void CheckOutputDir(const std::string& dir, const OutputDirRules& rules) {
   if (ec) throw OutputDirRefused(what + ": cannot list it: " + ec.message());
 }
 
-void CheckWritableFile(const std::string& path, const std::string& option) {
+void CheckWritableFile(const std::string& path, const std::string& option, bool folder_made_when_written) {
   const std::string what = option + " " + path;
   if (path.empty()) throw OutputDirRefused(option + ": empty path: give a file");
   std::error_code ec;
@@ -79,7 +79,11 @@ void CheckWritableFile(const std::string& path, const std::string& option) {
   if (fs::exists(path, ec) && ::access(path.c_str(), W_OK) != 0) {
     throw OutputDirRefused(what + ": cannot write it: " + std::strerror(errno));
   }
-  CheckCanCreateIn(what, fs::path(path).parent_path());
+  const fs::path folder = fs::path(path).parent_path();
+  if (!folder_made_when_written && !folder.empty() && !fs::is_directory(folder, ec)) {
+    throw OutputDirRefused(what + ": the folder " + folder.string() + " is not there: make it first, or pick another path");
+  }
+  CheckCanCreateIn(what, folder);
 }
 
 }  // namespace mearm::io

@@ -28,9 +28,10 @@ struct OutputDirRules {
 /// naming the folder, the first foreign entry and the fix); writes nothing.
 void CheckOutputDir(const std::string& dir, const OutputDirRules& rules);
 
-/// Checks that a file can be created at `path` (its folder exists and is
-/// writable, the path is not a folder); throws OutputDirRefused naming
-/// `option` and the path. Writes nothing.
-void CheckWritableFile(const std::string& path, const std::string& option);
+/// Checks that a file can be created at `path` (its folder exists — or,
+/// with `folder_made_when_written`, can be made — and is writable; the path
+/// is not a folder); throws OutputDirRefused naming `option` and the path.
+/// Writes nothing.
+void CheckWritableFile(const std::string& path, const std::string& option, bool folder_made_when_written = false);
 
 }  // namespace mearm::io

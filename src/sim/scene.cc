@@ -3,7 +3,9 @@
 #include "core/units.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -34,6 +36,22 @@ std::array<double, 3> ReadRgb(const Json& j, const std::string& source, const st
   return out;
 }
 
+// Objects are solid: two whose centres are closer than one object's width
+// would start inside each other, which the contact solver resolves by
+// throwing them apart.
+void CheckApart(const std::vector<LayoutObject>& placed, const LayoutObject& o, const std::string& field,
+                const std::string& source) {
+  for (std::size_t k = 0; k < placed.size(); ++k) {
+    const double d = std::hypot(placed[k].x_cm - o.x_cm, placed[k].y_cm - o.y_cm);
+    if (d < kObjectWidthCm) {
+      char at[160];
+      std::snprintf(at, sizeof at, " overlaps objects[%zu]: centres %.2f cm apart, at least %.1f cm (an object's width)",
+                    k, d, kObjectWidthCm);
+      Fail(source, field + at + ": move one");
+    }
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& LayoutColors() {
@@ -45,8 +63,8 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    Fail(source, std::string("not valid JSON (") + e.what() + ")");
+  } catch (const Json::exception& e) {  // a syntax error, or a number past a double's range (1e309)
+    Fail(source, std::string("not valid JSON (") + e.what() + "): fix the file, or write it with `mearm render --truth`");
   }
   if (!j.is_object()) Fail(source, "the layout must be a JSON object with \"objects\"");
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -56,6 +74,10 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
     }
   }
   if (!j.contains("objects") || !j["objects"].is_array()) Fail(source, "\"objects\" must be a list");
+  if (j["objects"].size() > kMaxLayoutObjects) {
+    Fail(source, "objects: " + std::to_string(j["objects"].size()) + " objects; a layout holds at most " +
+                     std::to_string(kMaxLayoutObjects) + " (the paper sorts 12): split it into several layouts");
+  }
   Layout layout;
   const auto& colors = LayoutColors();
   for (std::size_t i = 0; i < j["objects"].size(); ++i) {
@@ -84,6 +106,7 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
       Fail(source, f + " at (" + std::to_string(obj.x_cm) + ", " + std::to_string(obj.y_cm) +
                        ") cm is off the table (|x| <= 60, -20 <= y <= 80)");
     }
+    CheckApart(layout.objects, obj, f, source);
     layout.objects.push_back(obj);
   }
   if (j.contains("table_rgb")) layout.appearance.table_rgb = ReadRgb(j["table_rgb"], source, "table_rgb");
@@ -98,6 +121,8 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
 }
 
 Layout LoadLayout(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw SimError(path + ": is a folder: give the layout's JSON file");
   std::ifstream in(path);
   if (!in) throw SimError(path + ": cannot open the layout file");
   std::stringstream s;
@@ -131,7 +156,10 @@ std::string SceneXml(const Layout& layout) {
   std::ostringstream x;
   x.setf(std::ios::fixed);
   x.precision(5);
+  // Room for every object's contacts with the table, a neighbour and the jaws.
+  const std::size_t n = layout.objects.size();
   x << "<mujoco model=\"layout\">\n"
+    << "  <size nconmax=\"" << 100 + 12 * n << "\" njmax=\"" << 500 + 80 * n << "\"/>\n"
     << "  <include file=\"" << DataDir() << "/models/mearm/mearm.xml\"/>\n"
     << "  <include file=\"" << DataDir() << "/scenes/table.xml\"/>\n"
     << "  <worldbody>\n";

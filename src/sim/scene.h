@@ -29,6 +29,11 @@ struct Appearance {
   std::optional<double> ambient;                   ///< headlight ambient, 0..1
 };
 
+/// The most objects a layout may hold (the paper sorts 12), and an object's
+/// width (a cylinder 2 cm across): centres closer than that are refused.
+inline constexpr std::size_t kMaxLayoutObjects = 48;
+inline constexpr double kObjectWidthCm = 2.0;
+
 struct Layout {
   std::vector<LayoutObject> objects;
   Appearance appearance;

@@ -6,6 +6,10 @@
 #include "trial/model_files.h"
 #include "config/vision_config.h"
 #include "trial/cell.h"
+#ifdef MEARM_HAVE_HIL
+#include "hil/elf_check.h"
+#include "hil/hil_backend.h"
+#endif
 
 namespace mearm::trial {
 
@@ -83,6 +87,36 @@ void CheckRecordFolder(const TrialConfig& c) {
   }
 }
 
+void CheckFirmware(const TrialConfig& c) {
+#ifdef MEARM_HAVE_HIL
+  if (c.backend != Backend::kHil) return;
+  const std::string elf = c.firmware.empty() ? hil::DefaultFirmwareElf() : c.firmware;
+  std::error_code ec;
+  if (!std::filesystem::exists(elf, ec)) {
+    throw TrialError("firmware: " + elf + ": no such file (build the project with gcc-avr installed, or give the ELF)");
+  }
+  try {
+    hil::CheckAvrElf(elf);
+  } catch (const hil::HilError& e) {
+    throw TrialError(std::string("firmware: ") + e.what());
+  }
+#else
+  (void)c;
+#endif
+}
+
+// The camera is there (what it shows is checked when it opens).
+void CheckCamera(const TrialConfig& c) {
+  if (c.backend != Backend::kSerial) return;
+  std::error_code ec;
+  const bool index = !c.camera.empty() && c.camera.find_first_not_of("0123456789") == std::string::npos;
+  const std::string camera = index ? "/dev/video" + c.camera : c.camera;
+  if (!std::filesystem::exists(camera, ec)) {
+    throw TrialError("camera: " + camera + ": no such " + (index ? "device: is the camera plugged in? (ls /dev/video*)" :
+                     "file or folder: give a camera, a video, an image or a folder of frames"));
+  }
+}
+
 TrialInputs LoadChecked(const TrialConfig& c) {
   TrialInputs in;
   in.config = c;
@@ -100,10 +134,24 @@ TrialInputs LoadChecked(const TrialConfig& c) {
         LoadServoCalibration(OrShipped(c.servo_calibration, config::ShippedServoCalibrationPath()));
   }
   CheckRecordFolder(c);
+  CheckFirmware(c);
+  CheckCamera(c);
   return in;
 }
 
 }  // namespace
+
+void CheckPort(const std::string& port_path) {
+  std::error_code ec;
+  const std::filesystem::file_status port = std::filesystem::status(port_path, ec);
+  if (!std::filesystem::exists(port)) {
+    throw TrialError("port: " + port_path + ": no such device: is the board plugged in? (ls /dev/ttyACM* /dev/ttyUSB*)");
+  }
+  if (std::filesystem::is_directory(port) || std::filesystem::is_regular_file(port)) {
+    throw TrialError("port: " + port_path + ": a " + (std::filesystem::is_directory(port) ? "folder" : "plain file") +
+                     ", not a serial device: give the board's port (/dev/ttyACM0, or a `mearm board` pty)");
+  }
+}
 
 TrialInputs LoadTrialInputs(const TrialConfig& config) {
   try {

@@ -76,4 +76,8 @@ TrialResult RunTrial(const TrialInputs& inputs, TrialObserver* observer = nullpt
 /// The same, stopped (after the object in hand) when `stop` is requested.
 TrialResult RunTrial(const TrialInputs& inputs, TrialObserver* observer, std::stop_token stop);
 
+/// Throws TrialError ("port: ...") when `port` is not there or is a plain
+/// file or folder, not a device.
+void CheckPort(const std::string& port);
+
 }  // namespace mearm::trial

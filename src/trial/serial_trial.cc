@@ -60,7 +60,11 @@ Camera OpenTrialCamera(const TrialInputs& in) {
   capture::CameraOptions options;
   options.width_px = in.calibration->width_px;
   options.height_px = in.calibration->height_px;
-  c.source = capture::OpenCamera(in.config.camera, options);
+  try {
+    c.source = capture::OpenCamera(in.config.camera, options);
+  } catch (const capture::CameraError& e) {  // not there, or not the calibration's size: bad input
+    throw TrialError(std::string("camera: ") + e.what());
+  }
   c.replay = dynamic_cast<capture::ReplaySource*>(c.source.get());
   c.frames = c.source.get();
   if (!in.config.record_frames.empty()) {
@@ -93,6 +97,7 @@ TrialResult RunSerialTrial(const TrialInputs& in, TrialObserver* observer, Trial
   out.camera_name = camera.source->name();
   std::unique_ptr<sim::Twin> mirror = MirrorCell(in, &out.scene);
   mirror->SetArmPose(sim::HomePose(in.arm.model));
+  CheckPort(in.config.port);
   serial::SerialBackend link(in.config.port, in.servo_calibration);
   link.SetStateHook([&](const mearm_state& state, double t_s) {
     MirrorSample m;

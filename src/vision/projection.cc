@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include <opencv2/calib3d.hpp>
@@ -51,9 +52,26 @@ bool PinholeCamera::PointToPixel(const Eigen::Vector3d& p_B_cm, Eigen::Vector2d*
 
 void PinholeCamera::Validate() const {
   auto fail = [](const std::string& w) { throw std::invalid_argument("camera: " + w); };
-  if (width_px <= 0 || height_px <= 0) fail("width_px and height_px must be > 0");
-  if (!(fx_px > 0 && fy_px > 0)) fail("fx_px and fy_px must be > 0");
-  if (!std::isfinite(cx_px) || !std::isfinite(cy_px)) fail("cx_px and cy_px must be finite");
+  if (width_px <= 0 || height_px <= 0 || width_px > 16384 || height_px > 16384) {
+    fail("width_px and height_px must be in 1..16384");
+  }
+  const double longest = std::max(width_px, height_px);
+  if (!(fx_px > 0 && fy_px > 0 && fx_px <= 100 * longest && fy_px <= 100 * longest)) {
+    fail("fx_px and fy_px must be in (0, 100 x the image's longest side]");
+  }
+  if (!(std::abs(cx_px - 0.5 * width_px) <= width_px && std::abs(cy_px - 0.5 * height_px) <= height_px)) {
+    fail("cx_px and cy_px must lie within an image width and height of the image's centre");
+  }
+  for (std::size_t i = 0; i < distortion.size(); ++i) {
+    if (!(std::abs(distortion[i]) <= 1000)) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", distortion[i]);
+      fail("distortion[" + std::to_string(i) + "] " + value + " must be a number within +-1000 (a real lens's are well under 10)");
+    }
+  }
+  if (!X_BC.translation().allFinite() || X_BC.translation().norm() > 1000) {
+    fail("position_cm must be finite and within 10 m of the robot");
+  }
   const Eigen::Matrix3d R = X_BC.linear();
   if (((R * R.transpose()) - Eigen::Matrix3d::Identity()).norm() > 1e-6 || R.determinant() < 0) {
     fail("rotation_B_C must be a rotation matrix (orthonormal, det +1)");

@@ -112,11 +112,22 @@ def procs_mentioning(text, exclude=()):
     return [p for p in all_pids() if p not in own and p not in exclude and alive(p) and text in cmdline(p)]
 
 
+HELPERS = {"Xvfb", "xvfb-run", "xauth"}  # xvfb-run's own processes, gone a moment after it
+
+
+def comm(pid):
+    try:
+        with open("/proc/%d/comm" % pid) as f:
+            return f.read().strip()
+    except OSError:
+        return ""
+
+
 def group_members(pgid):
     out = []
     for pid in all_pids():
         st = proc_stat(pid)
-        if st and st[2] == pgid and st[0] not in ("Z", "X"):
+        if st and st[2] == pgid and st[0] not in ("Z", "X") and comm(pid) not in HELPERS:
             out.append(pid)
     return out
 
@@ -530,17 +541,30 @@ class Case:
             return True, "time"
         return False, ""
 
-    def finish(self, run, timeout):
+    def finish(self, run, timeout, signalled=False):
+        """Waits for the process; kills its group at the timeout, or 2 s after a crash report."""
         p = run["proc"]
         timed_out = False
-        try:
-            p.wait(timeout=max(0.1, timeout - (time.monotonic() - run["t0"])))
-        except subprocess.TimeoutExpired:
-            timed_out = True
+        crash_seen = None
+        while p.poll() is None:
+            now = time.monotonic()
+            if now - run["t0"] >= timeout:
+                timed_out = True
+                break
+            if crash_seen is None:
+                with run["lock"]:
+                    tail = "".join(run["err"][-20:])
+                if any(m in tail for m in CRASH_MARKERS):
+                    crash_seen = now
+            elif now - crash_seen > 2.0:
+                run["crash_killed"] = True
+                break
+            time.sleep(0.03)
+        if p.poll() is None:
             killpg(p.pid)
             p.wait()
         for t in run["threads"]:
-            t.join(timeout=5)
+            t.join(timeout=0.5 if (signalled or timed_out or crash_seen) else 3)
         if run["out_file"]:
             run["out_file"].close()
         run["wall"] = time.monotonic() - run["t0"]
@@ -569,12 +593,12 @@ class Case:
         if exp == "killed":
             return "clear", ""
         if rc == 0:
-            if exp in ("ok", "error|ok"):
+            if exp in ("ok", "error|ok", "error|fail|ok"):
                 return "accepted", ""
             return "silent", "exit 0 on %s" % ("bad input" if exp.startswith("error") else "a run that cannot succeed")
         if exp == "ok":
             return "unclear", "expected success, got exit %d: %s" % (rc, first)
-        codes = {"error": {2}, "fail": {1}, "error|fail": {1, 2}, "error|ok": {2}}[exp]
+        codes = {"error": {2}, "fail": {1}, "error|fail": {1, 2}, "error|ok": {2}, "error|fail|ok": {1, 2}}[exp]
         if rc not in codes:
             return "unclear", "exit %d instead of %s: %s" % (rc, "/".join(map(str, sorted(codes))), first)
         if len(lines) != 1:
@@ -612,8 +636,9 @@ class Case:
             return None if ok else ("lost", "%s: %s" % (c[1], why))
         if op == "absent":
             if p.exists() or p.is_symlink():
-                return "silent", ("%s was written though the command was refused or failed" if run["rc"] != 0
-                                  else "%s was written") % c[1]
+                if run["rc"] == 2:
+                    return "silent", "%s was written before the input was refused" % c[1]
+                return "silent", "%s was written: the bad input was not refused (exit %s)" % (c[1], run["rc"])
             return None
         if op == "absent_or_valid":
             if not p.exists() or (p.is_dir() and not any(p.iterdir())):
@@ -678,13 +703,13 @@ class Case:
                 else:
                     os.kill(p.pid, killed_sig)
                 grace = kill.get("grace", 10)
-                self.finish(run, run["killed_at"] + grace)
+                self.finish(run, run["killed_at"] + grace, signalled=True)
                 if run["timed_out"]:
                     verdicts.append(("hang", "still running %.0f s after SIG%s" % (grace, kill.get("sig"))))
                 else:
                     verdicts.append(self.judge_output(st, run, killed_sig))
                 if kill.get("orphans"):
-                    deadline = time.monotonic() + grace
+                    deadline = time.monotonic() + kill.get("orphan_grace", 2.0)
                     survivors = []
                     while time.monotonic() < deadline:
                         survivors = [pid for pid, stt in tree if alive(pid, stt)]
@@ -693,8 +718,8 @@ class Case:
                             break
                         time.sleep(0.1)
                     if survivors:
-                        verdicts.append(("silent", "%d worker process(es) outlived the killed parent for %.0f s"
-                                         % (len(survivors), grace)))
+                        verdicts.append(("silent", "%d worker process(es) still alive %.1f s after the parent died"
+                                         % (len(survivors), kill.get("orphan_grace", 2.0))))
                         for q in survivors:
                             try:
                                 os.kill(q, signal.SIGKILL)
@@ -711,9 +736,12 @@ class Case:
         else:
             self.finish(run, timeout)
             verdicts.append(self.judge_output(st, run))
-            if not run["timed_out"]:
-                time.sleep(0.05)
+            if not run["timed_out"] and not run.get("crash_killed"):
                 leaked = group_members(run["proc"].pid)
+                t_end = time.monotonic() + 1.0
+                while leaked and time.monotonic() < t_end:
+                    time.sleep(0.1)
+                    leaked = group_members(run["proc"].pid)
                 if leaked:
                     verdicts.append(("silent", "%d process(es) still running after it exited" % len(leaked)))
             killpg(run["proc"].pid)
@@ -729,6 +757,8 @@ class Case:
                 ok, why = validate(self.path(x), kind)
                 if not ok:
                     verdicts.append(("lost", "%s neither kept nor whole: %s" % (x, why)))
+                elif run.get("rc") not in (0, None) and st["expect"] != "killed":
+                    verdicts.append(("lost", "%s replaced though the command failed (exit %s)" % (x, run["rc"])))
         for c in st.get("checks", []):
             if c[0] == "valid" and run["rc"] != 0 and st["expect"] != "killed":
                 continue  # a refusal needs no output

@@ -600,10 +600,10 @@ TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
   const std::string cam = ::testing::TempDir() + "/serial_cam.yaml";
   std::ofstream(cam) << "width_px: 640\nheight_px: 480\nfx_px: 831.5\nfy_px: 831.5\ncx_px: 319.5\ncy_px: 239.5\n"
                         "position_cm: [-0.5, 44, 52]\nlook_down: true\n";
-  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera 93 --calibration " + cam), 1,
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera 93 --calibration " + cam), 2,
                      "/dev/video93: no such device");
   ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera /nonexistent/frames --calibration " + cam),
-                     1, "/nonexistent/frames: no such file or folder");
+                     2, "/nonexistent/frames: no such file or folder");
   // A 320x240 recording for a 640x480 calibration.
   const std::string small = ::testing::TempDir() + "/serial_small";
   std::filesystem::create_directories(small);
@@ -611,13 +611,15 @@ TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
     std::ofstream ppm(small + "/frame_0000.ppm", std::ios::binary);
     ppm << "P6\n320 240\n255\n" << std::string(320 * 240 * 3, '\x60');
   }
-  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + small + " --calibration " + cam), 1,
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + small + " --calibration " + cam), 2,
                      "frames are 320x240, the camera calibration is for 640x480");
   const std::string one = ::testing::TempDir() + "/serial_one";
   std::filesystem::create_directories(one);
   ASSERT_EQ(Mearm("render --out " + one + "/frame_0000.png").exit_code, 0);
-  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam), 1,
-                     "/dev/ttyNOPE9: no such port");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam), 2,
+                     "/dev/ttyNOPE9: no such device");
+  ExpectOneLineError(Mearm("sort --backend serial --port " + one + " --camera " + one + " --calibration " + cam), 2,
+                     "not a serial device");
   ExpectOneLineError(Mearm("sort --backend serial --port /dev/ttyNOPE9 --camera " + one + " --calibration " + cam +
                            " --record-frames " + one),
                      2, "is the folder the camera replays");

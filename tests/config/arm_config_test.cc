@@ -191,7 +191,7 @@ TEST(CameraCalibrationFile, MissingAndBadFieldsAreNamed) {
   };
   EXPECT_NE(error("width_px: 640\n").find("height_px: is required"), std::string::npos);
   EXPECT_NE(error("width_px: 640\nheight_px: 480\nfx_px: 0\nfy_px: 1\ncx_px: 1\ncy_px: 1\nposition_cm: [0, 0, 50]\nlook_down: true\n")
-                .find("fx_px and fy_px must be > 0"),
+                .find("fx_px and fy_px must be in (0, 100 x"),
             std::string::npos);
   EXPECT_NE(error("width_px: 640\nheight_px: 480\nfx_px: 1\nfy_px: 1\ncx_px: 1\ncy_px: 1\nposition_cm: [0, 0]\nlook_down: true\n")
                 .find("position_cm: must be a list of 3"),

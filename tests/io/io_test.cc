@@ -182,7 +182,8 @@ TEST(OutputDir, AFileThatCannotBeCreatedIsRefused) {
   EXPECT_THROW(CheckWritableFile(dir, "sort: --video"), OutputDirRefused);
   std::ofstream(dir + "/plain") << "x";
   EXPECT_THROW(CheckWritableFile(dir + "/plain/v.mp4", "sort: --video"), OutputDirRefused);
-  EXPECT_NO_THROW(CheckWritableFile(dir + "/not/yet/v.mp4", "sort: --video"));  // made when written
+  EXPECT_THROW(CheckWritableFile(dir + "/not/yet/v.mp4", "render: --out"), OutputDirRefused);
+  EXPECT_NO_THROW(CheckWritableFile(dir + "/not/yet/v.mp4", "sort: --video", true));  // made when written
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ if(MEARM_FUZZ)
   target_link_libraries(protocol_fuzz PRIVATE mearm::protocol)
   target_compile_options(protocol_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(protocol_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
-  set(MEARM_FUZZ_SECONDS 30 CACHE STRING "How long CTest fuzzes the frame decoder")
+  set(MEARM_FUZZ_SECONDS 30 CACHE STRING "How long CTest runs each fuzz target")
   add_test(NAME protocol_fuzz.frame_decode
            COMMAND sh -c "rm -rf corpus && cp -r '${CMAKE_CURRENT_SOURCE_DIR}/corpus' corpus && chmod -R u+w corpus && ./protocol_fuzz -max_total_time=${MEARM_FUZZ_SECONDS} -seed=1 -print_final_stats=1 corpus"
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

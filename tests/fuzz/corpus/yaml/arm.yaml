@@ -1,0 +1,38 @@
+# Kinematics of the MeArm-class colour-sorting arm and its IK solver settings.
+# Units: cm and degrees. Every value here equals the built-in default
+# (mearm::kinematics::PaperArm() and IkOptions{}); a test checks it.
+# Standard DH, T_i = Rz(theta_i + theta_offset) Tz(d) Tx(a) Rx(alpha): paper Table 1.
+dh:
+  - {a_cm: 3.0,  alpha_deg: 90, d_cm: 17.5, theta_offset_deg: 0}
+  - {a_cm: 22.3, alpha_deg: 0,  d_cm: 0,    theta_offset_deg: 0}
+  - {a_cm: 31.5, alpha_deg: 0,  d_cm: 0,    theta_offset_deg: 0}
+  - {a_cm: 14.0, alpha_deg: 0,  d_cm: 0,    theta_offset_deg: 0}
+# Parallel linkage: theta4 = theta4_offset - (theta2 + theta3).
+coupling:
+  theta4_offset_deg: 0
+# Table 4 is garbled in the paper; these admit the initial pose and every
+# paper target with margin and keep theta3 away from the stretched (0) and
+# folded (-180) singularities. See models/README.md.
+joint_limits_deg:
+  theta1: [20, 160]
+  theta2: [30, 150]
+  theta3: [-160, -20]
+# Target box for s, paper Table 3.
+workspace_box_cm:
+  x: [-40, 40]
+  y: [20, 60]
+  z: [10, 60]
+# Initial pose (theta1, theta2, theta3); theta4 = 39 follows from the coupling.
+initial_pose_deg: [120, 93, -132]
+
+ik:
+  solver: pdpij          # pdpij | dls | analytic
+  kp: 0.1                # paper
+  kd: 0.01               # paper
+  tolerance_cm: 0.032    # stop rule: |e| < tolerance; see models/README.md
+  max_iterations: 300
+  sv_cutoff: 0.001       # cm/rad; singular values at or below are dropped from J+
+  dls_damping: 2.0       # cm/rad; lambda of damped least squares
+  max_step_cm: .inf      # clamp of |ds| per iteration; .inf = the paper's step
+  max_joint_step_deg: 10  # longest joint motion per iteration; the paper's targets never reach it
+  stall_iterations: 25   # stop as blocked after this many iterations without 0.1% progress
