@@ -24,6 +24,9 @@ mearm_add_bench(mearm_vision_bench vision_bench.cc DEPS mearm::sim mearm::sim_re
 mearm_add_bench(mearm_trial_bench trial_bench.cc DEPS mearm::trial
                 SMOKE --benchmark_filter=BM_Physics)
 
+# The result writers: journal against the writer before it.
+mearm_add_bench(mearm_io_bench io_bench.cc DEPS mearm::io mearm::trial)
+
 # The serial link under hardware-in-the-loop (when the firmware and simavr are there).
 if(TARGET mearm_hil AND TARGET firmware)
   mearm_add_bench(mearm_link_bench link_bench.cc DEPS mearm::hil mearm::serial mearm::protocol

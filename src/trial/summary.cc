@@ -1,5 +1,6 @@
 #include "trial/summary.h"
 
+#include <cmath>
 #include <array>
 #include <fstream>
 #include <map>
@@ -66,10 +67,10 @@ double Number(const std::string& path, const std::string& cell) {
   try {
     std::size_t used = 0;
     const double v = std::stod(cell, &used);
-    if (used == cell.size()) return v;
+    if (used == cell.size() && std::isfinite(v)) return v;
   } catch (const std::exception&) {
   }
-  throw TrialError(path + ": '" + cell + "' is not a number");
+  throw TrialError(path + ": '" + cell + "' is not a finite number");
 }
 
 Json SummaryJson(const stats::Summary& s) {
@@ -209,10 +210,35 @@ Json SuccessAgainstError(const RouteCounts& c) {
 
 }  // namespace
 
+// trials.csv and routes.csv of one campaign: trials 0, 1, 2... each with as
+// many routes.csv rows as its `routes` cell says.
+void CheckTheyBelongTogether(const Table& trials, const Table& routes, const std::string& trials_path,
+                             const std::string& routes_path) {
+  const int t_trial = trials.Column(trials_path, "trial"), t_routes = trials.Column(trials_path, "routes");
+  const int r_trial = routes.Column(routes_path, "trial");
+  std::map<long, long> rows_of;
+  for (const auto& r : routes.rows) ++rows_of[std::lround(Number(routes_path, r[r_trial]))];
+  long listed = 0;
+  for (std::size_t i = 0; i < trials.rows.size(); ++i) {
+    const long trial = std::lround(Number(trials_path, trials.rows[i][t_trial]));
+    const long want = std::lround(Number(trials_path, trials.rows[i][t_routes]));
+    if (trial != static_cast<long>(i) || rows_of[trial] != want) {
+      throw TrialError(trials_path + " and " + routes_path + " are not one campaign's: trial " + std::to_string(trial) +
+                       " (line " + std::to_string(i + 2) + ") has " + std::to_string(want) + " routes in trials.csv, " +
+                       std::to_string(rows_of[trial]) + " in routes.csv: give a folder montecarlo wrote");
+    }
+    listed += want;
+  }
+  if (listed != static_cast<long>(routes.rows.size())) {
+    throw TrialError(routes_path + " holds routes of trials " + trials_path + " does not list: give a folder montecarlo wrote");
+  }
+}
+
 Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {
   const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
   const Table routes = ReadCsv(routes_path);
   const Table trials = ReadCsv(trials_path);
+  CheckTheyBelongTogether(trials, routes, trials_path, routes_path);
   RouteCounts c = CountRoutes(routes, routes_path);
   if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");
   const std::vector<double>& e = c.err["err_xyz_cm"];

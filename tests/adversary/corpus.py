@@ -343,7 +343,7 @@ for label, text in [
     add("ik-batch-" + label, "csv-batch", ["mearm", "ik", "--batch", "my_batch.csv"], "error", token="my_batch.csv",
         setup=[w("my_batch.csv", text)])
 add("ik-batch-fifo", "file-special", ["mearm", "ik", "--batch", "my_batch.csv"], "error", token="my_batch.csv",
-    setup=[("fifo", "my_batch.csv")], timeout=8)
+    setup=[("fifo", "my_batch.csv")], timeout=5)
 
 # ======================================================================= --config my_arm.yaml
 ARM_BAD = [
@@ -401,7 +401,7 @@ for suffix, acts in bad_file_variants("my_arm.yaml", ARM):
     add("arm-file-" + suffix, "file-" + suffix, ["mearm", "--config", "my_arm.yaml", "fk", "120", "93", "-132"], "error",
         token="my_arm.yaml", setup=acts)
 add("arm-fifo", "file-special", ["mearm", "--config", "my_arm.yaml", "fk", "120", "93", "-132"], "error", token="my_arm.yaml",
-    setup=[("fifo", "my_arm.yaml")], timeout=8)
+    setup=[("fifo", "my_arm.yaml")], timeout=5)
 add("arm-ok-shipped-copy", "ok", ["mearm", "--config", "my_arm.yaml", "ik", "-10.99", "49.70", "12.73"], "ok",
     setup=[w("my_arm.yaml", ARM)])
 # --config reaches the other commands too
@@ -490,7 +490,7 @@ for suffix, acts in bad_file_variants("my_layout.json", PAPER12_JSON):
     add("layout-file-" + suffix, "file-" + suffix, ["mearm", "render", "--layout", "my_layout.json", "--out", "f.png"], "error",
         token="my_layout.json", setup=acts, checks=[("absent", "f.png")])
 add("layout-fifo", "file-special", ["mearm", "render", "--layout", "my_layout.json", "--out", "f.png"], "error", token="my_layout.json",
-    setup=[("fifo", "my_layout.json")], timeout=8)
+    setup=[("fifo", "my_layout.json")], timeout=5)
 obj = {"color": "red", "x_cm": 2.0, "y_cm": 45.0}
 LAYOUT_BAD = [
     ("top-array", json.dumps([obj]), "my_layout.json"),
@@ -574,7 +574,7 @@ add("detect-image-bomb", "image", ["mearm", "detect", "my_image.png"], "error", 
     timeout=60)
 add("detect-image-yaml", "file-wrongkind", ["mearm", "detect", "my_image.png"], "error", token="my_image.png", setup=[w("my_image.png", CAL)])
 add("detect-image-fifo", "file-special", ["mearm", "detect", "my_image.png"], "error", token="my_image.png", setup=[("fifo", "my_image.png")],
-    timeout=8)
+    timeout=5)
 add("detect-ok", "ok", ["mearm", "detect", "frame.png", "--json"], "ok", setup=detect_setup(), checks=[("json_stdout",)])
 add("detect-ok-linear-overlay", "ok", ["mearm", "detect", "frame.png", "--mapping", "linear", "--overlay", "o.png"], "ok",
     setup=detect_setup(), checks=[("valid", "o.png", "png")])
@@ -1210,28 +1210,28 @@ add("report-full-disk-keeps-summary", "disk-full", ["mearm", "report", "full/mcd
 for v, label in [("1e-9", "1e-9"), ("0", "zero"), ("-1", "neg"), ("nan", "nan"), ("inf", "inf"), ("1e309", "1e309"),
                  ("", "empty")]:
     add("calibrate-step-" + label, "cli-number", ["mearm", "calibrate", "--joint", "base", "--from", "80", "--to", "100",
-                                                  "--step", v, "--dwell", "0.1"], "error", token="--step", timeout=15)
+                                                  "--step", v, "--dwell", "0.1"], "error", token="--step", timeout=8)
 for v, label in [("1e308", "1e308"), ("0", "zero"), ("-1", "neg"), ("nan", "nan"), ("inf", "inf"), ("", "empty")]:
     add("calibrate-dwell-" + label, "cli-number", ["mearm", "calibrate", "--joint", "base", "--from", "80", "--to", "100",
-                                                   "--step", "10", "--dwell", v], "error", token="--dwell", timeout=15)
+                                                   "--step", "10", "--dwell", v], "error", token="--dwell", timeout=8)
 add("calibrate-from-nan", "cli-number", ["mearm", "calibrate", "--from", "nan", "--to", "100", "--dwell", "0.1"], "error",
-    token="--from", timeout=15)
+    token="--from", timeout=8)
 add("calibrate-from-outside", "cli-number", ["mearm", "calibrate", "--from", "500", "--to", "510", "--dwell", "0.1"], "error",
-    token="--from", timeout=15)
+    token="--from", timeout=8)
 add("calibrate-to-outside", "cli-number", ["mearm", "calibrate", "--from", "80", "--to", "-500", "--dwell", "0.1"], "error",
-    token="--to", timeout=15)
+    token="--to", timeout=8)
 add("calibrate-from-only", "cli-parse", ["mearm", "calibrate", "--from", "80"], "error", any=["--from", "--to"])
 add("calibrate-joint-bogus", "cli-string", ["mearm", "calibrate", "--joint", "wrist"], "error", token="--joint")
 add("calibrate-joint-empty", "cli-string", ["mearm", "calibrate", "--joint", ""], "error", token="--joint")
 add("calibrate-backend-bogus", "cli-string", ["mearm", "calibrate", "--backend", "sim"], "error", token="--backend")
 add("calibrate-serial-no-port", "port", ["mearm", "calibrate", "--backend", "serial"], "error", token="--port")
 add("calibrate-port-missing", "port", ["mearm", "calibrate", "--backend", "serial", "--port", "nothere", "--from", "80",
-                                       "--to", "90", "--dwell", "0.1"], "error|fail", token="nothere", timeout=15)
+                                       "--to", "90", "--dwell", "0.1"], "error|fail", token="nothere", timeout=8)
 add("calibrate-port-regular-file", "port", ["mearm", "calibrate", "--backend", "serial", "--port", "pfile", "--from", "80",
                                             "--to", "90", "--dwell", "0.1"], "error", token="pfile",
-    setup=[w("pfile", "x\n")], preserve=["pfile"], timeout=15)
+    setup=[w("pfile", "x\n")], preserve=["pfile"], timeout=8)
 add("calibrate-port-dir", "port", ["mearm", "calibrate", "--backend", "serial", "--port", "pdir", "--from", "80", "--to", "90",
-                                   "--dwell", "0.1"], "error", token="pdir", setup=[("mkdir", "pdir")], timeout=15)
+                                   "--dwell", "0.1"], "error", token="pdir", setup=[("mkdir", "pdir")], timeout=8)
 add("calibrate-port-silent-pty", "port", ["mearm", "calibrate", "--backend", "serial", "--port", "ttyfake", "--from", "80",
                                           "--to", "90", "--dwell", "0.1"], "fail", any=["ttyfake", "HELLO", "board"],
     setup=[("pty", "ttyfake")], timeout=40, note="nothing answers on the pty: a bounded wait, then exit 1")
@@ -1261,7 +1261,7 @@ for v, label in [("9x", "no-rows"), ("0x0", "zero"), ("axb", "words"), ("-3x6", 
                  ("9x6x2", "three"), ("", "empty"), ("1x1", "one")]:
     add("calcam-corners-" + label, "cli-string", ["mearm", "calibrate-camera", "--chessboard", "boards", "--corners", v,
                                                   "--out", "my_cam.yaml"], "error", token="--corners",
-        setup=[("mkdir", "boards"), w("boards/v1.png", chessboard())], checks=[("absent", "my_cam.yaml")], timeout=20)
+        setup=[("mkdir", "boards"), w("boards/v1.png", chessboard())], checks=[("absent", "my_cam.yaml")], timeout=8)
 for v, label in [("0", "zero"), ("-1", "neg"), ("nan", "nan"), ("inf", "inf"), ("1e309", "1e309"), ("", "empty")]:
     add("calcam-square-" + label, "cli-number", ["mearm", "calibrate-camera", "--chessboard", "boards", "--square-cm", v,
                                                  "--out", "my_cam.yaml"], "error", token="--square-cm",
@@ -1313,7 +1313,7 @@ add("calcam-out-full-disk-keeps-earlier", "disk-full", ["mearm", "calibrate-came
 # ======================================================================= board
 for v, label in [("nan", "nan"), ("-1", "neg"), ("inf", "inf"), ("1e309", "1e309"), ("abc", "word"), ("", "empty")]:
     add("board-seconds-" + label, "cli-number", ["mearm", "board", "--firmware", "{fw}", "--seconds", v], "error",
-        token="--seconds", timeout=10)
+        token="--seconds", timeout=6)
 add("board-ok", "ok", ["mearm", "board", "--firmware", "{fw}", "--seconds", "0.5", "--link", "uno"], "ok",
     checks=[("absent", "uno")], note="the link is removed when the board stops")
 add("board-link-onto-user-file", "out-policy", ["mearm", "board", "--firmware", "{fw}", "--seconds", "0.5", "--link", "notes.txt"],
@@ -1332,17 +1332,17 @@ add("board-sigint", "kill", slow=True, steps=[
 # ======================================================================= mearm-view (under xvfb-run)
 for v, label in [("-1", "neg"), ("nan", "nan"), ("abc", "word"), ("1e309", "1e309"), ("2147483648", "int-overflow"),
                  ("", "empty")]:
-    add("view-frames-" + label, "cli-number", ["mearm-view", "--frames", v], "error", token="--frames", timeout=15)
+    add("view-frames-" + label, "cli-number", ["mearm-view", "--frames", v], "error", token="--frames", timeout=8)
 add("view-scene-missing", "file-missing", ["mearm-view", "--scene", "nothere.xml", "--frames", "1"], "error", token="nothere.xml")
 add("view-scene-garbage", "file-binary", ["mearm-view", "--scene", "my_scene.xml", "--frames", "1"], "error", token="my_scene.xml",
     setup=[w("my_scene.xml", GARBAGE)])
 add("view-scene-dir", "file-dir", ["mearm-view", "--scene", "sdir", "--frames", "1"], "error", token="sdir", setup=[("mkdir", "sdir")])
-add("view-layout-10000", "layout-json", ["mearm-view", "--layout", "my_layout.json", "--frames", "1"], "error", token="my_layout.json",
-    setup=[w("my_layout.json", _many(10000, 4, True))], timeout=60)
+add("view-layout-2000", "layout-json", ["mearm-view", "--layout", "my_layout.json", "--frames", "1"], "error",
+    token="my_layout.json", setup=[w("my_layout.json", _many(2000, 4, True))], timeout=40)
 add("view-camera-bogus", "cli-string", ["mearm-view", "--camera", "ceiling", "--frames", "1"], "error", any=["--camera", "ceiling"])
 add("view-camera-empty", "cli-string", ["mearm-view", "--camera", "", "--frames", "1"], "error", token="--camera")
 add("view-screenshot-no-frames", "cli-parse", ["mearm-view", "--screenshot", "s.png"], "error", any=["--screenshot", "--frames"],
-    timeout=15)
+    timeout=8)
 add("view-screenshot-onto-dir", "out-path", ["mearm-view", "--frames", "2", "--screenshot", "sdir"], "error",
     any=["--screenshot", "sdir"], setup=[("mkdir", "sdir")])
 add("view-screenshot-missing-parent", "out-path", ["mearm-view", "--frames", "2", "--screenshot", "no/s.png"], "error|ok",

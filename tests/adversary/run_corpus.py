@@ -577,7 +577,7 @@ class Case:
         """(class, reason) from the exit status and stderr alone."""
         rc = run["rc"]
         err = "".join(run["err"])
-        lines = [l.strip() for l in err.splitlines() if l.strip() and not any(r.search(l) for r in PROGRESS)]
+        lines = [l.strip() for l in err.split("\n") if l.strip() and not any(r.search(l) for r in PROGRESS)]
         first = lines[0][:160] if lines else ""
         for m in CRASH_MARKERS:
             if m in err:
@@ -638,7 +638,7 @@ class Case:
             if p.exists() or p.is_symlink():
                 if run["rc"] == 2:
                     return "silent", "%s was written before the input was refused" % c[1]
-                return "silent", "%s was written: the bad input was not refused (exit %s)" % (c[1], run["rc"])
+                return "silent", "%s was written, then exit %s" % (c[1], run["rc"])
             return None
         if op == "absent_or_valid":
             if not p.exists() or (p.is_dir() and not any(p.iterdir())):
@@ -702,14 +702,14 @@ class Case:
                     killpg(p.pid, killed_sig)
                 else:
                     os.kill(p.pid, killed_sig)
-                grace = kill.get("grace", 10)
+                grace = kill.get("grace", 10) * self.ctx.args.scale
                 self.finish(run, run["killed_at"] + grace, signalled=True)
                 if run["timed_out"]:
                     verdicts.append(("hang", "still running %.0f s after SIG%s" % (grace, kill.get("sig"))))
                 else:
                     verdicts.append(self.judge_output(st, run, killed_sig))
                 if kill.get("orphans"):
-                    deadline = time.monotonic() + kill.get("orphan_grace", 2.0)
+                    deadline = time.monotonic() + kill.get("orphan_grace", 2.0) * self.ctx.args.scale
                     survivors = []
                     while time.monotonic() < deadline:
                         survivors = [pid for pid, stt in tree if alive(pid, stt)]
@@ -719,7 +719,7 @@ class Case:
                         time.sleep(0.1)
                     if survivors:
                         verdicts.append(("silent", "%d worker process(es) still alive %.1f s after the parent died"
-                                         % (len(survivors), kill.get("orphan_grace", 2.0))))
+                                         % (len(survivors), kill.get("orphan_grace", 2.0) * self.ctx.args.scale)))
                         for q in survivors:
                             try:
                                 os.kill(q, signal.SIGKILL)
@@ -778,7 +778,7 @@ class Case:
 
     def run(self):
         spec = self.spec
-        timeout = spec.get("timeout") or self.ctx.args.timeout
+        timeout = (spec.get("timeout") or self.ctx.args.timeout) * self.ctx.args.scale
         for fx in fixtures_of(spec):
             if fx in self.ctx.fixture_errors:
                 cls, why = self.ctx.fixture_errors[fx]
@@ -858,6 +858,8 @@ def main():
     ap.add_argument("--firmware", required=True)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=60.0, help="per-step wall limit, s (default 60)")
+    ap.add_argument("--scale", type=float, default=1.0,
+                    help="multiply every time limit (the cases' own short ones too) by this, e.g. 3 for an ASan build")
     ap.add_argument("--only", help="run the cases whose id matches this regex")
     ap.add_argument("--fast", action="store_true", help="skip the slow cases (killed campaigns ...)")
     ap.add_argument("--json", help="write per-case results here")

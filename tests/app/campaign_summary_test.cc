@@ -6,6 +6,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -92,6 +93,8 @@ TEST(CampaignSummary, AFailedWeibullFitIsAnErrorNotThePapersCurve) {
   const std::string dir = CopyFixture("summary_no_fit");
   const std::string csv = ReadFile(dir + "/routes.csv");
   std::ofstream(dir + "/routes.csv") << csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1);  // one route: no fit
+  const std::string trials = ReadFile(dir + "/trials.csv");  // trial 0 alone, with its one route
+  std::ofstream(dir + "/trials.csv") << trials.substr(0, trials.find('\n') + 1) << "0,101,3,1,0,1,1,0,1,40.0,0.5,0,201,750.0,0.0,0.0,0.0\n";
   const CommandResult r = Mearm("report " + dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("mearm report: the Weibull fit of the xyz errors failed"), std::string::npos) << r.err;
@@ -176,6 +179,42 @@ TEST(CampaignSummary, SameSeedGivesIdenticalFilesWhateverTheJobsAndItsSummaryRec
   EXPECT_GE(c.routes, 44);  // 12 picks and 12 places a trial, less anything lost, more for retries
   EXPECT_EQ(c.first_picks.at("total").first, 24);  // every object's first pick
   ExpectSummaryOf(s, c);
+}
+
+// `report` refuses a trials.csv and a routes.csv that are not one
+// campaign's (a route missing, one trial's rows from another campaign), and
+// a cell that is not a finite number, naming the files.
+TEST(CampaignSummary, FilesOfTwoCampaignsOrNonFiniteCellsAreRefused) {
+  const std::string missing = CopyFixture("fixture_missing_route");
+  std::string routes;
+  {
+    std::ifstream in(missing + "/routes.csv");
+    std::string line;
+    for (int n = 0; std::getline(in, line); ++n) {
+      if (n != 3) routes += line + "\n";
+    }
+  }
+  std::ofstream(missing + "/routes.csv") << routes;
+  const CommandResult r = Mearm("report " + missing);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("are not one campaign's"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(missing + "/summary.json"));
+
+  const std::string nan = CopyFixture("fixture_nan");
+  std::string text;
+  {
+    std::ifstream in(nan + "/routes.csv");
+    std::stringstream s;
+    s << in.rdbuf();
+    text = s.str();
+  }
+  const std::string errors = ",0.5000,0.0000,0.0000,0.5000,0.5000,0.5000,";  // trial 0's first route: err_x_cm...
+  ASSERT_NE(text.find(errors), std::string::npos);
+  text.replace(text.find(errors), errors.size(), ",nan,0.0000,0.0000,0.5000,0.5000,0.5000,");
+  std::ofstream(nan + "/routes.csv") << text;
+  const CommandResult n = Mearm("report " + nan);
+  EXPECT_EQ(n.exit_code, 2) << n.err;
+  EXPECT_NE(n.err.find("not a finite number"), std::string::npos) << n.err;
 }
 
 }  // namespace
