@@ -1,5 +1,6 @@
 #include "app/cli_common.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -41,12 +42,23 @@ std::string FiniteNumber(std::string& text) {
 std::string NotNegative(std::string& text) {
   const std::size_t at = text.find_first_not_of(" \t");
   if (at != std::string::npos && text[at] == '-') return "'" + text + "' is negative: give 0 or more";
+  errno = 0;
+  char* end = nullptr;
+  std::strtoull(text.c_str(), &end, 10);
+  if (errno == ERANGE) return "'" + text + "' is past the largest value, 18446744073709551615";
   return "";
+}
+
+std::string NotEmpty(std::string& text) {
+  return text.find_first_not_of(" \t") == std::string::npos ? "an empty value: give a number" : "";
 }
 
 void CheckNumbers(CLI::App& app) {
   for (CLI::Option* o : app.get_options()) {
     const std::string type = o->get_type_name();
+    if (type.find("FLOAT") != std::string::npos || type.find("INT") != std::string::npos) {
+      o->check(CLI::Validator(NotEmpty, "", "not empty"));
+    }
     if (type.find("FLOAT") != std::string::npos) o->check(CLI::Validator(FiniteNumber, "", "finite"));
     if (type.find("UINT") != std::string::npos) o->check(CLI::Validator(NotNegative, "", "not negative"));
   }
@@ -75,11 +87,33 @@ bool UnknownCommand(CLI::App& app, int argc, const char* const* argv) {
   return false;
 }
 
+// CLI11's "Could not convert: --trials = nan" in words: the option, the
+// value and the kind of value it takes.
+std::string InWords(const CLI::App* command, const std::string& what) {
+  const std::string prefix = "Could not convert: ";
+  const std::size_t eq = what.find(" = ");
+  if (what.rfind(prefix, 0) != 0 || eq == std::string::npos) return what;
+  const std::string name = what.substr(prefix.size(), eq - prefix.size()), value = what.substr(eq + 3);
+  std::string kind = "a value of its kind";
+  if (command) {
+    for (const CLI::Option* o : command->get_options()) {
+      if (o->check_name(name)) {
+        const std::string type = o->get_type_name();
+        kind = type.find("UINT") != std::string::npos ? "a whole number, 0 or more"
+               : type.find("INT") != std::string::npos ? "a whole number"
+               : type.find("FLOAT") != std::string::npos ? "a number" : kind;
+      }
+    }
+  }
+  return name + ": '" + value + "' is not " + kind;
+}
+
 int ParseError(CLI::App& app, const CLI::ParseError& e, int argc, const char* const* argv) {
   if (app.get_subcommands().empty() && UnknownCommand(app, argc, argv)) return Code(ExitCode::kUsage);
   std::string sub;
-  for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name();
-  std::cerr << "mearm" << sub << ": " << e.what() << " (see mearm" << sub << " --help)\n";
+  const CLI::App* command = nullptr;
+  for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name(), command = s;
+  std::cerr << "mearm" << sub << ": " << InWords(command, e.what()) << " (see mearm" << sub << " --help)\n";
   return Code(ExitCode::kUsage);
 }
 
@@ -128,6 +162,9 @@ int RunCli(int argc, const char* const* argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return ParseError(app, e, argc, argv);
+  } catch (const UsageError& e) {  // a command's own check of its options, as they are parsed
+    std::cerr << "mearm: " << e.what() << "\n";
+    return Code(ExitCode::kUsage);
   }
   return RunSelected(selected);
 }

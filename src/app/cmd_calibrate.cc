@@ -11,6 +11,7 @@
 #include "io/output_dir.h"
 #include "config/paths.h"
 #include "trial/model_files.h"
+#include "trial/run_trial.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #ifdef MEARM_HAVE_HIL
@@ -59,6 +60,11 @@ CalibrationArm OpenArm(const CalibrateArgs& a, const config::ArmConfig& cfg,
 #endif
   } else if (a.backend == "serial") {
     if (a.port.empty()) throw UsageError("calibrate: --backend serial needs --port (e.g. /dev/ttyACM0)");
+    try {
+      trial::CheckPort(a.port);
+    } catch (const trial::TrialError& e) {
+      throw UsageError(std::string("calibrate: --") + e.what());
+    }
     r.arm = std::make_unique<serial::SerialBackend>(a.port, cal);
   } else {
     throw UsageError("calibrate: --backend '" + a.backend + "': hil or serial");

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_common.h"
+#include "io/output_dir.h"
 #include "capture/frame_sources.h"
 #include "config/vision_config.h"
 #include "sim/scene.h"
@@ -38,8 +39,9 @@ struct CameraCalibrationArgs {
 cv::Size ParseCorners(const std::string& text) {
   int w = 0, h = 0;
   char x = 0, extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 2 || h < 2) {
-    throw UsageError("calibrate-camera: --corners '" + text + "': inner corners as COLUMNSxROWS, e.g. 9x6");
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 2 || h < 2 ||
+      w > 50 || h > 50) {
+    throw UsageError("calibrate-camera: --corners '" + text + "': inner corners as COLUMNSxROWS, each 2..50, e.g. 9x6");
   }
   return {w, h};
 }
@@ -109,18 +111,28 @@ ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
   if (a.camera.empty() && a.chessboard.empty()) {
     throw UsageError("calibrate-camera: give --chessboard DIR (intrinsics), --camera SPEC (the pose over the table), or both");
   }
-  if (!(a.square_cm > 0)) throw UsageError("calibrate-camera: --square-cm must be positive");
+  if (!(a.square_cm > 0 && a.square_cm <= 100)) throw UsageError("calibrate-camera: --square-cm must be in (0, 100] cm");
+  if (!(a.object_height_cm >= 0 && a.object_height_cm <= 20)) {
+    throw UsageError("calibrate-camera: --object-height-cm must be in [0, 20] cm");
+  }
+  io::CheckWritableFile(a.out, "calibrate-camera: --out");
   const cv::Size corners = ParseCorners(a.corners);
   // Where the pose starts: the guess file, else the shipped overhead camera.
   vision::PinholeCamera camera = a.guess.empty() ? ShippedOverheadCamera(640, 480) : config::LoadCameraCalibration(a.guess);
   Json report = Json::object();
   std::ostream& log = a.json ? std::cerr : std::cout;
-  if (!a.chessboard.empty()) {
-    FitIntrinsics(a, corners, log, &camera, &report);
-  } else if (a.guess.empty()) {
-    log << "calibrate-camera: no --chessboard: the shipped camera's intrinsics (fovy 32.2 deg) are used\n";
+  try {
+    if (!a.chessboard.empty()) {
+      FitIntrinsics(a, corners, log, &camera, &report);
+    } else if (a.guess.empty()) {
+      log << "calibrate-camera: no --chessboard: the shipped camera's intrinsics (fovy 32.2 deg) are used\n";
+    }
+    if (!a.camera.empty()) FitPose(a, log, &camera, &report);
+  } catch (const capture::CameraError& e) {  // a camera, folder or image that is not there or not right: bad input
+    throw UsageError(std::string("calibrate-camera: ") + e.what());
+  } catch (const sim::SimError& e) {  // the layout
+    throw UsageError(std::string("calibrate-camera: --layout ") + e.what());
   }
-  if (!a.camera.empty()) FitPose(a, log, &camera, &report);
   config::SaveCameraCalibration(camera, a.out);
   report["out"] = a.out;
   if (a.json) std::cout << report.dump(2) << "\n";

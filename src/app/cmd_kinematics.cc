@@ -1,4 +1,5 @@
 // `mearm fk` and `mearm ik`: the kinematics library from the command line.
+#include <filesystem>
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -109,6 +110,10 @@ ExitCode RunFk(const GlobalOptions& global, const FkArgs& args) {
 }
 
 std::vector<NamedTarget> ReadBatch(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw UsageError(path + ": not a plain file (a folder, a pipe or a device): give the target list's CSV");
+  }
   std::ifstream in(path);
   if (!in) throw UsageError(path + ": cannot open the target list");
   std::vector<NamedTarget> out;

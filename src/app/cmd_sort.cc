@@ -130,7 +130,8 @@ std::string AsOptions(const std::string& what) {
   static const std::pair<std::string, std::string> kFields[] = {
       {"scene and layout:", "--scene and --layout:"}, {"port:", "--port:"}, {"camera:", "--camera:"},
       {"errors:", "--errors:"}, {"firmware:", "--firmware:"}, {"servos:", "--servos and --servo-profile:"},
-      {"sleep:", "--no-sleep:"}, {"servo_calibration:", "--servo-calibration:"}, {"record_frames ", "--record-frames "}};
+      {"sleep:", "--no-sleep:"}, {"servo_calibration:", "--servo-calibration:"}, {"record_frames ", "--record-frames "},
+      {"video fps", "--video-fps"}};
   for (const auto& [field, option] : kFields) {
     if (what.rfind(field, 0) == 0) return option + what.substr(field.size());
   }
@@ -150,16 +151,19 @@ ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App&
   const trial::TrialInputs inputs = LoadInputs(config);
   CheckOutputs(a, config);
   std::unique_ptr<trial::VideoObserver> video;
+  if (!(a.video_fps > 0 && a.video_fps <= 100)) {
+    throw UsageError("sort: --video-fps " + std::to_string(a.video_fps) + " must be in (0, 100]");
+  }
   if (!a.video.empty()) video = std::make_unique<trial::VideoObserver>(a.video, a.video_camera, a.video_fps);
   std::ostream& log = a.json ? std::cerr : std::cout;
   StartLine start(log, config);
   TrialProgress progress(log, config.backend);
   trial::RoutesJournal journal(a.out, config.backend);
   trial::ObserverList observers;
+  observers.Add(video.get());  // first: a scene without its camera is refused before anything is written
   observers.Add(&journal);
   observers.Add(&start);
   observers.Add(&progress);
-  observers.Add(video.get());
   const trial::TrialResult r = trial::RunTrial(inputs, &observers);
   const std::optional<trial::VideoInfo> info =
       video ? std::optional(trial::VideoInfo{a.video, video->frames()}) : std::nullopt;

@@ -83,6 +83,9 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   }
   twin->SetArmPose(pose);
   const int w = twin->model()->vis.global.offwidth, h = twin->model()->vis.global.offheight;
+  if (mj_name2id(twin->model(), mjOBJ_CAMERA, a.camera.c_str()) < 0) {
+    throw UsageError("render: --camera '" + a.camera + "': the scene has no such camera (overhead, perspective)");
+  }
   sim::OffscreenRenderer renderer(twin->model(), std::min(w, 640), std::min(h, 480));
   WriteImage(a.out, renderer.RenderBgr(twin->model(), twin->data(), a.camera), "--out");
   if (!a.ids_out.empty()) {
@@ -115,7 +118,9 @@ std::vector<vision::TablePoint> ReadTruth(const std::string& path) {
   try {
     j = Json::parse(in);
   } catch (const Json::exception& e) {
-    throw UsageError("detect: --truth " + path + ": not valid JSON (" + e.what() + ")");
+    std::string why = e.what();
+    if (why.rfind("[json.exception", 0) == 0) why = why.substr(why.find("] ") + 2);  // the library's tag
+    throw UsageError("detect: --truth " + path + ": not valid JSON (" + why + ")");
   }
   if (!j.is_object() || !j.contains("objects") || !j["objects"].is_array()) {
     throw UsageError("detect: --truth " + path + ": expected {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
@@ -149,6 +154,8 @@ Json CompareJson(const Json& objects, const std::vector<vision::TablePoint>& tru
 
 ExitCode RunDetect(const DetectArgs& a) {
   if (!std::filesystem::exists(a.image)) throw UsageError(a.image + ": no such image file");
+  if (!std::filesystem::is_regular_file(a.image)) throw UsageError(a.image + ": not a plain file: give an image file");
+  if (!a.overlay.empty()) io::CheckWritableFile(a.overlay, "detect: --overlay");
   cv::Mat frame;
   try {
     frame = cv::imread(a.image, cv::IMREAD_COLOR);
@@ -164,6 +171,15 @@ ExitCode RunDetect(const DetectArgs& a) {
   vision::LinearMapping linear;
   vision::PinholeCamera camera = a.calibration.empty() ? ShippedOverheadCamera(frame.cols, frame.rows)
                                                        : config::LoadCameraCalibration(a.calibration);
+  if (a.calibration.empty() && (frame.cols != 640 || frame.rows != 480)) {
+    throw UsageError("detect: " + a.image + " is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                     ", the twin's camera 640x480: give the camera that took it with --calibration");
+  }
+  if (frame.cols != camera.width_px || frame.rows != camera.height_px) {
+    throw UsageError("detect: " + a.image + " is " + std::to_string(frame.cols) + "x" + std::to_string(frame.rows) +
+                     ", the calibration " + a.calibration + " is for " + std::to_string(camera.width_px) + "x" +
+                     std::to_string(camera.height_px) + ": calibrate at this size");
+  }
   if (a.mapping != "pinhole" && a.mapping != "linear") {
     throw UsageError("detect: --mapping '" + a.mapping + "' is not pinhole or linear");
   }

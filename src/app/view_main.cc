@@ -4,6 +4,8 @@
 // OSMesa before GLX, so one process uses one GL platform.
 #include <cstdio>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <GLFW/glfw3.h>
@@ -12,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "kinematics/arm_model.h"
+#include "io/atomic_file.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 
@@ -26,7 +29,8 @@ int Run(int argc, char** argv) {
   app.add_option("--scene", scene, "Shipped scene name or MJCF file (default paper12)");
   app.add_option("--layout", layout, "A layout JSON instead of a scene");
   app.add_option("--camera", camera, "overhead (default) or free");
-  app.add_option("--frames", frames, "Render this many frames, then exit (0: until the window closes)");
+  app.add_option("--frames", frames, "Render this many frames, then exit (0: until the window closes)")
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--screenshot", screenshot, "With --frames: save the last frame (PNG)");
   try {
     app.parse(argc, argv);
@@ -98,9 +102,16 @@ int Run(int argc, char** argv) {
       cv::Mat img(h, w, CV_8UC3, rgb.data()), out;
       cv::flip(img, out, 0);
       cv::cvtColor(out, out, cv::COLOR_RGB2BGR);
-      if (!cv::imwrite(screenshot, out)) {
-        std::fprintf(stderr, "mearm-view: --screenshot %s: cannot write the image\n", screenshot.c_str());
-        return 2;
+      std::vector<uchar> png;
+      if (!cv::imencode(".png", out, png)) {
+        std::fprintf(stderr, "mearm-view: --screenshot %s: cannot encode the frame\n", screenshot.c_str());
+        return 1;
+      }
+      try {
+        io::WriteFileAtomically(screenshot, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      } catch (const io::WriteError& e) {
+        std::fprintf(stderr, "mearm-view: --screenshot %s\n", e.what());
+        return 1;
       }
     }
     glfwSwapBuffers(window);

@@ -17,6 +17,9 @@ YAML::Node YamlSource::Parse(const std::string& text) const {
 YAML::Node YamlSource::LoadFile() const {
   std::error_code ec;
   if (std::filesystem::is_directory(name_, ec)) throw ConfigError(name_ + ": is a folder, not a YAML file");
+  if (std::filesystem::exists(name_, ec) && !std::filesystem::is_regular_file(name_, ec)) {
+    throw ConfigError(name_ + ": not a plain file (a pipe or a device): give a YAML file");
+  }
   std::ifstream in(name_);
   if (!in) throw ConfigError(name_ + ": cannot open the file (check the path)");
   std::stringstream text;

@@ -19,6 +19,12 @@ extern "C" {
 namespace mearm::hil {
 
 namespace {
+// simavr's last error or warning line (its logger is process-wide).
+std::string& LastSimavrError() {
+  static std::string line;
+  return line;
+}
+
 std::string Hex(unsigned v) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%04x", v);
@@ -34,7 +40,13 @@ AvrSim::AvrSim(const std::string& elf_path) : elf_path_(elf_path) {
   // its errors and warnings go to stderr, the rest nowhere (stdout may be
   // the --json a program prints).
   avr_global_logger_set([](avr_t*, const int level, const char* format, va_list ap) {
-    if (level <= LOG_WARNING) std::vfprintf(stderr, format, ap);
+    if (level > LOG_WARNING) return;
+    char line[256];
+    std::vsnprintf(line, sizeof line, format, ap);
+    LastSimavrError() = line;  // said in the error a crash becomes, not on its own
+    while (!LastSimavrError().empty() && (LastSimavrError().back() == '\n' || LastSimavrError().back() == '\r')) {
+      LastSimavrError().pop_back();
+    }
   });
   CheckAvrElf(elf_path);
   elf_firmware_t fw{};
@@ -103,6 +115,7 @@ void AvrSim::RunFor(double seconds) {
   if (stopped()) {
     throw HilError(elf_path_ + ": the firmware " + (avr_->state == cpu_Crashed ? "crashed" : "stopped") +
                    " in simavr at " + std::to_string(time_s()) + " s (PC 0x" + Hex(avr_->pc) +
+                   (avr_->state == cpu_Crashed ? ", an invalid instruction or address" : "") +
                    "): is it the mearm firmware, built for the ATmega328P?");
   }
 }

@@ -64,7 +64,9 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
   try {
     j = Json::parse(text);
   } catch (const Json::exception& e) {  // a syntax error, or a number past a double's range (1e309)
-    Fail(source, std::string("not valid JSON (") + e.what() + "): fix the file, or write it with `mearm render --truth`");
+    std::string why = e.what();
+    if (why.rfind("[json.exception", 0) == 0) why = why.substr(why.find("] ") + 2);  // the library's tag
+    Fail(source, "not valid JSON (" + why + "): fix the file");
   }
   if (!j.is_object()) Fail(source, "the layout must be a JSON object with \"objects\"");
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -123,6 +125,9 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
 Layout LoadLayout(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw SimError(path + ": is a folder: give the layout's JSON file");
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw SimError(path + ": not a plain file (a pipe or a device): give the layout's JSON file");
+  }
   std::ifstream in(path);
   if (!in) throw SimError(path + ": cannot open the layout file");
   std::stringstream s;

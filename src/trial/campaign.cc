@@ -43,8 +43,8 @@ constexpr int kWorkerOk = 0, kWorkerFailed = 1, kWorkerBadInput = 2;
 struct Files {
   explicit Files(const std::string& d)
       : trials(d + "/trials.csv"), routes(d + "/routes.csv"), timing(d + "/timing.csv"),
-        campaign(d + "/campaign.json"), lock(d + "/campaign.lock"), workers(d + "/.workers") {}
-  std::string trials, routes, timing, campaign, lock, workers;
+        campaign(d + "/campaign.json"), workers(d + "/.workers") {}
+  std::string trials, routes, timing, campaign, workers;
   std::string WorkerFile(int trial) const {
     char name[32];
     std::snprintf(name, sizeof name, "/trial_%06d.csv", trial);
@@ -57,7 +57,7 @@ struct Journals {
 };
 
 std::vector<std::string> CampaignOutputNames() {
-  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", "campaign.lock", ".workers",
+  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", ".workers",
           "summary.json", "plots", "report.html"};
 }
 
@@ -193,6 +193,10 @@ int StartCampaign(const Files& f, const Json& campaign, Journals* j) {
 // The journals of a stopped campaign, holding the trials it keeps.
 int ResumeCampaign(const Files& f, const Json& campaign, Journals* j, std::vector<std::string>* notes) {
   const std::string json_path = Journalled(f.campaign);
+  if (!fs::exists(json_path) && fs::exists(Journalled(f.trials))) {
+    throw TrialError("montecarlo: --resume: " + f.campaign + " is missing, so the configuration of the trials in " +
+                     Journalled(f.trials) + " cannot be checked: restore it, or start again in another --out");
+  }
   if (!fs::exists(json_path) || !fs::exists(Journalled(f.trials))) {  // killed before it wrote anything
     notes->push_back("nothing was there to resume: the campaign starts at trial 0");
     return StartCampaign(f, campaign, j);
@@ -276,7 +280,7 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
   io::CheckOutputDir(c.out, {.option = "montecarlo: --out", .own_names = CampaignOutputNames(), .force = c.force});
   fs::create_directories(c.out);
   const Files files(c.out);
-  const FolderLock lock(files.lock, "montecarlo: --out " + c.out);
+  const FolderLock lock(c.out, "montecarlo: --out " + c.out);
   if (!c.resume && fs::exists(io::PartialPath(files.trials)) && !c.force) {
     throw TrialError("montecarlo: --out " + c.out + " holds a stopped campaign: add --resume to finish it, or --force "
                      "to start again there");

@@ -14,7 +14,7 @@
 /// when every trial is in: a kill at any moment keeps the trials merged so
 /// far, `resume` finishes them (torn rows dropped, trials whose rows do not
 /// agree run again) and the files equal an uninterrupted run's. One process
-/// at a time writes a folder (DIR/campaign.lock); workers die with it.
+/// at a time writes a folder (a lock on the folder itself); workers die with it.
 
 #include <cstdint>
 #include <functional>

@@ -107,14 +107,14 @@ KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& rou
   return kept;
 }
 
-FolderLock::FolderLock(const std::string& path, const std::string& folder_option) {
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw TrialError(folder_option + ": cannot open its lock " + path + ": " + std::strerror(errno));
+FolderLock::FolderLock(const std::string& folder, const std::string& folder_option) {
+  // The folder itself is locked (flock on its descriptor): no file is left in it.
+  fd_ = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd_ < 0) throw TrialError(folder_option + ": cannot open it: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd_);
     fd_ = -1;
-    throw TrialError(folder_option + ": another campaign is running there (it holds " + path +
-                     "): wait for it to end, or pick another --out");
+    throw TrialError(folder_option + ": another campaign is running there: wait for it to end, or pick another --out");
   }
 }
 

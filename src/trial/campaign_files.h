@@ -35,11 +35,12 @@ struct KeptRows {
 KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& routes_path,
                           const std::string& timing_path);
 
-/// An exclusive lock on `path` (created), held while this lives; throws
-/// TrialError naming `folder_option` when another process holds it.
+/// An exclusive lock on the folder `folder` (flock on its descriptor; no
+/// file is made), held while this lives; throws TrialError naming
+/// `folder_option` when another process holds it.
 class FolderLock {
  public:
-  FolderLock(const std::string& path, const std::string& folder_option);
+  FolderLock(const std::string& folder, const std::string& folder_option);
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;

@@ -38,6 +38,7 @@ import traceback
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+sys.dont_write_bytecode = True
 sys.path.insert(0, str(HERE))
 import corpus  # noqa: E402
 
@@ -576,7 +577,7 @@ class Case:
     def judge_output(self, st, run, killed_sig=None):
         """(class, reason) from the exit status and stderr alone."""
         rc = run["rc"]
-        err = "".join(run["err"])
+        err = re.sub(r"\x1b\[[0-9;]*[A-Za-z]", "", "".join(run["err"]))
         lines = [l.strip() for l in err.split("\n") if l.strip() and not any(r.search(l) for r in PROGRESS)]
         first = lines[0][:160] if lines else ""
         for m in CRASH_MARKERS:
@@ -641,8 +642,8 @@ class Case:
                 return "silent", "%s was written, then exit %s" % (c[1], run["rc"])
             return None
         if op == "absent_or_valid":
-            if not p.exists() or (p.is_dir() and not any(p.iterdir())):
-                return None
+            if not p.exists() or (p.is_dir() and all(q.name.endswith(".partial") for q in p.iterdir())):
+                return None  # absent, empty, or only the journals a killed first run leaves
             ok, why = validate(p, c[2])
             return None if ok else ("lost", "%s left torn: %s" % (c[1], why))
         if op == "no_torn":
@@ -865,11 +866,19 @@ def main():
     ap.add_argument("--json", help="write per-case results here")
     ap.add_argument("--keep", action="store_true", help="keep the temp dirs")
     ap.add_argument("--list", action="store_true", help="list the cases and exit")
+    ap.add_argument("--every", type=int, default=1, help="run every Nth case only (a fixed sample, for CI)")
+    ap.add_argument("--known", help="a file of case ids still open (one a line, # comments): they are reported, "
+                                    "not failed; one that now holds fails until it is taken off the list")
     args = ap.parse_args()
     for k in ("mearm", "mearm_view", "firmware"):
         setattr(args, k, os.path.abspath(getattr(args, k)))
 
     cases = [c for c in corpus.CASES if (not args.only or re.search(args.only, c["id"])) and not (args.fast and c["slow"])]
+    cases = cases[::max(1, args.every)]
+    known = set()
+    if args.known:
+        with open(args.known) as f:
+            known = {l.split("#")[0].strip() for l in f} - {""}
     if args.list:
         for c in cases:
             print("%-45s %-16s %s" % (c["id"], c["kind"], "slow" if c["slow"] else ""))
@@ -939,7 +948,16 @@ def main():
         with open(args.json, "w") as f:
             json.dump({"binary": args.mearm, "wall_s": round(total, 1), "tally": tally, "by_kind": by_kind,
                        "cases": results}, f, indent=1)
-    return 0 if not bad else 1
+    if not args.known:
+        return 0 if not bad else 1
+    regressions = [r["id"] for r in bad if r["id"] not in known]
+    now_hold = sorted(r["id"] for r in results if r["id"] in known and r["class"] in ("clear", "accepted"))
+    print("\nknown open cases: %d of the %d not clear/accepted" % (len(bad) - len(regressions), len(bad)))
+    if regressions:
+        print("NOT KNOWN (a regression, or a new case that fails): " + ", ".join(regressions))
+    if now_hold:
+        print("now hold, take them off %s: %s" % (args.known, ", ".join(now_hold)))
+    return 0 if not regressions and not now_hold else 1
 
 
 if __name__ == "__main__":

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 #include <vector>
 
@@ -438,6 +440,39 @@ TEST(CliMonteCarlo, AStoppedCampaignResumedEqualsAnUninterruptedOne) {
   ExpectOneLineError(Mearm("report " + ::testing::TempDir() + "/no_such_campaign"), 2, "campaign.json");
 }
 
+// Every number option and argument of every command, read from its --help:
+// NaN, ±inf, past a double's range, negative seeds, past an integer's range —
+// each refused in one line naming it, exit 2, before anything runs.
+TEST(Cli, EveryNumberOptionRefusesNonFiniteAndOutOfRangeValues) {
+  const std::regex number(R"(^\s+(--[a-z-]+|[a-z]+) (FLOAT|UINT|INT)( x (\d))?)");
+  const std::map<std::string, std::vector<std::string>> bad = {
+      {"FLOAT", {"nan", "-inf", "1e309"}},
+      {"UINT", {"-1", "18446744073709551616"}},
+      {"INT", {"nan", "99999999999999999999"}}};
+  int checked = 0;
+  for (const char* cmd : {"fk", "ik", "render", "detect", "sort", "montecarlo", "calibrate", "calibrate-camera", "board"}) {
+    std::istringstream help(Mearm(std::string(cmd) + " --help").out);
+    for (std::string line; std::getline(help, line);) {
+      std::smatch m;
+      if (!std::regex_search(line, m, number)) continue;
+      const std::string name = m[1], type = m[2];
+      const int arity = m[4].matched ? std::stoi(m[4]) : 1;
+      for (const std::string& value : bad.at(type)) {
+        const bool option = name.rfind("--", 0) == 0;
+        std::string args = option ? name : "--";
+        if (option && arity == 1) args += "=" + value;
+        for (int k = 0; option ? (arity > 1 && k < arity) : k < arity; ++k) args += " " + value;
+        const CommandResult r = Mearm(std::string(cmd) + " " + args);
+        EXPECT_EQ(r.exit_code, 2) << cmd << " " << args << ": " << r.err;
+        EXPECT_EQ(r.ErrLines(), 1) << cmd << " " << args << ": " << r.err;
+        EXPECT_NE(r.err.find(name), std::string::npos) << cmd << " " << args << ": " << r.err;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GE(checked, 40);
+}
+
 TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {
   ExpectOneLineError(MonteCarlo("--trials 0 --out " + Tmp("mc_bad")), 2, "--trials");
   ExpectOneLineError(MonteCarlo("--jobs 0 --out " + Tmp("mc_bad")), 2, "--jobs");
@@ -633,7 +668,7 @@ TEST(CliSortSerial, MissingPortCameraAndCalibrationAreNamed) {
   ExpectOneLineError(Mearm("sort --backend serial --port x --camera 0 --firmware fw.elf"), 2, "--firmware: is for backend hil");
   ExpectOneLineError(Mearm("sort --firmware fw.elf --out " + Tmp("x")), 2, "--firmware: is for backend hil");
   ExpectOneLineError(Mearm("sort --servo-calibration s.yaml --out " + Tmp("x")), 2, "--servo-calibration: is for backends");
-  ExpectOneLineError(Mearm("sort --video-fps 0 --video " + Tmp("v.mp4") + " --out " + Tmp("x")), 2, "video fps");
+  ExpectOneLineError(Mearm("sort --video-fps 0 --video " + Tmp("v.mp4") + " --out " + Tmp("x")), 2, "--video-fps");
 }
 
 }  // namespace
