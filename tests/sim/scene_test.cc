@@ -46,6 +46,34 @@ TEST(Layout, BadInputNamesTheFieldAndFile) {
   EXPECT_NE(Error(R"({"things": []})").find("unknown key \"things\""), std::string::npos);
 }
 
+// The limits MuJoCo cannot be asked to change, checked before it is called:
+// the object count, objects inside each other, numbers past a double.
+TEST(Layout, TooManyOverlappingOrOverflowingObjectsAreRefusedBeforeMuJoCo) {
+  auto grid = [](std::size_t n) {
+    std::string json = R"({"objects": [)";
+    for (std::size_t i = 0; i < n; ++i) {
+      json += (i ? ", " : "") + std::string(R"({"color": "red", "x_cm": )") + std::to_string(-24.0 + (i % 12) * 4.2) +
+              R"(, "y_cm": )" + std::to_string(22.0 + (i / 12) * 4.5) + "}";
+    }
+    return json + "]}";
+  };
+  EXPECT_EQ(Error(grid(kMaxLayoutObjects)), "");
+  EXPECT_NE(Error(grid(kMaxLayoutObjects + 1)).find("objects: 49 objects; a layout holds at most 48"), std::string::npos);
+  EXPECT_NE(Error(grid(10000)).find("at most 48"), std::string::npos);
+  EXPECT_NE(Error(R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 40}, {"color": "blue", "x_cm": 1.9, "y_cm": 40}]})")
+                .find("objects[1] overlaps objects[0]: centres 1.90 cm apart"),
+            std::string::npos);
+  EXPECT_EQ(Error(R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 40}, {"color": "blue", "x_cm": 2.0, "y_cm": 40}]})"), "");
+  const std::string overflow = Error(R"({"objects": [{"color": "red", "x_cm": 1e309, "y_cm": 40}]})");
+  EXPECT_NE(overflow.find("layout.json: not valid JSON (number overflow"), std::string::npos) << overflow;
+  EXPECT_EQ(overflow.find("json.exception"), std::string::npos) << overflow;
+  // The most objects a layout holds load and settle without running out of contacts.
+  const std::unique_ptr<Twin> twin = LoadLayoutScene(ParseLayoutJson(grid(kMaxLayoutObjects), "48.json"), "48.json");
+  for (int k = 0; k < 200; ++k) twin->Step();
+  EXPECT_EQ(twin->WarningCount(), 0);
+  EXPECT_THROW(LoadLayout(std::string(MEARM_SOURCE_DIR) + "/scenes"), SimError);  // a folder
+}
+
 TEST(Layout, JsonRoundTrip) {
   Layout l;
   l.objects = {{"red", 1.5, 40.25}, {"blue", -3, 50}};
