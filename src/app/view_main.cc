@@ -48,6 +48,11 @@ int Run(int argc, char** argv) {
     std::fprintf(stderr, "mearm-view: %s\n", e.what());
     return 2;
   }
+  const int cam_id = mj_name2id(twin->model(), mjOBJ_CAMERA, camera.c_str());
+  if (camera != "free" && cam_id < 0) {
+    std::fprintf(stderr, "mearm-view: the scene has no camera '%s' (or use --camera free)\n", camera.c_str());
+    return 2;
+  }
   if (!glfwInit()) {
     std::fprintf(stderr, "mearm-view: no display: GLFW cannot start (set DISPLAY, or run under xvfb-run; "
                          "for frames without a display use mearm render)\n");
@@ -75,11 +80,18 @@ int Run(int argc, char** argv) {
   mjr_defaultContext(&con);
   mjv_makeScene(twin->model(), &scn, 2000);
   mjr_makeContext(twin->model(), &con, mjFONTSCALE_100);
-  const int cam_id = mj_name2id(twin->model(), mjOBJ_CAMERA, camera.c_str());
-  if (camera != "free" && cam_id < 0) {
-    std::fprintf(stderr, "mearm-view: the scene has no camera '%s' (or use --camera free)\n", camera.c_str());
-    return 2;
-  }
+  // Every way out frees the scene, the context and the window.
+  struct Release {
+    mjvScene* scn;
+    mjrContext* con;
+    GLFWwindow* window;
+    ~Release() {
+      mjr_freeContext(con);
+      mjv_freeScene(scn);
+      glfwDestroyWindow(window);
+      glfwTerminate();
+    }
+  } release{&scn, &con, window};
   if (cam_id >= 0) {
     cam.type = mjCAMERA_FIXED;
     cam.fixedcamid = cam_id;
@@ -117,10 +129,6 @@ int Run(int argc, char** argv) {
     glfwSwapBuffers(window);
     glfwPollEvents();
   }
-  mjr_freeContext(&con);
-  mjv_freeScene(&scn);
-  glfwDestroyWindow(window);
-  glfwTerminate();
   return 0;
 }
 

@@ -314,8 +314,10 @@ class Ctx:
             return [self.args.mearm] + a[1:]
         if a[0] == "mearm-view":
             if case.get("xvfb", True) and self.xvfb:
-                return [self.xvfb, "-a", "-n", str(n), "-s", "-screen 0 1024x768x24", self.args.mearm_view] + a[1:]
-            return [self.args.mearm_view] + a[1:]
+                # Leak checks off for the viewer, as tests/app/cli_test.cc has them: Mesa's llvmpipe keeps
+                # allocations from its JIT-compiled code until exit, where LeakSanitizer cannot attribute them.
+                return ["env", "ASAN_OPTIONS=detect_leaks=0", self.xvfb, "-a", "-n", str(n), self.args.mearm_view] + a[1:]
+            return ["env", "ASAN_OPTIONS=detect_leaks=0", self.args.mearm_view] + a[1:]
         return a
 
     def env(self, case_dir):
