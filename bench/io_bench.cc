@@ -56,25 +56,26 @@ void BM_Routes_Journal(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
-void BM_Routes_OldWriter(benchmark::State& state) {
-  const std::string row = SampleRow(), path = Folder() + "/old.csv";
+// The rows kept in memory and written at the end by `write`.
+template <class Write>
+void WholeFileAtTheEnd(benchmark::State& state, const std::string& name, Write write) {
+  const std::string row = SampleRow(), path = Folder() + "/" + name;
   for (auto _ : state) {
     std::string text = trial::RoutesCsvHeader(trial::Backend::kSim);
     for (int i = 0; i < state.range(0); ++i) text += row;
-    std::ofstream out(path);
-    out << text;
+    write(path, text);
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+void BM_Routes_OldWriter(benchmark::State& state) {
+  WholeFileAtTheEnd(state, "old.csv", [](const std::string& path, const std::string& text) { std::ofstream(path) << text; });
+}
+
 void BM_Routes_AtomicWhole(benchmark::State& state) {
-  const std::string row = SampleRow(), path = Folder() + "/whole.csv";
-  for (auto _ : state) {
-    std::string text = trial::RoutesCsvHeader(trial::Backend::kSim);
-    for (int i = 0; i < state.range(0); ++i) text += row;
+  WholeFileAtTheEnd(state, "whole.csv", [](const std::string& path, const std::string& text) {
     io::WriteFileAtomically(path, text);
-  }
-  state.SetItemsProcessed(state.iterations() * state.range(0));
+  });
 }
 
 BENCHMARK(BM_Routes_Journal)->Arg(3000)->Arg(24)->Unit(benchmark::kMicrosecond);

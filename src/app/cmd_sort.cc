@@ -151,10 +151,12 @@ ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App&
   const trial::TrialInputs inputs = LoadInputs(config);
   CheckOutputs(a, config);
   std::unique_ptr<trial::VideoObserver> video;
-  if (!(a.video_fps > 0 && a.video_fps <= 100)) {
-    throw UsageError("sort: --video-fps " + std::to_string(a.video_fps) + " must be in (0, 100]");
+  try {  // the observer checks its fps whether or not --video is given
+    video = std::make_unique<trial::VideoObserver>(a.video, a.video_camera, a.video_fps);
+  } catch (const trial::TrialError& e) {
+    throw UsageError("sort: " + AsOptions(e.what()));
   }
-  if (!a.video.empty()) video = std::make_unique<trial::VideoObserver>(a.video, a.video_camera, a.video_fps);
+  if (a.video.empty()) video.reset();
   std::ostream& log = a.json ? std::cerr : std::cout;
   StartLine start(log, config);
   TrialProgress progress(log, config.backend);

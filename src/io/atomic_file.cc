@@ -75,7 +75,7 @@ void WriteFileAtomically(const std::string& path, std::string_view text) {
 TempBeside::TempBeside(std::string path) : path_(std::move(path)), temp_(TempName(path_, true)) {}
 
 TempBeside::~TempBeside() {
-  if (!committed_) std::remove(temp_.c_str());
+  if (!committed_ && !path_.empty()) std::remove(temp_.c_str());
 }
 
 void TempBeside::Commit() {
