@@ -77,7 +77,10 @@ case "$mode" in
     ;;
   test)
     install_packages
-    configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEARM_SANITIZE=ON
+    # -O1 -g1: the optimisation ASan's own docs suggest, with line tables for
+    # its reports; about half the compile time of -O2 -g on this code.
+    configure_and_build build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMEARM_SANITIZE=ON \
+      -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
     # Every dependency is installed above, so every test must run: a skipped
     # test here is a failure (skips are for builds without an optional
     # feature, README "Optional features").
@@ -98,6 +101,9 @@ case "$mode" in
       -DMEARM_BUILD_BENCH=OFF -DMEARM_FUZZ=ON -DMEARM_FUZZ_SECONDS="${MEARM_FUZZ_SECONDS:-15}" > /dev/null
     cmake --build build-fuzz -j "$jobs" --target protocol_fuzz layout_fuzz yaml_fuzz campaign_csv_fuzz
     ctest --test-dir build-fuzz -R "fuzz" --output-on-failure
+    echo
+    echo "== libFuzzer: executions per target =="
+    bash tools/fuzz_stats.sh build-fuzz/Testing/Temporary/LastTest.log
     ;;
   *)
     echo "usage: bash tools/setup.sh [run|test|build|deps]" >&2

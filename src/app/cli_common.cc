@@ -1,6 +1,9 @@
 #include "app/cli_common.h"
 
+#include <cctype>
 #include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -53,9 +56,12 @@ std::string NotEmpty(std::string& text) {
   return text.find_first_not_of(" \t") == std::string::npos ? "an empty value: give a number" : "";
 }
 
+std::string NotEmptyText(std::string& text) { return text.empty() ? "an empty value: give one" : ""; }
+
 void CheckNumbers(CLI::App& app) {
   for (CLI::Option* o : app.get_options()) {
     const std::string type = o->get_type_name();
+    if (type.find("TEXT") != std::string::npos) o->check(CLI::Validator(NotEmptyText, "", "not empty"));
     if (type.find("FLOAT") != std::string::npos || type.find("INT") != std::string::npos) {
       o->check(CLI::Validator(NotEmpty, "", "not empty"));
     }
@@ -108,19 +114,51 @@ std::string InWords(const CLI::App* command, const std::string& what) {
   return name + ": '" + value + "' is not " + kind;
 }
 
+// "-inf" or "-nan" looks like an option to CLI11, which then miscounts the
+// values before it: name the option it was given to instead.
+std::string NonFiniteValue(int argc, const char* const* argv) {
+  std::string option;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--") break;  // positionals from here on: CLI11 reads "-inf" as a value there
+    if (arg.rfind("--", 0) == 0) option = arg.substr(0, arg.find('='));
+    std::string word = arg.substr(arg.find_first_not_of("+-") == std::string::npos ? 0 : arg.find_first_not_of("+-"));
+    for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (arg[0] == '-' && (word == "inf" || word == "infinity" || word == "nan")) {
+      return (option.empty() ? "a value" : option) + ": '" + arg + "' is not a finite number";
+    }
+  }
+  return "";
+}
+
 int ParseError(CLI::App& app, const CLI::ParseError& e, int argc, const char* const* argv) {
   if (app.get_subcommands().empty() && UnknownCommand(app, argc, argv)) return Code(ExitCode::kUsage);
   std::string sub;
   const CLI::App* command = nullptr;
   for (const CLI::App* s : app.get_subcommands()) sub = " " + s->get_name(), command = s;
-  std::cerr << "mearm" << sub << ": " << InWords(command, e.what()) << " (see mearm" << sub << " --help)\n";
+  const std::string non_finite = NonFiniteValue(argc, argv);
+  std::cerr << "mearm" << sub << ": " << (non_finite.empty() ? InWords(command, e.what()) : non_finite) << " (see mearm"
+            << sub << " --help)\n";
   return Code(ExitCode::kUsage);
 }
 
 // Runs the chosen command; every exception becomes one line and its exit code.
+// What a command printed must have reached its reader: a full disk or a
+// closed pipe behind stdout is a failed run, never exit 0.
+int StdoutChecked(int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool flushed = std::fflush(stdout) == 0;
+  const int error = errno;
+  if (flushed && !std::ferror(stdout) && std::cout.good()) return code;
+  std::cerr << "mearm: cannot write to standard output: " << (error ? std::strerror(error) : "write failed")
+            << " (a full disk, or a closed pipe?)\n";
+  return code == Code(ExitCode::kOk) ? Code(ExitCode::kFailed) : code;
+}
+
 int RunSelected(const CommandBody& selected) {
   try {
-    return Code(selected ? selected() : ExitCode::kUsage);
+    return StdoutChecked(Code(selected ? selected() : ExitCode::kUsage));
   } catch (const trial::CampaignStopped& e) {
     std::cerr << "mearm " << e.what() << "\n";
     return e.exit_code();

@@ -49,12 +49,22 @@ cv::Size ParseCorners(const std::string& text) {
 // --chessboard: intrinsics and distortion from the views; the pose kept.
 void FitIntrinsics(const CameraCalibrationArgs& a, cv::Size corners, std::ostream& log, vision::PinholeCamera* camera,
                    Json* report) {
+  const std::string option = "calibrate-camera: --chessboard " + a.chessboard;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(a.chessboard, ec)) {
+    throw UsageError(option + ": not a folder: give the folder of chessboard images");
+  }
   std::unique_ptr<backend::FrameSource> views = capture::OpenCamera(a.chessboard);
   auto* replay = dynamic_cast<capture::ReplaySource*>(views.get());
-  if (!replay) throw UsageError("calibrate-camera: --chessboard " + a.chessboard + ": a folder of images");
+  if (!replay) throw UsageError(option + ": a folder of images");
   std::vector<cv::Mat> frames;
   for (std::size_t i = 0; i < replay->recorded(); ++i) frames.push_back(views->Capture());
-  const vision::IntrinsicsFit fit = vision::CalibrateIntrinsics(frames, corners, a.square_cm);
+  vision::IntrinsicsFit fit;
+  try {
+    fit = vision::CalibrateIntrinsics(frames, corners, a.square_cm);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(option + ": " + e.what());
+  }
   if (!a.guess.empty() && (fit.camera.width_px != camera->width_px || fit.camera.height_px != camera->height_px)) {
     log << "calibrate-camera: the chessboard views are " << fit.camera.width_px << "x" << fit.camera.height_px
         << ", --guess was for " << camera->width_px << "x" << camera->height_px << ": the views' size is kept\n";

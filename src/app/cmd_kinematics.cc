@@ -2,7 +2,9 @@
 #include <filesystem>
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <fstream>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -35,7 +37,7 @@ struct IkArgs {
   std::string solver;
   std::string path_csv;
   std::string batch_csv;
-  double tolerance_cm = 0.0;  ///< 0: the configuration's
+  std::optional<double> tolerance_cm;  ///< none: the configuration's
   bool chain = false;
   bool json = false;
 };
@@ -135,10 +137,11 @@ std::vector<NamedTarget> ReadBatch(const std::string& path) {
       try {
         std::size_t used = 0;
         t.p_cm[i] = std::stod(cells[i + 1], &used);
-        if (used != cells[i + 1].size()) throw std::invalid_argument("trailing");
+        if (used != cells[i + 1].size() || !std::isfinite(t.p_cm[i])) throw std::invalid_argument("not finite");
       } catch (const std::exception&) {
-        throw UsageError(path + ":" + std::to_string(line_no) + ": '" + cells[i + 1] +
-                         "' is not a number (column " + std::to_string(i + 2) + ")");
+        static constexpr const char* kColumns[] = {"x_cm", "y_cm", "z_cm"};
+        throw UsageError(path + ":" + std::to_string(line_no) + ": " + kColumns[i] + ": '" + cells[i + 1] +
+                         "' is not a finite number (cm)");
       }
     }
     out.push_back(t);
@@ -182,11 +185,11 @@ config::ArmConfig IkConfig(const GlobalOptions& global, const IkArgs& args) {
     if (!kind) throw UsageError("ik: --solver '" + args.solver + "' is not one of pdpij, dls, analytic");
     cfg.ik.solver = *kind;
   }
-  if (args.tolerance_cm != 0.0) {
-    if (!(args.tolerance_cm > 0.0 && args.tolerance_cm <= 10.0)) {
-      throw UsageError("ik: --tolerance-cm " + std::to_string(args.tolerance_cm) + " must be in (0, 10] cm");
+  if (args.tolerance_cm) {
+    if (!(*args.tolerance_cm > 0.0 && *args.tolerance_cm <= 10.0)) {
+      throw UsageError("ik: --tolerance-cm " + std::to_string(*args.tolerance_cm) + " must be in (0, 10] cm");
     }
-    cfg.ik.tolerance_cm = args.tolerance_cm;
+    cfg.ik.tolerance_cm = *args.tolerance_cm;
   }
   return cfg;
 }
@@ -230,7 +233,11 @@ ExitCode RunIk(const GlobalOptions& global, const IkArgs& args) {
   const config::ArmConfig cfg = IkConfig(global, args);
   const std::vector<NamedTarget> targets = IkTargets(args);
   JointVector q0 = args.from_deg.empty() ? cfg.model.initial_q_rad : ToRad(args.from_deg);
-  kinematics::RequireStartPose(cfg.model, q0);
+  try {
+    kinematics::RequireStartPose(cfg.model, q0);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("ik: --from: ") + e.what());
+  }
   std::string path_out = StartPathCsv(args.path_csv);
   const bool batch = !args.batch_csv.empty();
   if (batch && !args.json) {

@@ -66,14 +66,15 @@ trial::TrialConfig ResolveConfig(const GlobalOptions& global, const SortArgs& a,
 // Every output path checked before the trial writes anything: --out holds
 // nothing but an earlier trial's results (unless --force), --video and
 // --record-frames can be written.
-void CheckOutputs(const SortArgs& a, const trial::TrialConfig& c) {
+void CheckOutputs(const SortArgs& a, const trial::TrialConfig& c, const CLI::App& cmd) {
   std::vector<std::string> own = trial::TrialOutputNames();
   const std::filesystem::path video(a.video);
   if (!a.video.empty() && std::filesystem::path(a.out) == video.parent_path()) own.push_back(video.filename().string());
   io::CheckOutputDir(a.out, {.option = "sort: --out", .own_names = own, .force = a.force});
   if (!a.video.empty()) io::CheckWritableFile(a.video, "sort: --video", /*folder_made_when_written=*/true);
   if (!c.record_frames.empty()) {
-    io::CheckOutputDir(c.record_frames, {.option = "sort: --record-frames",
+    const bool from_file = !a.trial_file.empty() && cmd.count("--record-frames") == 0;
+    io::CheckOutputDir(c.record_frames, {.option = from_file ? "sort: " + a.trial_file + ": record_frames" : "sort: --record-frames",
                                          .own_names = {"frame_*.png", "calibration.yaml"}, .force = a.force});
   }
 }
@@ -125,36 +126,40 @@ ExitCode ReportArm(std::ostream& log, const trial::TrialResult& r, const SortArg
   return r.Sorted() ? ExitCode::kOk : ExitCode::kFailed;
 }
 
-// The trial's field a message begins with, as the option that sets it.
-std::string AsOptions(const std::string& what) {
+// The trial's field a message begins with, as the option that set it; a
+// field the --trial file set is named as the file's field.
+std::string AsOptions(const std::string& what, const SortArgs& a, const CLI::App& cmd) {
   static const std::pair<std::string, std::string> kFields[] = {
       {"scene and layout:", "--scene and --layout:"}, {"port:", "--port:"}, {"camera:", "--camera:"},
       {"errors:", "--errors:"}, {"firmware:", "--firmware:"}, {"servos:", "--servos and --servo-profile:"},
       {"sleep:", "--no-sleep:"}, {"servo_calibration:", "--servo-calibration:"}, {"record_frames ", "--record-frames "},
       {"video fps", "--video-fps"}};
   for (const auto& [field, option] : kFields) {
-    if (what.rfind(field, 0) == 0) return option + what.substr(field.size());
+    if (what.rfind(field, 0) != 0) continue;
+    const std::string first_option = option.substr(0, option.find_first_of(" :"));
+    const bool from_file = !a.trial_file.empty() && cmd.count(first_option) == 0 && first_option != "--video-fps";
+    return from_file ? a.trial_file + ": " + what : option + what.substr(field.size());
   }
   return what;
 }
 
-trial::TrialInputs LoadInputs(const trial::TrialConfig& config) {
+trial::TrialInputs LoadInputs(const trial::TrialConfig& config, const SortArgs& a, const CLI::App& cmd) {
   try {
     return trial::LoadTrialInputs(config);
   } catch (const trial::TrialError& e) {
-    throw UsageError("sort: " + AsOptions(e.what()));
+    throw UsageError("sort: " + AsOptions(e.what(), a, cmd));
   }
 }
 
 ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App& cmd) {
   const trial::TrialConfig config = ResolveConfig(global, a, cmd);
-  const trial::TrialInputs inputs = LoadInputs(config);
-  CheckOutputs(a, config);
+  const trial::TrialInputs inputs = LoadInputs(config, a, cmd);
+  CheckOutputs(a, config, cmd);
   std::unique_ptr<trial::VideoObserver> video;
   try {  // the observer checks its fps whether or not --video is given
     video = std::make_unique<trial::VideoObserver>(a.video, a.video_camera, a.video_fps);
   } catch (const trial::TrialError& e) {
-    throw UsageError("sort: " + AsOptions(e.what()));
+    throw UsageError("sort: " + AsOptions(e.what(), a, cmd));
   }
   if (a.video.empty()) video.reset();
   std::ostream& log = a.json ? std::cerr : std::cout;
@@ -166,7 +171,13 @@ ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App&
   observers.Add(&journal);
   observers.Add(&start);
   observers.Add(&progress);
-  const trial::TrialResult r = trial::RunTrial(inputs, &observers);
+  const trial::TrialResult r = [&] {
+    try {
+      return trial::RunTrial(inputs, &observers);
+    } catch (const trial::TrialError& e) {  // bad input found only as the trial starts (the camera's frames, the port)
+      throw UsageError("sort: " + AsOptions(e.what(), a, cmd));
+    }
+  }();
   const std::optional<trial::VideoInfo> info =
       video ? std::optional(trial::VideoInfo{a.video, video->frames()}) : std::nullopt;
   trial::WriteTrialOutputs(a.out, r, info);

@@ -1,15 +1,20 @@
 // `mearm render` and `mearm detect`: the twin's overhead camera and the
 // colour detection pipeline from the command line.
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/cli_common.h"
+#include "core/json_text.h"
 #include "io/atomic_file.h"
+#include "io/captured_stderr.h"
 #include "io/output_dir.h"
 #include "config/vision_config.h"
 #include "sim/camera.h"
@@ -64,6 +69,13 @@ void WriteImage(const std::string& path, const cv::Mat& image, const char* what)
   io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
+// "[20, 160]": joint i's limits in degrees.
+std::string Limits(const kinematics::ArmModel& m, int i) {
+  char text[64];
+  std::snprintf(text, sizeof text, "[%g, %g]", RadToDeg(m.joint_limits_rad[i].lo), RadToDeg(m.joint_limits_rad[i].hi));
+  return text;
+}
+
 ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   if (a.out.empty()) throw UsageError("render: --out FRAME.png is required");
   const config::ArmConfig cfg = global.LoadConfig();
@@ -80,6 +92,12 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   sim::ArmPose pose = sim::HomePose(cfg.model);
   if (!a.pose_deg.empty()) {
     pose.q_rad = Eigen::Vector3d(DegToRad(a.pose_deg[0]), DegToRad(a.pose_deg[1]), DegToRad(a.pose_deg[2]));
+    if (!cfg.model.WithinLimits(pose.q_rad)) {  // the twin's joints stop at the limits: it would show another pose
+      throw UsageError("render: --pose " + std::to_string(a.pose_deg[0]) + " " + std::to_string(a.pose_deg[1]) + " " +
+                       std::to_string(a.pose_deg[2]) + " deg lies outside joint_limits_deg (theta1 " +
+                       Limits(cfg.model, 0) + ", theta2 " + Limits(cfg.model, 1) + ", theta3 " + Limits(cfg.model, 2) +
+                       "): give a pose within them");
+    }
   }
   twin->SetArmPose(pose);
   const int w = twin->model()->vis.global.offwidth, h = twin->model()->vis.global.offheight;
@@ -114,13 +132,13 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
 std::vector<vision::TablePoint> ReadTruth(const std::string& path) {
   std::ifstream in(path);
   if (!in || std::filesystem::is_directory(path)) throw UsageError("detect: --truth " + path + ": cannot read this file");
+  std::stringstream text;
+  text << in.rdbuf();
   Json j;
   try {
-    j = Json::parse(in);
-  } catch (const Json::exception& e) {
-    std::string why = e.what();
-    if (why.rfind("[json.exception", 0) == 0) why = why.substr(why.find("] ") + 2);  // the library's tag
-    throw UsageError("detect: --truth " + path + ": not valid JSON (" + why + ")");
+    j = core::ParseJsonText<Json>(text.str(), path);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("detect: --truth ") + e.what());
   }
   if (!j.is_object() || !j.contains("objects") || !j["objects"].is_array()) {
     throw UsageError("detect: --truth " + path + ": expected {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
@@ -135,7 +153,17 @@ std::vector<vision::TablePoint> ReadTruth(const std::string& path) {
         throw UsageError("detect: " + f + "." + key + " must be a finite number (cm)");
       }
     }
-    truth.push_back({o["color"].get<std::string>(), Eigen::Vector2d(o["x_cm"].get<double>(), o["y_cm"].get<double>())});
+    const std::string color = o["color"].get<std::string>();
+    const auto& colors = sim::LayoutColors();
+    if (std::find(colors.begin(), colors.end(), color) == colors.end()) {
+      throw UsageError("detect: " + f + ".color \"" + color + "\" is not one of red, green, blue");
+    }
+    const Eigen::Vector2d xy(o["x_cm"].get<double>(), o["y_cm"].get<double>());
+    if (!sim::OnTable(xy.x(), xy.y())) {
+      throw UsageError("detect: " + f + " at (" + std::to_string(xy.x()) + ", " + std::to_string(xy.y()) +
+                       ") cm is off the table (" + sim::kTableBounds + ")");
+    }
+    truth.push_back({color, xy});
   }
   return truth;
 }
@@ -153,21 +181,28 @@ Json CompareJson(const Json& objects, const std::vector<vision::TablePoint>& tru
 }
 
 ExitCode RunDetect(const DetectArgs& a) {
+  if (!(a.object_height_cm >= 0.0 && a.object_height_cm <= 20.0)) {
+    throw UsageError("detect: --object-height-cm " + std::to_string(a.object_height_cm) +
+                     " must be in [0, 20] cm (the objects' top face above the table)");
+  }
   if (!std::filesystem::exists(a.image)) throw UsageError(a.image + ": no such image file");
   if (!std::filesystem::is_regular_file(a.image)) throw UsageError(a.image + ": not a plain file: give an image file");
   if (!a.overlay.empty()) io::CheckWritableFile(a.overlay, "detect: --overlay");
   cv::Mat frame;
-  try {
-    frame = cv::imread(a.image, cv::IMREAD_COLOR);
-  } catch (const cv::Exception&) {
+  std::string library_says;
+  {
+    const io::CapturedStderr library_lines;  // libpng's complaints go into the one line below
+    try {
+      frame = cv::imread(a.image, cv::IMREAD_COLOR);
+    } catch (const cv::Exception&) {
+    }
+    library_says = library_lines.InParentheses();
   }
-  if (frame.empty()) throw UsageError(a.image + ": cannot read the image (not a format OpenCV decodes, or corrupt)");
+  if (frame.empty()) {
+    throw UsageError(a.image + ": cannot read the image: not a format OpenCV decodes, or corrupt" + library_says);
+  }
   const std::optional<std::vector<vision::TablePoint>> truth_points =
       a.truth.empty() ? std::nullopt : std::optional(ReadTruth(a.truth));
-  const vision::DetectionProfile profile = config::ResolveDetectionProfile(a.profile);
-  const vision::Detector detector(profile);
-  const std::vector<vision::Detection> found = detector.Detect(frame);
-
   vision::LinearMapping linear;
   vision::PinholeCamera camera = a.calibration.empty() ? ShippedOverheadCamera(frame.cols, frame.rows)
                                                        : config::LoadCameraCalibration(a.calibration);
@@ -180,6 +215,15 @@ ExitCode RunDetect(const DetectArgs& a) {
                      ", the calibration " + a.calibration + " is for " + std::to_string(camera.width_px) + "x" +
                      std::to_string(camera.height_px) + ": calibrate at this size");
   }
+  const vision::DetectionProfile profile = config::ResolveDetectionProfile(a.profile);
+  try {
+    profile.CheckFitsFrame(frame.cols, frame.rows);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("detect: --profile " + a.profile + ": " + e.what());
+  }
+  const vision::Detector detector(profile);
+  const std::vector<vision::Detection> found = detector.Detect(frame);
+
   if (a.mapping != "pinhole" && a.mapping != "linear") {
     throw UsageError("detect: --mapping '" + a.mapping + "' is not pinhole or linear");
   }

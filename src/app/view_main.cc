@@ -15,6 +15,7 @@
 
 #include "kinematics/arm_model.h"
 #include "io/atomic_file.h"
+#include "io/output_dir.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 
@@ -39,6 +40,18 @@ int Run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "mearm-view: %s (see mearm-view --help)\n", e.what());
     return 2;
+  }
+  if (!screenshot.empty()) {
+    if (frames == 0) {
+      std::fprintf(stderr, "mearm-view: --screenshot needs --frames N: the frame to save (the window would never end)\n");
+      return 2;
+    }
+    try {
+      io::CheckWritableFile(screenshot, "mearm-view: --screenshot");
+    } catch (const io::OutputDirRefused& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 2;
+    }
   }
   std::unique_ptr<sim::Twin> twin;
   try {

@@ -4,4 +4,4 @@ find_package(OpenCV REQUIRED COMPONENTS core imgcodecs videoio)
 mearm_add_library(capture
   SOURCES frame_sources.cc
   DEPS mearm::backend opencv_core
-  PRIVATE_DEPS opencv_imgcodecs opencv_videoio)
+  PRIVATE_DEPS mearm::io opencv_imgcodecs opencv_videoio)

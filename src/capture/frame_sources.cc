@@ -4,10 +4,15 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+
+#include "io/atomic_file.h"
+#include "io/captured_stderr.h"
 
 namespace mearm::capture {
 
@@ -39,8 +44,9 @@ cv::Mat Checked(cv::Mat frame, const std::string& what, const CameraOptions& o) 
 }
 
 cv::Mat ReadImage(const std::string& path, const CameraOptions& o) {
+  const io::CapturedStderr library_lines;  // libpng's and libjpeg's complaints go into our one line
   cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
-  if (m.empty()) throw CameraError("camera " + path + ": not an image OpenCV can read");
+  if (m.empty()) throw CameraError("camera " + path + ": not an image OpenCV can read" + library_lines.InParentheses());
   return Checked(m, path, o);
 }
 
@@ -100,9 +106,10 @@ class ImageFolder : public ReplaySource {
 class VideoFile : public ReplaySource {
  public:
   VideoFile(std::string path, const CameraOptions& o) : path_(std::move(path)), options_(o) {
+    const io::CapturedStderr library_lines;  // FFmpeg's complaints go into our one line
     if (!video_.open(path_, cv::CAP_FFMPEG) || !video_.isOpened()) {
-      throw CameraError("camera " + path_ + ": OpenCV cannot open it as a video (a video file, an image, a folder "
-                        "of frames, or a camera index like 0)");
+      throw CameraError("camera " + path_ + ": OpenCV cannot open it as a video" + library_lines.InParentheses() +
+                        ": give a video file, an image, a folder of frames, or a camera index like 0");
     }
     cv::Mat first;
     if (!video_.read(first) || first.empty()) throw CameraError("camera " + path_ + ": the video has no frames");
@@ -218,7 +225,10 @@ std::string RecordingSource::FramePath(int i) const {
 cv::Mat RecordingSource::Capture() {
   cv::Mat frame = inner_->Capture();
   const std::string path = FramePath(saved_);
-  if (!cv::imwrite(path, frame)) throw CameraError("--record-frames: cannot write " + path);
+  std::vector<uchar> png;
+  if (!cv::imencode(".png", frame, png)) throw CameraError("--record-frames: cannot encode " + path);
+  // Whole or not at all, every write checked: a full disk is io::WriteError naming the frame.
+  io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   ++saved_;
   return frame;
 }

@@ -3,15 +3,61 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <utility>
+#include <vector>
 
 namespace mearm::config {
 
+namespace {
+
+// yaml-cpp keeps the first of two equal keys and says nothing: a value the
+// user edited lower down would be ignored. Walks the whole document (a stack,
+// not recursion: the nesting is the user's) and names the second one.
+void RefuseDuplicateKeys(const YamlSource& src, const YAML::Node& root) {
+  // Aliases may repeat a node, or hold themselves (&p [1, *p]): the walk is
+  // bounded in values and in depth.
+  constexpr std::size_t kMaxValues = 1'000'000, kMaxDepth = 64;
+  struct Todo {
+    YAML::Node node;
+    std::string path;
+    std::size_t depth;
+  };
+  std::vector<Todo> todo{{root, "", 0}};
+  for (std::size_t seen = 0; !todo.empty(); ++seen) {
+    const auto [node, path, depth] = todo.back();
+    todo.pop_back();
+    if (seen == kMaxValues) src.Fail(node, path, "more than a million values (aliases repeating a node?): not a config file");
+    if (depth > kMaxDepth) src.Fail(node, path, "nested deeper than 64 levels (an alias that holds itself?): not a config file");
+    if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) todo.push_back({node[i], path + "[" + std::to_string(i) + "]", depth + 1});
+    } else if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) continue;  // a complex key is refused later, as an unknown key
+        const std::string key = kv.first.Scalar();
+        const std::string here = path.empty() ? key : path + "." + key;
+        const auto [it, inserted] = first_line.emplace(key, kv.first.Mark().line + 1);
+        if (!inserted) {
+          src.Fail(kv.first, here, "given twice (first on line " + std::to_string(it->second) + "): keep one");
+        }
+        todo.push_back({kv.second, here, depth + 1});
+      }
+    }
+  }
+}
+
+}  // namespace
+
 YAML::Node YamlSource::Parse(const std::string& text) const {
+  YAML::Node root;
   try {
-    return YAML::Load(text);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(name_ + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
+  RefuseDuplicateKeys(*this, root);
+  return root;
 }
 
 YAML::Node YamlSource::LoadFile() const {

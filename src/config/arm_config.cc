@@ -22,6 +22,11 @@ struct DhRowFile {
     a->Visit(MEARM_NVP(d_cm));
     a->Visit(MEARM_NVP(theta_offset_deg));
   }
+  void Validate() const {  // a row is the arm's geometry: all of it, or the file is not this arm
+    if (!a_cm || !alpha_deg || !d_cm || !theta_offset_deg) {
+      throw std::invalid_argument("a DH row needs all of a_cm, alpha_deg, d_cm, theta_offset_deg");
+    }
+  }
 };
 
 struct CouplingFile {
@@ -89,7 +94,8 @@ struct ArmFile {
     a->Visit(MEARM_NVP(ik));
   }
   void Validate() const {
-    if (dh && dh->size() != 4) throw std::invalid_argument("dh: must be a list of 4 DH rows");
+    if (!dh) throw std::invalid_argument("dh: is required: the arm's 4 DH rows (see models/mearm/arm.yaml)");
+    if (dh->size() != 4) throw std::invalid_argument("dh: must be a list of 4 DH rows");
   }
 };
 
@@ -145,7 +151,10 @@ void ApplyIk(const IkFile& f, kinematics::IkOptions* o) {
 
 ArmConfig FromRoot(const YamlSource& src, const YAML::Node& root) {
   ArmConfig cfg;
-  if (root.IsNull()) return cfg;
+  if (root.IsNull()) {
+    throw ConfigError(src.name() + ": is empty: give the arm's dh table (see models/mearm/arm.yaml), or leave "
+                      "--config out for the built-in arm");
+  }
   const ArmFile file = ReadYaml<ArmFile>(src, root, "");
   ApplyModel(file, &cfg.model);
   ApplyIk(file.ik, &cfg.ik);

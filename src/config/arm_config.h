@@ -18,9 +18,11 @@ struct ArmConfig {
   kinematics::IkOptions ik{};
 };
 
-/// Parses YAML text; keys left out keep their defaults, unknown keys are
-/// errors (a typo never passes silently). `source` names the file in errors.
-/// Throws ConfigError.
+/// Parses YAML text. The DH table is required, whole (4 rows of a_cm,
+/// alpha_deg, d_cm, theta_offset_deg: a file is one arm's geometry); other
+/// keys left out keep their defaults. Unknown or repeated keys, an empty
+/// file and lengths no MeArm-class arm has are errors (a typo never passes
+/// silently). `source` names the file in errors. Throws ConfigError.
 ArmConfig ParseArmConfig(const std::string& yaml_text, const std::string& source);
 
 /// Reads and parses a file. Throws ConfigError (also for a missing file).

@@ -86,6 +86,23 @@ void RequireCameraKeys(const YamlSource& src, const YAML::Node& root) {
   if (!root["rotation_B_C"] && !(root["look_down"] && root["look_down"].IsScalar() && root["look_down"].as<std::string>() == "true")) {
     src.Fail(root, "rotation_B_C", "is required (or look_down: true)");
   }
+  if (root["rotation_B_C"] && root["look_down"]) {
+    src.Fail(root["rotation_B_C"], "rotation_B_C", "and look_down both give the camera's rotation: keep one");
+  }
+}
+
+// The camera looks at the table from above it: a pose below the table, or
+// looking up, is a sign error (cm given as -cm, a transposed rotation).
+void RequireAboveTheTable(const YamlSource& src, const YAML::Node& root, const vision::PinholeCamera& c) {
+  if (!(c.X_BC.translation().z() > 0)) {
+    src.Fail(root["position_cm"], "position_cm", "z = " + std::to_string(c.X_BC.translation().z()) +
+                                                     " cm puts the camera at or below the table (z = 0): give its height above it");
+  }
+  if (!(c.X_BC.linear()(2, 2) < 0)) {
+    src.Fail(root["rotation_B_C"] ? root["rotation_B_C"] : root, "rotation_B_C",
+             "the camera's optical axis (its third column) points up, away from the table: check the rotation's sign or "
+             "transpose");
+  }
 }
 
 vision::PinholeCamera ToCamera(const CameraFile& f) {
@@ -155,6 +172,7 @@ vision::PinholeCamera LoadCameraCalibration(const std::string& path) {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(path + ": " + e.what());
   }
+  RequireAboveTheTable(src, root, c);
   return c;
 }
 

@@ -26,6 +26,20 @@ void RequireInterval(const std::string& field, const Interval& i) {
   }
 }
 
+// A MeArm-class arm is tens of cm long; a link of metres is a typo (or cm given as mm).
+constexpr double kMaxLinkCm = 100.0;
+
+// DH a is a distance along x (>= 0 by convention); links 2..4 are the arm's
+// segments and need a length.
+void RequireLength(const std::string& field, double a_cm, bool zero_allowed) {
+  const bool ok = a_cm <= kMaxLinkCm && (zero_allowed ? a_cm >= 0.0 : a_cm > 0.0);
+  if (ok) return;
+  std::ostringstream s;
+  s << "is " << a_cm << " cm: must be in " << (zero_allowed ? "[0, " : "(0, ") << kMaxLinkCm
+    << "] cm (a DH length is not negative, and a link needs a length)";
+  Fail(field, s.str());
+}
+
 bool Near(double a, double b) { return std::abs(a - b) < 1e-12; }
 
 }  // namespace
@@ -48,8 +62,13 @@ void ArmModel::Validate() const {
   for (int i = 0; i < 4; ++i) {
     const std::string row = "dh[" + std::to_string(i) + "]";
     RequireFinite(row + ".a_cm", dh[i].a_cm);
+    RequireLength(row + ".a_cm", dh[i].a_cm, /*zero_allowed=*/i == 0);
     RequireFinite(row + ".alpha_deg", dh[i].alpha_rad);
     RequireFinite(row + ".d_cm", dh[i].d_cm);
+    if (std::abs(dh[i].d_cm) > kMaxLinkCm) {
+      Fail(row + ".d_cm", "is " + std::to_string(dh[i].d_cm) + " cm: a MeArm-class arm's offsets lie within +-" +
+                             std::to_string(static_cast<int>(kMaxLinkCm)) + " cm");
+    }
     RequireFinite(row + ".theta_offset_deg", dh[i].theta_offset_rad);
   }
   RequireFinite("theta4_offset_deg", theta4_offset_rad);

@@ -35,7 +35,7 @@ std::optional<IkSolverKind> ParseSolverKind(std::string_view name) { return Pars
 void IkOptions::Validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("ik options: " + what); };
   if (!(std::isfinite(kp) && kp > 0.0 && kp <= 2.0)) fail("kp must be in (0, 2], got " + std::to_string(kp));
-  if (!(std::isfinite(kd) && std::abs(kd) <= 2.0)) fail("kd must be in [-2, 2], got " + std::to_string(kd));
+  if (!(std::isfinite(kd) && kd >= 0.0 && kd <= 2.0)) fail("kd must be in [0, 2], got " + std::to_string(kd));
   if (!(std::isfinite(tolerance_cm) && tolerance_cm > 0.0))
     fail("tolerance_cm must be > 0, got " + std::to_string(tolerance_cm));
   if (max_iterations < 1) fail("max_iterations must be >= 1, got " + std::to_string(max_iterations));

@@ -1,5 +1,6 @@
 #include "sim/scene.h"
 
+#include "core/json_text.h"
 #include "core/units.h"
 
 #include <cmath>
@@ -54,6 +55,8 @@ void CheckApart(const std::vector<LayoutObject>& placed, const LayoutObject& o, 
 
 }  // namespace
 
+bool OnTable(double x_cm, double y_cm) { return std::abs(x_cm) <= 60 && y_cm >= -20 && y_cm <= 80; }
+
 const std::vector<std::string>& LayoutColors() {
   static const std::vector<std::string> k = {"red", "green", "blue"};
   return k;
@@ -62,11 +65,9 @@ const std::vector<std::string>& LayoutColors() {
 Layout ParseLayoutJson(const std::string& text, const std::string& source) {
   Json j;
   try {
-    j = Json::parse(text);
-  } catch (const Json::exception& e) {  // a syntax error, or a number past a double's range (1e309)
-    std::string why = e.what();
-    if (why.rfind("[json.exception", 0) == 0) why = why.substr(why.find("] ") + 2);  // the library's tag
-    Fail(source, "not valid JSON (" + why + "): fix the file");
+    j = core::ParseJsonText(text, source);
+  } catch (const std::invalid_argument& e) {  // a syntax error (its line), or a number past a double's range (its key)
+    throw SimError(e.what());
   }
   if (!j.is_object()) Fail(source, "the layout must be a JSON object with \"objects\"");
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -104,9 +105,9 @@ Layout ParseLayoutJson(const std::string& text, const std::string& source) {
     }
     obj.x_cm = o["x_cm"].get<double>();
     obj.y_cm = o["y_cm"].get<double>();
-    if (std::abs(obj.x_cm) > 60 || obj.y_cm < -20 || obj.y_cm > 80) {
-      Fail(source, f + " at (" + std::to_string(obj.x_cm) + ", " + std::to_string(obj.y_cm) +
-                       ") cm is off the table (|x| <= 60, -20 <= y <= 80)");
+    if (!OnTable(obj.x_cm, obj.y_cm)) {
+      Fail(source, f + " at (" + std::to_string(obj.x_cm) + ", " + std::to_string(obj.y_cm) + ") cm is off the table (" +
+                       kTableBounds + ")");
     }
     CheckApart(layout.objects, obj, f, source);
     layout.objects.push_back(obj);

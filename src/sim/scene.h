@@ -39,6 +39,11 @@ struct Layout {
   Appearance appearance;
 };
 
+/// Whether a point (cm, base frame) lies on the table of scenes/table.xml,
+/// whose bounds kTableBounds gives in words.
+bool OnTable(double x_cm, double y_cm);
+inline constexpr const char* kTableBounds = "|x| <= 60, -20 <= y <= 80";
+
 /// The colours a layout may use (materials of scenes/table.xml).
 const std::vector<std::string>& LayoutColors();
 

@@ -13,6 +13,24 @@
 
 namespace mearm::trial {
 
+/// The campaign CSVs, and what each of their cells may hold.
+enum class CampaignCsv { kTrials, kRoutes };
+
+/// The header montecarlo writes for `kind` (ending in '\n').
+std::string CampaignCsvHeader(CampaignCsv kind);
+
+/// Throws TrialError "PATH: column N is 'X' ..." unless `header` (no '\n')
+/// is the one montecarlo writes: an added, missing or renamed column is named.
+void CheckCampaignHeader(CampaignCsv kind, const std::string& path, const std::string& header);
+
+/// Throws TrialError "PATH:LINE: COLUMN: 'CELL' must be ..." for a row of
+/// the wrong width or a cell montecarlo never writes (not a number, not
+/// finite, negative where it cannot be, a step that is not pick or place).
+void CheckCampaignRow(CampaignCsv kind, const std::string& path, std::size_t line, const std::vector<std::string>& cells);
+
+/// Splits a CSV line at every comma ("a,b," is three cells, the last empty).
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
 /// FNV-1a, 64 bits, as 16 hex digits: a fingerprint, not a security hash.
 std::string Fingerprint(const std::string& bytes);
 

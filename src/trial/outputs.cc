@@ -1,11 +1,14 @@
 #include "trial/outputs.h"
 
+#include "trial/campaign_files.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string_view>
 
 #include "io/atomic_file.h"
+#include "trial/campaign_files.h"
 #include "trial/run_trial.h"
 
 namespace mearm::trial {
@@ -128,10 +131,7 @@ void MakeFolder(const std::string& dir) {
 }  // namespace
 
 std::string RoutesCsvHeader(Backend backend) {
-  if (backend != Backend::kSerial) {
-    return "trial,object,color,step,target_x_cm,target_y_cm,target_z_cm,ee_x_cm,ee_y_cm,ee_z_cm,err_x_cm,err_y_cm,"
-           "err_z_cm,err_xy_cm,err_xyz_cm,cmd_err_xyz_cm,iterations,duration_s,success,body\n";
-  }
+  if (backend != Backend::kSerial) return CampaignCsvHeader(CampaignCsv::kRoutes);
   return "object,color,step,target_x_cm,target_y_cm,target_z_cm,iterations,status,start_s,end_s,"
          "cmd_theta1_deg,cmd_theta2_deg,cmd_theta3_deg,cmd_pitch_deg,cmd_gripper_deg,"
          "applied_theta1_deg,applied_theta2_deg,applied_theta3_deg,applied_pitch_deg,applied_gripper_deg,"

@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <iterator>
+#include <vector>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -105,35 +108,65 @@ std::string ErrorPdfPlot(const Json& weibull) {
   return p.str();
 }
 
+// 'PATH' for a shell, whatever PATH holds.
+std::string ShellQuoted(const std::string& path) {
+  std::string q = "'";
+  for (char c : path) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// A PNG gnuplot finished: its signature first and its IEND chunk last (a
+// full disk leaves it empty or cut short).
+bool IsWholePng(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return bytes.size() > 20 && bytes.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0 &&
+         bytes.compare(bytes.size() - 8, 4, "IEND") == 0;
+}
+
 void RunGnuplot(const std::string& plots, const Json& summary) {
+  // Each plot is drawn into a temporary file beside it and renamed over it
+  // once whole: a full disk or a kill leaves the old plot or the new one.
+  std::vector<std::unique_ptr<io::TempBeside>> pngs;
+  std::map<std::string, std::string> out;  // plot → its temporary file's name in plots/
+  for (const std::string& p : ReportPlots()) {
+    pngs.push_back(std::make_unique<io::TempBeside>(plots + "/" + p + ".png"));
+    out[p] = "set output '" + fs::path(pngs.back()->temp_path()).filename().string() + "'\n";
+  }
   std::ostringstream gp;
   gp << "set terminal png size 800,500\nset grid\nset key top right\n"
      << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
-     << "set output 'error_pdf.png'\nset title 'Final EE-to-target error (all routes)'\n"
+     << out["error_pdf"] << "set title 'Final EE-to-target error (all routes)'\n"
      << "set xlabel 'xyz error (cm)'\nset ylabel 'probability density (1/cm)'\nset style fill solid 0.5\n"
      << ErrorPdfPlot(summary["weibull"])
-     << "set output 'success_vs_error.png'\nset title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
+     << out["success_vs_error"] << "set title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
      << "set ylabel 'success rate'\nset yrange [0:1.05]\n"
      << "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\nset yrange [*:*]\n"
-     << "set output 'error_vs_iteration.png'\nset title 'One route: error against iteration'\nset xlabel 'iteration'\n"
+     << out["error_vs_iteration"] << "set title 'One route: error against iteration'\nset xlabel 'iteration'\n"
      << "set ylabel 'error (cm)'\nset logscale y\n"
      << "plot 'route_iterations.dat' using 1:2 with lines lw 2 title 'PD-PIJ'\nunset logscale y\n"
-     << "set output 'ee_trajectory_3d.png'\nset title 'One route: the trajectory of s'\n"
+     << out["ee_trajectory_3d"] << "set title 'One route: the trajectory of s'\n"
      << "set xlabel 'x (cm)'\nset ylabel 'y (cm)'\nset zlabel 'z (cm)'\n"
      << "set ticslevel 0\nsplot 'route_iterations.dat' using 3:4:5 with linespoints pt 7 ps 0.5 title 's'\n"
-     << "set output 'joint_angles.png'\nset title 'One route: joint angles against iteration'\nset xlabel 'iteration'\n"
+     << out["joint_angles"] << "set title 'One route: joint angles against iteration'\nset xlabel 'iteration'\n"
      << "set ylabel 'angle (deg)'\n"
      << "plot 'route_iterations.dat' using 1:6 with lines lw 2 title 'theta1', '' using 1:7 with lines lw 2 title "
-        "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\n";
+        "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\nset output\n";
   io::WriteFileAtomically(plots + "/plots.gp", gp.str());
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     throw TrialError("report: gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
   }
-  const std::string cmd = "cd '" + plots + "' && gnuplot plots.gp > gnuplot.log 2>&1";
-  if (std::system(cmd.c_str()) != 0) throw TrialError("report: gnuplot failed: see " + plots + "/gnuplot.log");
-  for (const std::string& p : ReportPlots()) {
-    if (!fs::exists(plots + "/" + p + ".png")) throw TrialError("report: gnuplot did not draw " + plots + "/" + p + ".png");
+  const std::string cmd = "cd " + ShellQuoted(plots) + " && gnuplot plots.gp > gnuplot.log 2>&1";
+  const int status = std::system(cmd.c_str());
+  for (std::size_t i = 0; i < pngs.size(); ++i) {
+    if (!IsWholePng(pngs[i]->temp_path())) {
+      throw io::WriteError("report: " + pngs[i]->path() + ": gnuplot's PNG is missing or cut short (a full disk? " +
+                           (status != 0 ? "gnuplot failed: see " + plots + "/gnuplot.log" : std::string("check the space")) +
+                           ")");
+    }
   }
+  if (status != 0) throw TrialError("report: gnuplot failed: see " + plots + "/gnuplot.log");
+  for (const auto& png : pngs) png->Commit();
 }
 
 void WriteHtml(const std::string& dir, const Json& s) {

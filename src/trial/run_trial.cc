@@ -1,5 +1,8 @@
 #include "trial/run_trial.h"
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+
 #include <filesystem>
 
 #include "config/paths.h"
@@ -122,13 +125,27 @@ TrialInputs LoadChecked(const TrialConfig& c) {
   in.config = c;
   in.arm = c.arm_config.empty() ? config::ArmConfig{} : config::LoadArmConfig(c.arm_config);
   if (c.backend != Backend::kSerial) {
-    in.errors = LoadErrorProfile(OrShipped(c.errors_file, config::ShippedErrorConfigPath()), c.errors);
+    const std::string errors_path = OrShipped(c.errors_file, config::ShippedErrorConfigPath());
+    in.errors = LoadErrorProfile(errors_path, c.errors);
     in.servo_profile = c.servo_profile.empty() ? in.errors.servo_profile : c.servo_profile;
-    in.servos = LoadServoProfile(OrShipped(c.servo_file, config::ShippedServoConfigPath()), in.servo_profile);
+    try {
+      in.servos = LoadServoProfile(OrShipped(c.servo_file, config::ShippedServoConfigPath()), in.servo_profile);
+    } catch (const config::ConfigError& e) {
+      if (!c.servo_profile.empty()) throw;  // the user's --servo-profile: the servo file's message names it
+      // The errors file chose the servo profile: it is the file to fix.
+      throw TrialError(errors_path + ": profiles." + c.errors + ".servo_profile: '" + in.servo_profile +
+                       "' is not a servo profile (" + e.what() + ")");
+    }
   }
   in.detection = config::ResolveDetectionProfile(c.detection);
   in.calibration_path = CalibrationPath(c);
   if (!in.calibration_path.empty()) in.calibration = config::LoadCameraCalibration(in.calibration_path);
+  const vision::PinholeCamera frame = in.calibration.value_or(vision::PinholeCamera{});  // the twin's 640x480 without one
+  try {
+    in.detection.CheckFitsFrame(frame.width_px, frame.height_px);
+  } catch (const std::invalid_argument& e) {
+    throw TrialError("detection " + c.detection + ": " + e.what());
+  }
   if (c.backend != Backend::kSim) {
     in.servo_calibration =
         LoadServoCalibration(OrShipped(c.servo_calibration, config::ShippedServoCalibrationPath()));
@@ -137,6 +154,26 @@ TrialInputs LoadChecked(const TrialConfig& c) {
   CheckFirmware(c);
   CheckCamera(c);
   return in;
+}
+
+}  // namespace
+
+namespace {
+
+// A tty by the kernel's own account, without opening it (an open toggles an
+// Uno's DTR and resets it): Unix98 pty slaves (majors 136-143), or a
+// character device sysfs files under the tty subsystem. Where sysfs says
+// nothing, the open's own check decides.
+bool IsTerminalDevice(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0 || !S_ISCHR(st.st_mode)) return false;
+  const unsigned major_number = major(st.st_rdev), minor_number = minor(st.st_rdev);
+  if (major_number >= 136 && major_number <= 143) return true;
+  const std::string sys = "/sys/dev/char/" + std::to_string(major_number) + ":" + std::to_string(minor_number);
+  std::error_code ec;
+  if (!std::filesystem::exists(sys, ec)) return true;
+  const std::filesystem::path subsystem = std::filesystem::read_symlink(sys + "/subsystem", ec);
+  return ec || subsystem.filename() == "tty";
 }
 
 }  // namespace
@@ -150,6 +187,10 @@ void CheckPort(const std::string& port_path) {
   if (std::filesystem::is_directory(port) || std::filesystem::is_regular_file(port)) {
     throw TrialError("port: " + port_path + ": a " + (std::filesystem::is_directory(port) ? "folder" : "plain file") +
                      ", not a serial device: give the board's port (/dev/ttyACM0, or a `mearm board` pty)");
+  }
+  if (!IsTerminalDevice(port_path)) {
+    throw TrialError("port: " + port_path + ": a device that is not a serial port (not a tty): give the board's port "
+                     "(/dev/ttyACM0, /dev/ttyUSB0, or a `mearm board` pty)");
   }
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "trial/campaign_files.h"
 #include "trial/run_trial.h"
 #include "control/sorting_controller.h"
 #include "stats/descriptive.h"
@@ -24,16 +25,6 @@ using Json = nlohmann::ordered_json;
 // lifted its object (Table 9's discussion).
 constexpr double kLiftErrorCm = 1.2;
 
-std::vector<std::string> SplitCsv(const std::string& line) {
-  // Every comma separates two cells: "a,b," is three, the last empty.
-  std::vector<std::string> cells(1);
-  for (const char c : line) {
-    if (c == ',') cells.emplace_back();
-    else cells.back() += c;
-  }
-  return cells;
-}
-
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -45,20 +36,19 @@ struct Table {
   }
 };
 
-Table ReadCsv(const std::string& path) {
+// A campaign CSV, every cell checked against what montecarlo writes.
+Table ReadCsv(const std::string& path, CampaignCsv kind) {
   std::ifstream in(path);
   if (!in) throw TrialError(path + ": cannot read it");
   Table t;
   std::string line;
   if (!std::getline(in, line)) throw TrialError(path + ": empty (no header)");
-  t.header = SplitCsv(line);
-  for (int n = 2; std::getline(in, line); ++n) {
+  CheckCampaignHeader(kind, path, line);
+  t.header = SplitCsvLine(line);
+  for (std::size_t n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
-    t.rows.push_back(SplitCsv(line));
-    if (t.rows.back().size() != t.header.size()) {
-      throw TrialError(path + ":" + std::to_string(n) + ": " + std::to_string(t.rows.back().size()) + " cells, the header has " +
-                       std::to_string(t.header.size()));
-    }
+    t.rows.push_back(SplitCsvLine(line));
+    CheckCampaignRow(kind, path, n, t.rows.back());
   }
   return t;
 }
@@ -86,10 +76,7 @@ std::vector<std::string> SummaryColors() {
   return colors;
 }
 
-std::string TrialsCsvHeader() {
-  return "trial,seed,objects,picked,placed,first_picks,first_picks_ok,skipped,routes,sim_s,warnings,error_seed,lux,"
-         "offset_base_deg,offset_shoulder_deg,offset_elbow_deg\n";
-}
+std::string TrialsCsvHeader() { return CampaignCsvHeader(CampaignCsv::kTrials); }
 
 namespace {
 
@@ -236,8 +223,8 @@ void CheckTheyBelongTogether(const Table& trials, const Table& routes, const std
 
 Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {
   const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
-  const Table routes = ReadCsv(routes_path);
-  const Table trials = ReadCsv(trials_path);
+  const Table routes = ReadCsv(routes_path, CampaignCsv::kRoutes);
+  const Table trials = ReadCsv(trials_path, CampaignCsv::kTrials);
   CheckTheyBelongTogether(trials, routes, trials_path, routes_path);
   RouteCounts c = CountRoutes(routes, routes_path);
   if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");

@@ -2,6 +2,9 @@
 
 #include <filesystem>
 
+#include <opencv2/videoio.hpp>
+
+#include "io/captured_stderr.h"
 #include "sim/sim_backend.h"
 #include "trial/run_trial.h"
 
@@ -54,7 +57,21 @@ void VideoObserver::OnEnd(const TrialResult& result) {
     }
   }
   writer_.release();
+  CheckWhole();
   file_.Commit();
+}
+
+// OpenCV's writer reports no failed write: the file is read back, and must
+// hold every frame (a full disk leaves it empty, or without its index).
+void VideoObserver::CheckWhole() const {
+  if (frames_ == 0) return;
+  const io::CapturedStderr library_lines;  // FFmpeg's complaints about a cut file go into the line below
+  cv::VideoCapture back(file_.temp_path(), cv::CAP_FFMPEG);
+  const double held = back.isOpened() ? back.get(cv::CAP_PROP_FRAME_COUNT) : 0.0;
+  if (held + 0.5 < frames_) {
+    throw io::WriteError("video " + path_ + ": the file written holds " + std::to_string(static_cast<long>(held)) +
+                         " of its " + std::to_string(frames_) + " frames (a full disk?)" + library_lines.InParentheses());
+  }
 }
 
 }  // namespace mearm::trial

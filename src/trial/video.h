@@ -36,6 +36,7 @@ class VideoObserver : public TrialObserver {
 
  private:
   void Write(const sim::Twin& twin);
+  void CheckWhole() const;  // throws io::WriteError unless the file holds every frame
   std::string path_, camera_;
   io::TempBeside file_;
   double period_s_, next_s_ = 0.0;

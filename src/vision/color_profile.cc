@@ -30,6 +30,16 @@ void DetectionProfile::Validate() const {
   if (roi_px && (roi_px->width <= 0 || roi_px->height <= 0)) fail("roi_px: width and height must be > 0");
 }
 
+void DetectionProfile::CheckFitsFrame(int width_px, int height_px) const {
+  if (!roi_px) return;
+  const cv::Rect& r = *roi_px;
+  if (r.x >= 0 && r.y >= 0 && 0LL + r.x + r.width <= width_px && 0LL + r.y + r.height <= height_px) return;
+  throw std::invalid_argument("profile '" + name + "': roi_px [" + std::to_string(r.x) + ", " + std::to_string(r.y) + ", " +
+                              std::to_string(r.width) + ", " + std::to_string(r.height) + "] reaches outside the " +
+                              std::to_string(width_px) + "x" + std::to_string(height_px) +
+                              " frame: give [x, y, width, height] within it");
+}
+
 DetectionProfile PaperProfile() {
   DetectionProfile p;
   p.name = "paper";

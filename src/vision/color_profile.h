@@ -37,6 +37,10 @@ struct DetectionProfile {
   std::optional<cv::Rect> roi_px;
   /// Throws std::invalid_argument naming the field.
   void Validate() const;
+  /// Throws std::invalid_argument unless roi_px lies within a frame of
+  /// `width_px` x `height_px` (a region past the frame would silently
+  /// ignore part of the table, or all of it).
+  void CheckFitsFrame(int width_px, int height_px) const;
 };
 
 /// The paper's thresholds: S, V ≥ 0.1; red H ≤ 20 or ≥ 280; blue 90–120;

@@ -981,21 +981,23 @@ add("sort-preserve-bad-errors-file", "preserve", SORT1 + ["--errors", "paper", "
     keep_or_whole=[("sortdir", "sort_out")])
 add("sort-preserve-bad-fps", "preserve", SORT1 + ["--video", "v.mp4", "--video-fps", "0"], "error", token="--video-fps",
     setup=S1 + EARLIER, keep_or_whole=[("sortdir", "sort_out")])
-add("sort-preserve-video-missing-dir", "preserve", SORT1 + ["--video", "nodir/v.mp4"], "error|fail",
-    any=["--video", "nodir/v.mp4"], setup=S1 + EARLIER, keep_or_whole=[("sortdir", "sort_out")])
+add("sort-preserve-video-missing-dir", "preserve", SORT1 + ["--video", "nodir/v.mp4"], "error|ok",
+    any=["--video", "nodir/v.mp4"], setup=S1 + EARLIER, keep_or_whole=[("sortdir", "sort_out")],
+    checks=[("absent_or_valid", "nodir/v.mp4", "mp4")],
+    note="the video's folder is made, as --out's and --record-frames' are: a whole video there is a success")
 add("sort-preserve-video-onto-dir", "preserve", SORT1 + ["--video", "vdir"], "error", any=["--video", "vdir"],
     setup=S1 + EARLIER + [("mkdir", "vdir")], preserve=["vdir"], keep_or_whole=[("sortdir", "sort_out")])
 add("sort-preserve-video-readonly", "preserve", SORT1 + ["--video", "ro/v.mp4"], "error|fail", any=["--video", "ro/v.mp4"],
     setup=S1 + EARLIER + [("tmpfs", "ro", {"ro": True})], keep_or_whole=[("sortdir", "sort_out")])
 add("sort-preserve-video-full", "preserve", SORT1 + ["--video", "full/v.mp4"], "error|fail", any=["--video", "full/v.mp4"],
-    setup=S1 + EARLIER + [("tmpfs", "full", {"size": "64k"})], keep_or_whole=[("sortdir", "sort_out")],
+    setup=S1 + EARLIER + [("tmpfs", "full", {"size": "16k"})], keep_or_whole=[("sortdir", "sort_out")],
     checks=[("absent_or_valid", "full/v.mp4", "mp4")])
 add("sort-preserve-record-onto-file", "preserve", SORT1 + ["--record-frames", "rfile"], "error",
     any=["--record-frames", "rfile"], setup=S1 + EARLIER + [w("rfile", "mine\n")], preserve=["rfile"], keep_or_whole=[("sortdir", "sort_out")])
 add("sort-preserve-record-readonly", "preserve", SORT1 + ["--record-frames", "ro/rec"], "error|fail",
     any=["--record-frames", "ro/rec"], setup=S1 + EARLIER + [("tmpfs", "ro", {"ro": True})], keep_or_whole=[("sortdir", "sort_out")])
 add("sort-preserve-record-full", "preserve", SORT1 + ["--record-frames", "full/rec"], "error|fail",
-    any=["--record-frames", "full/rec", "frame_"], setup=S1 + EARLIER + [("tmpfs", "full", {"size": "64k"})],
+    any=["--record-frames", "full/rec", "frame_"], setup=S1 + EARLIER + [("tmpfs", "full", {"size": "16k"})],
     keep_or_whole=[("sortdir", "sort_out")], checks=[("no_torn", "full")])
 add("sort-preserve-bad-port", "preserve", SERIAL + ["--port", "pfile", "--camera", "rec"], "error", token="pfile",
     setup=REC + EARLIER + [w("pfile", "x\n")], keep_or_whole=[("sortdir", "sort_out")])

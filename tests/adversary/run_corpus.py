@@ -254,6 +254,14 @@ def validate(path, kind):
     return validate_file(p, kind)
 
 
+def results_only(snap):
+    """A folder's snapshot without the journals of a run (NAME.partial): a run that failed
+    keeps the rows it ran there, beside the earlier result, which is what must stay."""
+    if snap[0] != "dir":
+        return snap
+    return ("dir", {k: v for k, v in snap[1].items() if not k.endswith(".partial")})
+
+
 def snapshot(path):
     p = Path(path)
     if p.is_symlink() or p.is_file():
@@ -756,7 +764,7 @@ class Case:
             if d:
                 verdicts.append((d[0], "%s %s" % (x, d[1])))
         for x, kind in st.get("keep_or_whole", []):
-            if snapshot(self.path(x)) != pre_kw[x]:
+            if results_only(snapshot(self.path(x))) != results_only(pre_kw[x]):
                 ok, why = validate(self.path(x), kind)
                 if not ok:
                     verdicts.append(("lost", "%s neither kept nor whole: %s" % (x, why)))

@@ -3,11 +3,13 @@
 // again here.
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -94,7 +96,7 @@ TEST(CampaignSummary, AFailedWeibullFitIsAnErrorNotThePapersCurve) {
   const std::string csv = ReadFile(dir + "/routes.csv");
   std::ofstream(dir + "/routes.csv") << csv.substr(0, csv.find('\n', csv.find('\n') + 1) + 1);  // one route: no fit
   const std::string trials = ReadFile(dir + "/trials.csv");  // trial 0 alone, with its one route
-  std::ofstream(dir + "/trials.csv") << trials.substr(0, trials.find('\n') + 1) << "0,101,3,1,0,1,1,0,1,40.0,0.5,0,201,750.0,0.0,0.0,0.0\n";
+  std::ofstream(dir + "/trials.csv") << trials.substr(0, trials.find('\n') + 1) << "0,101,3,1,0,1,1,0,1,40.0,0,201,750.0,0.0,0.0,0.0\n";
   const CommandResult r = Mearm("report " + dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("mearm report: the Weibull fit of the xyz errors failed"), std::string::npos) << r.err;
@@ -214,7 +216,62 @@ TEST(CampaignSummary, FilesOfTwoCampaignsOrNonFiniteCellsAreRefused) {
   std::ofstream(nan + "/routes.csv") << text;
   const CommandResult n = Mearm("report " + nan);
   EXPECT_EQ(n.exit_code, 2) << n.err;
-  EXPECT_NE(n.err.find("not a finite number"), std::string::npos) << n.err;
+  EXPECT_NE(n.err.find("routes.csv:2: err_x_cm: 'nan' must be a finite number"), std::string::npos) << n.err;
+}
+
+// Every cell is checked against what montecarlo writes, and the line names
+// the file, its line and its column: edits a user (or another tool) could
+// make, each refused with exit 2 and no summary written.
+TEST(CampaignSummary, EveryCellIsCheckedAgainstWhatMontecarloWrites) {
+  struct Edit {
+    const char* file;
+    int line;  // 1 = the header
+    const char* column;
+    const char* value;  // nullptr: a column added
+    const char* expected;
+  };
+  const Edit edits[] = {
+      {"routes.csv", 2, "step", "drop", "routes.csv:2: step: 'drop' must be pick or place"},
+      {"routes.csv", 3, "success", "2", "routes.csv:3: success: '2' must be 0 or 1"},
+      {"routes.csv", 2, "err_xyz_cm", "-0.5", "routes.csv:2: err_xyz_cm: '-0.5' must be a finite number, 0 or more"},
+      {"routes.csv", 4, "err_xyz_cm", "1e309", "routes.csv:4: err_xyz_cm: '1e309' must be a finite number"},
+      {"routes.csv", 2, "iterations", "-4", "routes.csv:2: iterations: '-4' must be a whole number from 0 to 2^31-1"},
+      {"trials.csv", 2, "seed", "99999999999999999999999", "trials.csv:2: seed: '99999999999999999999999' must be a whole number from 0 to 2^64-1"},
+      {"trials.csv", 3, "picked", "nan", "trials.csv:3: picked: 'nan' must be a whole number"},
+      {"trials.csv", 2, "objects", "-12", "trials.csv:2: objects: '-12' must be a whole number"},
+      {"routes.csv", 1, "mood", nullptr, "routes.csv: column 21 'mood' is not one montecarlo writes"},
+  };
+  for (const Edit& e : edits) {
+    const std::string dir = CopyFixture(std::string("cells_") + e.column);
+    const std::string path = dir + "/" + e.file;
+    std::ifstream in(path);
+    std::string text, line, header;
+    for (int n = 1; std::getline(in, line); ++n) {
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+      if (line.back() == ',') cells.push_back("");
+      if (n == 1) header = line;
+      if (e.value == nullptr) {
+        cells.push_back(n == 1 ? e.column : "happy");
+      } else if (n == e.line) {
+        std::stringstream hs(header);
+        int k = 0;
+        for (std::string c; std::getline(hs, c, ','); ++k) {
+          if (c == e.column) cells[static_cast<std::size_t>(k)] = e.value;
+        }
+      }
+      for (std::size_t k = 0; k < cells.size(); ++k) text += (k ? "," : "") + cells[k];
+      text += "\n";
+    }
+    in.close();
+    std::ofstream(path) << text;
+    const CommandResult r = Mearm("report " + dir);
+    EXPECT_EQ(r.exit_code, 2) << e.expected << ": " << r.err;
+    EXPECT_NE(r.err.find(e.expected), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/summary.json")) << e.column;
+  }
 }
 
 }  // namespace

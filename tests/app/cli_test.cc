@@ -167,6 +167,68 @@ TEST(Cli, BadBatchRowNamesTheLine) {
   ExpectOneLineError(Mearm("ik --batch " + path), 2, "bad_targets.csv:3");
 }
 
+// Inputs the hardening wave found accepted, unclear or blamed on the wrong
+// file: each is now one line naming the file and field (or the option), exit 2.
+TEST(Cli, HostileInputsNameTheirFileFieldOrOption) {
+  const std::string dir = Tmp("hostile");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir + "/" + name) << text;
+    return dir + "/" + name;
+  };
+  const std::string frame = dir + "/frame.png";
+  ASSERT_EQ(Mearm("render --out " + frame).exit_code, 0);
+  const std::string arm = ReadFile(kSource + "/models/mearm/arm.yaml");
+  auto arm_with = [&](const std::string& from, const std::string& to) {
+    std::string text = arm;
+    text.replace(text.find(from), from.size(), to);
+    return write("arm.yaml", text);
+  };
+  const std::string camera = "width_px: 640\nheight_px: 480\nfx_px: 831.5\nfy_px: 831.5\ncx_px: 319.5\ncy_px: 239.5\n";
+  ExpectOneLineError(Mearm("--config " + arm_with("{a_cm: 22.3,", "{a_cm: -22.3,") + " fk 120 93 -132"), 2, "dh[1].a_cm");
+  ExpectOneLineError(Mearm("--config " + arm_with("  kd: 0.01 ", "  kp: 0.2\n  kd: 0.01 ") + " fk 120 93 -132"), 2,
+                     "ik.kp: given twice");
+  ExpectOneLineError(Mearm("--config " + write("empty.yaml", "") + " fk 120 93 -132"), 2, "empty.yaml: is empty");
+  ExpectOneLineError(Mearm("render --layout " + write("x.json", "{\"objects\": [{\"color\": \"red\", \"x_cm\": 1e309, "
+                                                                   "\"y_cm\": 45}]}") + " --out " + dir + "/f.png"),
+                     2, "x.json:1: x_cm: 1e309 is past a double's range");
+  ExpectOneLineError(Mearm("detect " + frame + " --truth " + write("t.json", "{\"objects\": [{\"color\": \"teal\", "
+                                                                             "\"x_cm\": 1, \"y_cm\": 45}]}")),
+                     2, "objects[0].color \"teal\"");
+  ExpectOneLineError(Mearm("detect " + frame + " --profile " +
+                           write("p.yaml", "name: my\nroi_px: [10000, 10000, 10, 10]\nclasses:\n  - {name: red, hue_deg: [[0, 18]]}\n")),
+                     2, "roi_px [10000, 10000, 10, 10] reaches outside the 640x480 frame");
+  ExpectOneLineError(Mearm("detect " + frame + " --calibration " +
+                           write("c.yaml", camera + "position_cm: [-0.5, 44, -52]\nlook_down: true\n")),
+                     2, "c.yaml:7: position_cm: z = -52");
+  ExpectOneLineError(Mearm("detect " + frame + " --calibration " +
+                           write("c2.yaml", camera + "position_cm: [-0.5, 44, 52]\nlook_down: true\n"
+                                                     "rotation_B_C: [[1, 0, 0], [0, -1, 0], [0, 0, -1]]\n")),
+                     2, "rotation_B_C: and look_down both");
+  ExpectOneLineError(Mearm("detect " + frame + " --object-height-cm 60"), 2, "--object-height-cm");
+  ExpectOneLineError(Mearm("render --pose 0 0 0 --out " + dir + "/f.png"), 2, "--pose");
+  ExpectOneLineError(Mearm("ik 8 46 12.73 --from 0 0 0"), 2, "ik: --from");
+  ExpectOneLineError(Mearm("ik 8 46 12.73 --from 120 -inf -132"), 2, "--from: '-inf' is not a finite number");
+  ExpectOneLineError(Mearm("ik 8 46 12.73 --tolerance-cm 0"), 2, "--tolerance-cm");
+  ExpectOneLineError(Mearm("ik 8 46 12.73 --solver ''"), 2, "--solver: an empty value");
+  ExpectOneLineError(Mearm("ik --batch " + write("b.csv", "name,x_cm,y_cm,z_cm\nM1,nan,49.7,12.73\n")), 2, "b.csv:2: x_cm");
+  std::string errors = ReadFile(kSource + "/models/mearm/errors.yaml");
+  errors.replace(errors.find("servo_profile: nominal"), 22, "servo_profile: turbo");
+  const std::string errors_path = write("errors.yaml", errors);
+  ExpectOneLineError(Mearm("sort --scene paper12 --out " + dir + "/s --errors-file " + errors_path), 2,
+                     errors_path + ": profiles.nominal.servo_profile: 'turbo'");
+  const std::string calibration = write("c_ok.yaml", camera + "position_cm: [-0.5, 44, 52]\nlook_down: true\n");
+  ExpectOneLineError(Mearm("sort --backend serial --port /dev/null --camera " + frame + " --calibration " + calibration +
+                           " --out " + dir + "/s"),
+                     2,
+                     "--port: /dev/null: a device that is not a serial port");
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s"));
+  // What a command prints must reach its reader: a full disk behind stdout is a failed run.
+  ExpectOneLineError(RunCommand("sh -c '" + kMearm + " fk 120 93 -132 --json > /dev/full'"), 1,
+                     "cannot write to standard output: No space left on device");
+}
+
 }  // namespace
 }  // namespace mearm::testing
 

@@ -160,6 +160,30 @@ TEST(Faults, AFullDiskIsAnErrorNamingTheFileAndKeepsTheEarlierResult) {
   EXPECT_FALSE(fs::exists(mc + "/summary.json"));
 }
 
+// The side outputs too: a video or recorded frames that cannot be written
+// whole are an error naming them (OpenCV's writer reports no failed write:
+// the video is read back), and the earlier results stay.
+TEST(Faults, AVideoOrRecordedFramesOnAFullDiskAreAnErrorNamingThem) {
+  const std::string out = Tmp("sort_side_full"), layout = Tmp("one_object.json");
+  std::ofstream(layout) << "{\"objects\": [{\"color\": \"red\", \"x_cm\": 2.0, \"y_cm\": 45.0}]}\n";
+  ASSERT_EQ(RunCommand(kMearm + " sort --layout " + layout + " --out " + out).exit_code, 0);
+  const std::string routes = ReadFile(out + "/routes.csv");
+  const std::string limited = "bash -c 'trap \"\" XFSZ; ulimit -f 16; ";  // 16 KiB a file: the results fit, a video or a frame does not
+  const std::string video = Tmp("full_video.mp4"), frames = Tmp("full_frames");
+  const CommandResult v = RunCommand(limited + kMearm + " sort --layout " + layout + " --out " + out + " --video " + video + "'");
+  EXPECT_EQ(v.exit_code, 1) << v.err;
+  EXPECT_EQ(v.ErrLines(), 1) << v.err;
+  EXPECT_NE(v.err.find("video " + video), std::string::npos) << v.err;
+  EXPECT_FALSE(fs::exists(video));
+  const CommandResult f =
+      RunCommand(limited + kMearm + " sort --layout " + layout + " --out " + out + " --record-frames " + frames + "'");
+  EXPECT_EQ(f.exit_code, 1) << f.err;
+  EXPECT_EQ(f.ErrLines(), 1) << f.err;
+  EXPECT_NE(f.err.find(frames + "/frame_0000.png: cannot write it"), std::string::npos) << f.err;
+  EXPECT_FALSE(fs::exists(frames + "/frame_0000.png"));
+  EXPECT_EQ(ReadFile(out + "/routes.csv"), routes);
+}
+
 // --out holding a user's files, or another command's results, is refused
 // before anything runs, unless --force; the same command's results are
 // replaced.

@@ -7,6 +7,14 @@
 namespace mearm::config {
 namespace {
 
+// The paper arm's DH table: every arm file gives one.
+constexpr const char* kDh =
+    "dh:\n"
+    "  - {a_cm: 3.0,  alpha_deg: 90, d_cm: 17.5, theta_offset_deg: 0}\n"
+    "  - {a_cm: 22.3, alpha_deg: 0,  d_cm: 0,    theta_offset_deg: 0}\n"
+    "  - {a_cm: 31.5, alpha_deg: 0,  d_cm: 0,    theta_offset_deg: 0}\n"
+    "  - {a_cm: 14.0, alpha_deg: 0,  d_cm: 0,    theta_offset_deg: 0}\n";
+
 std::string ErrorOf(const std::string& yaml) {
   try {
     ParseArmConfig(yaml, "arm.yaml");
@@ -44,17 +52,41 @@ TEST(ArmConfig, ShippedFileEqualsBuiltInDefaults) {
   EXPECT_DOUBLE_EQ(shipped.ik.max_joint_step_deg, o.max_joint_step_deg);
 }
 
-TEST(ArmConfig, PartialFileOverridesOnlyWhatItNames) {
-  const ArmConfig c = ParseArmConfig("dh:\n  - {a_cm: 4}\n  - {}\n  - {}\n  - {}\nik: {kp: 0.2}\n", "x.yaml");
-  EXPECT_DOUBLE_EQ(c.model.dh[0].a_cm, 4.0);
+TEST(ArmConfig, TheDhTableIsRequiredAndTheRestKeepsItsDefaults) {
+  const ArmConfig c = ParseArmConfig(std::string(kDh) + "ik: {kp: 0.2}\n", "x.yaml");
   EXPECT_DOUBLE_EQ(c.model.dh[0].d_cm, 17.5);
   EXPECT_DOUBLE_EQ(c.model.dh[1].a_cm, 22.3);
   EXPECT_DOUBLE_EQ(c.ik.kp, 0.2);
   EXPECT_DOUBLE_EQ(c.ik.kd, 0.01);
+  EXPECT_NE(ErrorOf("ik: {kp: 0.2}\n").find("arm.yaml:1: (top level): dh: is required"), std::string::npos)
+      << ErrorOf("ik: {kp: 0.2}\n");
+  EXPECT_NE(ErrorOf("dh:\n  - {a_cm: 4}\n  - {}\n  - {}\n  - {}\n").find("dh[0]: a DH row needs all of"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("").find("arm.yaml: is empty"), std::string::npos);
+  EXPECT_NE(ErrorOf("# only a comment\n").find("arm.yaml: is empty"), std::string::npos);
 }
 
-TEST(ArmConfig, EmptyFileIsTheDefaults) {
-  EXPECT_DOUBLE_EQ(ParseArmConfig("", "e.yaml").model.dh[2].a_cm, 31.5);
+TEST(ArmConfig, LinkLengthsAndGainsOutsideAnArmAreNamed) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string text = kDh;
+    text.replace(text.find(from), from.size(), to);
+    return ErrorOf(text);
+  };
+  EXPECT_NE(with("a_cm: 22.3", "a_cm: -22.3").find("dh[1].a_cm is -22.3 cm: must be in (0, 100] cm"), std::string::npos)
+      << with("a_cm: 22.3", "a_cm: -22.3");
+  EXPECT_NE(with("a_cm: 31.5", "a_cm: 0").find("dh[2].a_cm is 0 cm"), std::string::npos);
+  EXPECT_NE(with("a_cm: 22.3", "a_cm: 1e308").find("dh[1].a_cm is 1e+308 cm"), std::string::npos);
+  EXPECT_EQ(with("a_cm: 3.0", "a_cm: 0"), "");  // the shoulder offset may be 0
+  EXPECT_EQ(with("a_cm: 22.3", "a_cm: 100"), "");
+  EXPECT_NE(with("a_cm: 22.3", "a_cm: 100.001").find("dh[1].a_cm"), std::string::npos);
+  EXPECT_NE(with("d_cm: 17.5", "d_cm: -101").find("dh[0].d_cm"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "ik: {kd: -1}\n").find("kd must be in [0, 2], got -1"), std::string::npos);
+  EXPECT_EQ(ErrorOf(std::string(kDh) + "ik: {kd: 0}\n"), "");
+}
+
+TEST(ArmConfig, ADuplicateKeyIsNamedWhereItRepeats) {
+  const std::string e = ErrorOf(std::string(kDh) + "ik:\n  kp: 0.1\n  kd: 0.01\n  kp: 0.2\n");
+  EXPECT_NE(e.find("arm.yaml:9: ik.kp: given twice (first on line 7)"), std::string::npos) << e;
 }
 
 TEST(ArmConfig, UnknownKeyNamesFileLineAndKey) {
@@ -65,19 +97,19 @@ TEST(ArmConfig, UnknownKeyNamesFileLineAndKey) {
 }
 
 TEST(ArmConfig, BadValuesAreNamed) {
-  EXPECT_NE(ErrorOf("ik: {kp: fast}").find("ik.kp: must be a finite number, got 'fast'"), std::string::npos);
-  EXPECT_NE(ErrorOf("joint_limits_deg: {theta2: [150, 30]}").find("joint_limits_deg.theta2"), std::string::npos);
-  EXPECT_NE(ErrorOf("joint_limits_deg: {theta2: [30]}").find("joint_limits_deg.theta2: must be a list of 2"), std::string::npos);
-  EXPECT_NE(ErrorOf("dh: [{a_cm: 1}]").find("dh: must be a list of 4 DH rows"), std::string::npos);
-  EXPECT_NE(ErrorOf("ik: {solver: newton}").find("ik.solver: 'newton' is not one of: pdpij, dls, analytic"), std::string::npos);
-  EXPECT_NE(ErrorOf("ik: {max_iterations: 2.5}").find("ik.max_iterations: must be a whole number"), std::string::npos);
-  EXPECT_NE(ErrorOf("ik: {tolerance_cm: 0}").find("tolerance_cm must be > 0"), std::string::npos);
-  EXPECT_NE(ErrorOf("dh: [{a_cm: .nan}, {}, {}, {}]").find("dh[0].a_cm: must be a finite number"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "ik: {kp: fast}").find("ik.kp: must be a finite number, got 'fast'"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "joint_limits_deg: {theta2: [150, 30]}").find("joint_limits_deg.theta2"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "joint_limits_deg: {theta2: [30]}").find("joint_limits_deg.theta2: must be a list of 2"), std::string::npos);
+  EXPECT_NE(ErrorOf("dh: [{a_cm: 1, alpha_deg: 0, d_cm: 0, theta_offset_deg: 0}]").find("dh: must be a list of 4 DH rows"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "ik: {solver: newton}").find("ik.solver: 'newton' is not one of: pdpij, dls, analytic"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "ik: {max_iterations: 2.5}").find("ik.max_iterations: must be a whole number"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "ik: {tolerance_cm: 0}").find("tolerance_cm must be > 0"), std::string::npos);
+  EXPECT_NE(ErrorOf("dh: [{a_cm: .nan, alpha_deg: 0, d_cm: 0, theta_offset_deg: 0}, {}, {}, {}]").find("dh[0].a_cm: must be a finite number"), std::string::npos);
   EXPECT_NE(ErrorOf("[1, 2").find("not valid YAML"), std::string::npos);
 }
 
 TEST(ArmConfig, InitialPoseOutsideLimitsIsRejected) {
-  const std::string e = ErrorOf("initial_pose_deg: [170, 93, -132]");
+  const std::string e = ErrorOf(std::string(kDh) + "initial_pose_deg: [170, 93, -132]");
   EXPECT_NE(e.find("initial_pose_deg"), std::string::npos) << e;
   EXPECT_NE(e.find("outside joint_limits_deg"), std::string::npos) << e;
 }

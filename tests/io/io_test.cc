@@ -2,9 +2,11 @@
 // a kill, and output folders checked before anything is written.
 #include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -13,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "io/atomic_file.h"
+#include "io/captured_stderr.h"
 #include "io/journal.h"
 #include "io/output_dir.h"
 
@@ -184,6 +187,30 @@ TEST(OutputDir, AFileThatCannotBeCreatedIsRefused) {
   EXPECT_THROW(CheckWritableFile(dir + "/plain/v.mp4", "sort: --video"), OutputDirRefused);
   EXPECT_THROW(CheckWritableFile(dir + "/not/yet/v.mp4", "render: --out"), OutputDirRefused);
   EXPECT_NO_THROW(CheckWritableFile(dir + "/not/yet/v.mp4", "sort: --video", true));  // made when written
+}
+
+// A library's lines on stderr are held for our message, and fd 2 comes back.
+TEST(CapturedStderr, HoldsWhatIsWrittenToFd2AndRestoresIt) {
+  const int before = ::dup(STDERR_FILENO);
+  {
+    const CapturedStderr quiet;
+    EXPECT_EQ(quiet.InParentheses(), "");
+    std::fprintf(stderr, "libpng error: bad adaptive filter value\nsecond line\n");
+    (void)!::write(STDERR_FILENO, "raw\n", 4);
+    EXPECT_EQ(quiet.FirstLine(), "libpng error: bad adaptive filter value");
+    EXPECT_EQ(quiet.InParentheses(), " (libpng error: bad adaptive filter value)");
+  }
+  {
+    const CapturedStderr quiet;
+    std::fprintf(stderr, "%s\n", std::string(400, 'x').c_str());
+    EXPECT_EQ(quiet.FirstLine().size(), 160u);
+  }
+  struct stat now {}, then {};
+  ASSERT_EQ(::fstat(STDERR_FILENO, &now), 0);
+  ASSERT_EQ(::fstat(before, &then), 0);
+  EXPECT_EQ(now.st_ino, then.st_ino);  // fd 2 is the terminal (or log) it was
+  EXPECT_EQ(now.st_dev, then.st_dev);
+  ::close(before);
 }
 
 }  // namespace

@@ -33,7 +33,8 @@ TEST(Layout, Paper12JsonGivesThePaper12SceneObjects) {
 }
 
 TEST(Layout, BadInputNamesTheFieldAndFile) {
-  EXPECT_NE(Error("{").find("layout.json: not valid JSON"), std::string::npos);
+  EXPECT_NE(Error("{").find("layout.json:1: not valid JSON"), std::string::npos) << Error("{");
+  EXPECT_NE(Error("{\n \"objects\": [\n  {\"color\": red}]}").find("layout.json:3: not valid JSON"), std::string::npos);
   EXPECT_NE(Error("[]").find("must be a JSON object"), std::string::npos);
   EXPECT_NE(Error(R"({"objects": [{"color": "pink", "x_cm": 0, "y_cm": 40}]})").find("objects[0].color \"pink\""),
             std::string::npos);
@@ -65,7 +66,7 @@ TEST(Layout, TooManyOverlappingOrOverflowingObjectsAreRefusedBeforeMuJoCo) {
             std::string::npos);
   EXPECT_EQ(Error(R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 40}, {"color": "blue", "x_cm": 2.0, "y_cm": 40}]})"), "");
   const std::string overflow = Error(R"({"objects": [{"color": "red", "x_cm": 1e309, "y_cm": 40}]})");
-  EXPECT_NE(overflow.find("layout.json: not valid JSON (number overflow"), std::string::npos) << overflow;
+  EXPECT_NE(overflow.find("layout.json:1: x_cm: 1e309 is past a double's range"), std::string::npos) << overflow;
   EXPECT_EQ(overflow.find("json.exception"), std::string::npos) << overflow;
   // The most objects a layout holds load and settle without running out of contacts.
   const std::unique_ptr<Twin> twin = LoadLayoutScene(ParseLayoutJson(grid(kMaxLayoutObjects), "48.json"), "48.json");
