@@ -27,6 +27,7 @@ struct SortArgs {
   double video_fps = 10.0;
   bool json = false;
   bool no_sleep = false;
+  bool allow_unsortable = false;
   bool force = false;
 };
 
@@ -59,6 +60,7 @@ trial::TrialConfig ResolveConfig(const GlobalOptions& global, const SortArgs& a,
     if (!known) throw UsageError("sort: --backend '" + a.backend + "': sim, hil or serial");
   }
   if (given("--no-sleep")) c.sleep = false;
+  if (given("--allow-unsortable")) c.allow_unsortable = true;
   if (!global.config_path.empty()) c.arm_config = global.config_path;
   return c;
 }
@@ -99,6 +101,7 @@ ExitCode ReportTwin(std::ostream& log, const trial::TrialResult& r, const SortAr
   char buf[256];
   std::snprintf(buf, sizeof buf, "picked %d, placed %d of %d objects (%zu skipped) in %.1f s simulated, %.1f s wall\n",
                 r.twin.picked, r.twin.placed, r.twin.objects, r.sorting.skipped.size(), r.sim_s, r.wall_s);
+  for (const std::string& lost : r.expected_lost) log << "expected to lose (outside the admitted area): " << lost << "\n";
   log << buf << "results: " << a.out << "/routes.csv, " << a.out << "/trial.json";
   if (video) log << ", " << a.video << " (" << video->frames() << " frames)";
   log << "\n";
@@ -138,7 +141,11 @@ std::string AsOptions(const std::string& what, const SortArgs& a, const CLI::App
     if (what.rfind(field, 0) != 0) continue;
     const std::string first_option = option.substr(0, option.find_first_of(" :"));
     const bool from_file = !a.trial_file.empty() && cmd.count(first_option) == 0 && first_option != "--video-fps";
-    return from_file ? a.trial_file + ": " + what : option + what.substr(field.size());
+    if (from_file) return a.trial_file + ": " + what;
+    std::string in_options = option + what.substr(field.size());
+    const std::size_t flag = in_options.rfind("or allow_unsortable");
+    if (flag != std::string::npos) in_options.replace(flag, 19, "or --allow-unsortable");
+    return in_options;
   }
   return what;
 }
@@ -220,6 +227,9 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
                    "Also record the trial as an H.264 MP4 (rendered offscreen; --backend serial: the twin mirroring the arm)");
   sort->add_option("--video-camera", a->video_camera, "Scene camera for --video (default perspective)");
   sort->add_option("--video-fps", a->video_fps, "Frames per simulated second for --video, in (0, 100] (default 10)");
+  sort->add_flag("--allow-unsortable", a->allow_unsortable,
+                 "Run a layout with objects outside the admitted area (a test of a failure): it names the objects it "
+                 "expects to lose");
   sort->add_flag("--no-sleep", a->no_sleep,
                  "Keep every object in the contact solver all the time (slower; resting objects sleep by default)");
   sort->add_flag("--force", a->force,

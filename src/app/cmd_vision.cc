@@ -22,6 +22,7 @@
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "trial/cell.h"
+#include "trial/run_trial.h"
 #include "vision/detector.h"
 #include "vision/truth_match.h"
 
@@ -40,6 +41,7 @@ struct RenderArgs {
   std::string camera = "overhead";
   std::vector<double> pose_deg;
   std::uint64_t seed = 1;
+  bool allow_unsortable = false;
 };
 
 struct DetectArgs {
@@ -88,7 +90,18 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   cell.scene = a.scene;
   cell.layout = a.layout;
   cell.seed = a.seed;
+  cell.allow_unsortable = a.allow_unsortable;
   std::unique_ptr<sim::Twin> twin = trial::LoadCell(cell, cfg.model, &scene_name);
+  std::vector<std::string> outside;
+  try {
+    outside = trial::CheckAdmitted(cell, cfg.model, *twin, scene_name);
+  } catch (const trial::TrialError& e) {
+    std::string what = e.what();
+    what = what.substr(what.find(": ") + 2);  // "scene and layout: " → the option
+    throw UsageError(std::string("render: ") + (a.layout.empty() ? "--scene " : "--layout ") + what.substr(0, what.rfind(", or allow_unsortable")) +
+                     ", or --allow-unsortable for a test of a failure");
+  }
+  for (const std::string& o : outside) std::cerr << "mearm render: outside the admitted area: " << o << "\n";
   sim::ArmPose pose = sim::HomePose(cfg.model);
   if (!a.pose_deg.empty()) {
     pose.q_rad = Eigen::Vector3d(DegToRad(a.pose_deg[0]), DegToRad(a.pose_deg[1]), DegToRad(a.pose_deg[2]));
@@ -275,6 +288,8 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
   render->add_option("--ids", r->ids_out, "Also write the segmentation: 16-bit PNG of body id + 1");
   render->add_option("--truth", r->truth_out, "Also write the objects' true positions (JSON, cm and px)");
   render->add_option("--camera", r->camera, "Camera name in the scene (default overhead)");
+  render->add_flag("--allow-unsortable", r->allow_unsortable,
+                   "Render a layout with objects outside the admitted area (each is named on stderr)");
   render->add_option("--pose", r->pose_deg, "Arm pose theta1 theta2 theta3 (deg); default the initial pose")->expected(3);
   render->callback([r, &global, selected] { *selected = [r, &global] { return RunRender(global, *r); }; });
 

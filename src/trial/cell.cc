@@ -1,6 +1,7 @@
 #include "trial/cell.h"
 
 #include "sim/scene.h"
+#include "sim/workspace.h"
 #include "trial/run_trial.h"
 
 namespace mearm::trial {
@@ -20,6 +21,18 @@ std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& c, const kinematics::ArmM
   } catch (const sim::SimError& e) {
     throw TrialError(e.what());
   }
+}
+
+std::vector<std::string> CheckAdmitted(const TrialConfig& c, const kinematics::ArmModel& arm, const sim::Twin& cell,
+                                       const std::string& name) {
+  std::vector<std::string> lost;
+  for (const sim::LayoutProblem& p : sim::FindLayoutProblems(cell, arm, "overhead")) lost.push_back(p.ToString());
+  if (!lost.empty() && !c.allow_unsortable) {
+    throw TrialError("scene and layout: " + name + ": " + lost.front() +
+                     (lost.size() > 1 ? " (and " + std::to_string(lost.size() - 1) + " more)" : "") +
+                     ": move it into the admitted area (README: the workspace), or allow_unsortable for a test of a failure");
+  }
+  return lost;
 }
 
 std::unique_ptr<sim::Twin> LoadEmptyCell() { return sim::LoadLayoutScene(sim::Layout{}, "mirror"); }

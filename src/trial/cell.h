@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "kinematics/arm_model.h"
 #include "sim/twin.h"
@@ -16,6 +17,12 @@ namespace mearm::trial {
 /// Loads the config's scene or layout (default paper12; "random" draws a
 /// layout from its seed); sets *name for logs. Throws TrialError.
 std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& config, const kinematics::ArmModel& arm, std::string* name);
+
+/// The cell's objects outside the admitted area (sim/workspace.h), in words.
+/// Throws TrialError naming the first unless config.allow_unsortable, which
+/// returns them: the objects the run expects to lose.
+std::vector<std::string> CheckAdmitted(const TrialConfig& config, const kinematics::ArmModel& arm, const sim::Twin& cell,
+                                       const std::string& name);
 
 /// An empty cell (the arm, the table, the bins), for a twin that mirrors the
 /// real arm.

@@ -95,6 +95,7 @@ Json TwinJson(const TrialResult& r, const std::optional<VideoInfo>& video) {
           {"frames", r.sorting.frames}, {"per_color", per_color},
           {"skipped", SkippedJson(r)},  {"sim_s", r.sim_s},
           {"wall_s", r.wall_s},         {"warnings", r.warnings},
+          {"expected_lost", r.expected_lost},
           {"sleep", c.sleep},           {"video", video ? Json(video->path) : Json(nullptr)},
           {"video_frames", video ? video->frames : 0}, {"final_objects", outcomes}};
 }

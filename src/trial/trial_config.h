@@ -44,6 +44,9 @@ struct TrialConfig {
   std::string detection = "default";  ///< detection profile: default, paper, or a YAML file
   std::string calibration;        ///< camera calibration YAML ("": the scene's camera; serial: required)
   bool sleep = true;              ///< resting objects sleep (off: every object in the solver always)
+  /// Run a cell with objects outside the admitted area (sim/workspace.h), a
+  /// test of a failure: the result names the objects it expects to lose.
+  bool allow_unsortable = false;
 
   // hil and serial.
   std::string firmware;           ///< hil: the ELF ("": the build's)
@@ -69,6 +72,7 @@ struct TrialConfig {
     a->Visit(MEARM_NVP(detection));
     a->Visit(MEARM_NVP(calibration));
     a->Visit(MEARM_NVP(sleep));
+    a->Visit(MEARM_NVP(allow_unsortable));
     a->Visit(MEARM_NVP(firmware));
     a->Visit(MEARM_NVP(servo_calibration));
     a->Visit(MEARM_NVP(port));

@@ -46,6 +46,9 @@ struct TrialResult {
   double sim_s = 0.0;                 ///< simulated seconds (sim, hil)
   double wall_s = 0.0;
   int warnings = 0;                   ///< MuJoCo's warnings (sim, hil)
+  /// Objects outside the admitted area, run anyway (allow_unsortable): the
+  /// ones the run expects to lose, in words.
+  std::vector<std::string> expected_lost;
 
   // The twin (sim, hil).
   TwinSummary twin;

@@ -107,6 +107,7 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   out.config = in.config;
   out.servo_profile = in.servo_profile;
   std::unique_ptr<sim::Twin> twin = LoadCell(in.config, in.arm.model, &out.scene);
+  out.expected_lost = CheckAdmitted(in.config, in.arm.model, *twin, out.scene);
   out.errors = sim::DrawErrors(in.errors, stats::DeriveSeed(in.config.seed, 1));
   sim::ApplyToScene(in.errors, out.errors, twin.get());
   // The controller solves with the DH table it believes in; the physics moves the true arm.

@@ -32,8 +32,9 @@ struct DetectionProfile {
   std::vector<ColorClass> classes;  ///< at most 7; earlier classes win overlaps
   int median_kernel_px = 3;         ///< 1 (off) or 3, as the paper
   int min_area_px = 100;            ///< regions smaller than this are dropped (paper: 100)
-  /// Pixels outside are ignored (e.g. the bins at the frame's left edge).
-  /// Clipped to the image; empty = whole image.
+  /// Blobs whose centroid lies outside are ignored (e.g. the bins at the
+  /// frame's left edge); a blob across its edge is measured whole, never
+  /// cropped. Must lie within the frame; empty = the whole frame.
   std::optional<cv::Rect> roi_px;
   /// Throws std::invalid_argument naming the field.
   void Validate() const;

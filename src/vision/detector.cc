@@ -27,6 +27,13 @@ cv::Rect EffectiveRoi(const cv::Mat& img, const DetectionProfile& p) {
   return p.roi_px ? (*p.roi_px & full) : full;
 }
 
+// The ROI selects blobs by their centroid; it never crops one. Pixel k's
+// centre is at k, so the ROI's pixels cover [x - 0.5, x + width - 0.5).
+bool CentroidInside(const cv::Rect& roi, double u_px, double v_px) {
+  return u_px >= roi.x - 0.5 && u_px < roi.x + roi.width - 0.5 && v_px >= roi.y - 0.5 &&
+         v_px < roi.y + roi.height - 0.5;
+}
+
 void SortDetections(std::vector<Detection>* d) {
   std::sort(d->begin(), d->end(), [](const Detection& a, const Detection& b) {
     if (a.class_index != b.class_index) return a.class_index < b.class_index;
@@ -307,21 +314,25 @@ std::vector<RegionStats> Measure(const cv::Rect& b, const std::vector<std::uint8
 
 std::vector<Detection> Detector::Detect(const cv::Mat& bgr) const {
   RequireFrame(bgr);
-  const cv::Rect roi = EffectiveRoi(bgr, profile_);
+  const cv::Rect roi = EffectiveRoi(bgr, profile_), frame(0, 0, bgr.cols, bgr.rows);
   std::vector<Detection> out;
   if (roi.area() == 0) return out;
   const auto classify = [this](std::uint8_t b, std::uint8_t g, std::uint8_t r) { return Classify(b, g, r); };
-  TileHits hits = Sample(bgr, roi, classify);
-  std::vector<cv::Rect> blocks = Grow(&hits, roi);
+  // Blobs are found on the whole frame, so one across the ROI's edge is
+  // measured whole; the ROI then keeps those whose centroid it holds.
+  TileHits hits = Sample(bgr, frame, classify);
+  std::vector<cv::Rect> blocks = Grow(&hits, frame);
   Merge(&blocks);
   std::vector<std::uint8_t> raw, filtered;
   std::vector<int> label, parent;
   for (const cv::Rect& b : blocks) {
-    ClassifyBlock(bgr, roi, b, classify, &raw);
+    if ((b & roi).area() == 0) continue;  // no blob of it can have its centroid inside
+    ClassifyBlock(bgr, frame, b, classify, &raw);
     Filter(raw, b.width, b.height, profile_.median_kernel_px, &filtered);
     Label(filtered, b.width, b.height, &label, &parent);
     for (const RegionStats& s : Measure(b, filtered, label, parent)) {
       if (s.area < profile_.min_area_px) continue;
+      if (!CentroidInside(roi, s.sum_u / static_cast<double>(s.area), s.sum_v / static_cast<double>(s.area))) continue;
       Detection d;
       d.class_index = s.cls - 1;
       d.color = profile_.classes[d.class_index].name;
@@ -343,8 +354,8 @@ std::vector<Detection> DetectPlainOpenCV(const cv::Mat& bgr, const DetectionProf
   const cv::Rect roi = EffectiveRoi(bgr, profile);
   std::vector<Detection> out;
   if (roi.area() == 0) return out;
-  cv::Mat hsv;
-  cv::cvtColor(bgr(roi), hsv, cv::COLOR_BGR2HSV_FULL);  // H 0..255 for 0..360 deg
+  cv::Mat hsv;  // the whole frame: blobs whole, then kept by their centroid
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);  // H 0..255 for 0..360 deg
   cv::Mat taken = cv::Mat::zeros(hsv.size(), CV_8U);    // earlier classes win overlaps
   for (std::size_t k = 0; k < profile.classes.size(); ++k) {
     const ColorClass& c = profile.classes[k];
@@ -364,14 +375,15 @@ std::vector<Detection> DetectPlainOpenCV(const cv::Mat& bgr, const DetectionProf
     for (int i = 1; i < n; ++i) {
       const int area = st.at<int>(i, cv::CC_STAT_AREA);
       if (area < profile.min_area_px) continue;
+      if (!CentroidInside(roi, centroids.at<double>(i, 0), centroids.at<double>(i, 1))) continue;
       Detection d;
       d.class_index = static_cast<int>(k);
       d.color = c.name;
       d.color_id = ParseColor(c.name);
       d.area_px = area;
-      d.u_px = centroids.at<double>(i, 0) + roi.x;
-      d.v_px = centroids.at<double>(i, 1) + roi.y;
-      d.bbox_px = cv::Rect(st.at<int>(i, cv::CC_STAT_LEFT) + roi.x, st.at<int>(i, cv::CC_STAT_TOP) + roi.y,
+      d.u_px = centroids.at<double>(i, 0);
+      d.v_px = centroids.at<double>(i, 1);
+      d.bbox_px = cv::Rect(st.at<int>(i, cv::CC_STAT_LEFT), st.at<int>(i, cv::CC_STAT_TOP),
                            st.at<int>(i, cv::CC_STAT_WIDTH), st.at<int>(i, cv::CC_STAT_HEIGHT));
       out.push_back(d);
     }

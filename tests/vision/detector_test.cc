@@ -63,6 +63,44 @@ TEST(Detector, IgnoresObjectsOutsideTheRegionOfInterest) {
   EXPECT_EQ(DetectPlainOpenCV(img, DefaultProfile()).size(), 1u);
 }
 
+// The ROI selects blobs by centroid and never crops one: a disc straddling
+// its edge, at every offset across it, is found whole (its centroid within
+// 0.5 px of the disc's centre, its whole area) when its centroid lies
+// inside, and not at all when outside — by both pipelines.
+TEST(Detector, DiscsAcrossTheRoiEdgeAreTakenWholeOrNotAtAll) {
+  const DetectionProfile profile = DefaultProfile();
+  ASSERT_TRUE(profile.roi_px.has_value());
+  const int edge = profile.roi_px->x;  // u = 88: the bins' side
+  DetectionProfile whole = profile;
+  whole.roi_px.reset();
+  const Detector with_roi(profile), without(whole);
+  int found = 0, refused = 0;
+  for (int du = -20; du <= 20; ++du) {
+    for (const int v : {60, 240, 420}) {
+      cv::Mat img = Table();
+      const cv::Point centre(edge + du, v);
+      cv::circle(img, centre, 16, {30, 30, 210}, cv::FILLED);
+      const std::vector<Detection> all = without.Detect(img);
+      ASSERT_EQ(all.size(), 1u);
+      const bool inside = all[0].u_px >= edge - 0.5;
+      for (const std::vector<Detection>& d : {with_roi.Detect(img), DetectPlainOpenCV(img, profile)}) {
+        if (!inside) {
+          EXPECT_TRUE(d.empty()) << "du " << du;
+          ++refused;
+          continue;
+        }
+        ASSERT_EQ(d.size(), 1u) << "du " << du;
+        EXPECT_NEAR(d[0].u_px, centre.x, 0.5) << "du " << du;
+        EXPECT_NEAR(d[0].v_px, centre.y, 0.5) << "du " << du;
+        EXPECT_EQ(d[0].area_px, all[0].area_px) << "du " << du;
+        ++found;
+      }
+    }
+  }
+  EXPECT_GT(found, 100);
+  EXPECT_GT(refused, 100);
+}
+
 TEST(Detector, MatchesThePlainPipelineOnNoisyFrames) {
   std::mt19937_64 rng(9);
   for (int frame = 0; frame < 10; ++frame) {
