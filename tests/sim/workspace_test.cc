@@ -58,9 +58,11 @@ TEST(AdmittedArea, TheViewEndsWhereAnObjectsRimLeavesTheFrame) {
   while (Problems({Red(0.0, y_top + 0.1)}).empty()) y_top += 0.1;
   double y_bottom = 45.0;
   while (Problems({Red(0.0, y_bottom - 0.1)}).empty()) y_bottom -= 0.1;
-  // The overhead camera: 52 cm over (−0.5, 44), fovy 32.2 deg: ±15.0 cm at the table, less the object's radius and height.
-  EXPECT_NEAR(y_top, 57.6, 0.4);
-  EXPECT_NEAR(y_bottom, 30.7, 0.4);
+  // The overhead camera looks straight down from 52 cm over (−0.5, 44) cm, fovy 32.2°: at an object's
+  // top (z = 1 cm) the frame spans 51 tan(16.1°) = ±14.72 cm about y = 44, less the 1 cm radius:
+  // 30.28 .. 57.72 cm (walked in 0.1 cm steps).
+  EXPECT_NEAR(y_top, 57.72, 0.15);
+  EXPECT_NEAR(y_bottom, 30.28, 0.15);
 }
 
 }  // namespace
