@@ -18,6 +18,7 @@
 #include "io/output_dir.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
+#include "sim/workspace.h"
 
 namespace {
 
@@ -33,6 +34,9 @@ int Run(int argc, char** argv) {
   app.add_option("--frames", frames, "Render this many frames, then exit (0: until the window closes)")
       ->check(CLI::Range(0, 1000000));
   app.add_option("--screenshot", screenshot, "With --frames: save the last frame (PNG)");
+  bool allow_unsortable = false;
+  app.add_flag("--allow-unsortable", allow_unsortable,
+               "Show a cell with objects outside the admitted area (each is named on stderr)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -60,6 +64,19 @@ int Run(int argc, char** argv) {
   } catch (const sim::SimError& e) {
     std::fprintf(stderr, "mearm-view: %s\n", e.what());
     return 2;
+  }
+  // The admitted area (sim/workspace.h), as sort and render check it; a
+  // scene without the overhead camera has no view to check against.
+  if (mj_name2id(twin->model(), mjOBJ_CAMERA, "overhead") >= 0) {
+    const std::string source = layout.empty() ? "--scene " + scene : "--layout " + layout;
+    for (const sim::LayoutProblem& p : sim::FindLayoutProblems(*twin, kinematics::PaperArm(), "overhead")) {
+      if (!allow_unsortable) {
+        std::fprintf(stderr, "mearm-view: %s: %s: move it into the admitted area, or --allow-unsortable\n", source.c_str(),
+                     p.ToString().c_str());
+        return 2;
+      }
+      std::fprintf(stderr, "mearm-view: outside the admitted area: %s\n", p.ToString().c_str());
+    }
   }
   const int cam_id = mj_name2id(twin->model(), mjOBJ_CAMERA, camera.c_str());
   if (camera != "free" && cam_id < 0) {

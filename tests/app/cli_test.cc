@@ -331,6 +331,26 @@ TEST(CliView, WindowUnderXvfbShowsThePaper12Scene) {
   EXPECT_EQ(j["objects"].size(), 12u);
 }
 
+// The viewer checks a cell as sort and render do, before any window opens.
+TEST(CliView, ALayoutOutsideTheAdmittedAreaIsRefusedBeforeTheWindow) {
+  const std::string viewer = std::string(MEARM_BINARY_DIR) + "/bin/mearm-view";
+  if (RunCommand("test -x " + viewer).exit_code != 0) GTEST_SKIP() << "mearm-view was not built (no GLFW)";
+  const std::string layout = ::testing::TempDir() + "/by_the_bins.json";
+  std::ofstream(layout) << "{\"objects\": [{\"color\": \"red\", \"x_cm\": -14.0, \"y_cm\": 45.0}]}\n";
+  ExpectOneLineError(RunCommand("DISPLAY= WAYLAND_DISPLAY= " + viewer + " --layout " + layout), 2,
+                     "objects[0] (obj00_red) at (-14.00, 45.00) cm: its edge 0.20 cm from bin_green's wall");
+  ExpectOneLineError(Mearm("render --layout " + layout + " --out " + ::testing::TempDir() + "/bins.png"), 2,
+                     "its edge 0.20 cm from bin_green's wall");
+  ExpectOneLineError(Mearm("sort --layout " + layout + " --out " + ::testing::TempDir() + "/bins_sort"), 2,
+                     "its edge 0.20 cm from bin_green's wall");
+  // Allowed on purpose, the viewer names the object and goes on to the display (none here).
+  const CommandResult allowed = RunCommand("DISPLAY= WAYLAND_DISPLAY= " + viewer + " --layout " + layout + " --allow-unsortable");
+  EXPECT_EQ(allowed.exit_code, 2) << allowed.err;
+  EXPECT_EQ(allowed.ErrLines(), 2) << allowed.err;
+  EXPECT_NE(allowed.err.find("mearm-view: outside the admitted area: objects[0]"), std::string::npos) << allowed.err;
+  EXPECT_NE(allowed.err.find("no display"), std::string::npos) << allowed.err;
+}
+
 TEST(CliView, NoDisplayIsOneLineAndExitTwo) {
   const std::string viewer = std::string(MEARM_BINARY_DIR) + "/bin/mearm-view";
   if (RunCommand("test -x " + viewer).exit_code != 0) GTEST_SKIP() << "mearm-view was not built (no GLFW)";
