@@ -1,6 +1,7 @@
 // `mearm sort`: one closed-loop sorting trial on any backend — the options
 // become a trial::TrialConfig, the trial library runs it, this prints.
 #include <cstdio>
+#include <string_view>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -143,8 +144,9 @@ std::string AsOptions(const std::string& what, const SortArgs& a, const CLI::App
     const bool from_file = !a.trial_file.empty() && cmd.count(first_option) == 0 && first_option != "--video-fps";
     if (from_file) return a.trial_file + ": " + what;
     std::string in_options = option + what.substr(field.size());
-    const std::size_t flag = in_options.rfind("or allow_unsortable");
-    if (flag != std::string::npos) in_options.replace(flag, 19, "or --allow-unsortable");
+    constexpr std::string_view kFileFlag = "or allow_unsortable";  // sim::NotAdmitted's, from the trial
+    const std::size_t flag = in_options.rfind(kFileFlag);
+    if (flag != std::string::npos) in_options.replace(flag, kFileFlag.size(), "or --allow-unsortable");
     return in_options;
   }
   return what;

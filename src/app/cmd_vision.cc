@@ -21,8 +21,8 @@
 #include "sim/render/offscreen_renderer.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
+#include "sim/workspace.h"
 #include "trial/cell.h"
-#include "trial/run_trial.h"
 #include "vision/detector.h"
 #include "vision/truth_match.h"
 
@@ -90,17 +90,14 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   cell.scene = a.scene;
   cell.layout = a.layout;
   cell.seed = a.seed;
-  cell.allow_unsortable = a.allow_unsortable;
   std::unique_ptr<sim::Twin> twin = trial::LoadCell(cell, cfg.model, &scene_name);
-  std::vector<std::string> outside;
-  try {
-    outside = trial::CheckAdmitted(cell, cfg.model, *twin, scene_name);
-  } catch (const trial::TrialError& e) {
-    std::string what = e.what();
-    what = what.substr(what.find(": ") + 2);  // "scene and layout: " → the option
-    throw UsageError(std::string("render: ") + (a.layout.empty() ? "--scene " : "--layout ") + what.substr(0, what.rfind(", or allow_unsortable")) +
-                     ", or --allow-unsortable for a test of a failure");
+  const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(*twin, cfg.model, "overhead");
+  if (!problems.empty() && !a.allow_unsortable) {
+    throw UsageError("render: " + sim::NotAdmitted(problems, (a.layout.empty() ? "--scene " : "--layout ") + scene_name,
+                                                   "--allow-unsortable"));
   }
+  std::vector<std::string> outside;
+  for (const sim::LayoutProblem& p : problems) outside.push_back(p.ToString());
   for (const std::string& o : outside) std::cerr << "mearm render: outside the admitted area: " << o << "\n";
   sim::ArmPose pose = sim::HomePose(cfg.model);
   if (!a.pose_deg.empty()) {

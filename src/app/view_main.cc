@@ -69,12 +69,12 @@ int Run(int argc, char** argv) {
   // scene without the overhead camera has no view to check against.
   if (mj_name2id(twin->model(), mjOBJ_CAMERA, "overhead") >= 0) {
     const std::string source = layout.empty() ? "--scene " + scene : "--layout " + layout;
-    for (const sim::LayoutProblem& p : sim::FindLayoutProblems(*twin, kinematics::PaperArm(), "overhead")) {
-      if (!allow_unsortable) {
-        std::fprintf(stderr, "mearm-view: %s: %s: move it into the admitted area, or --allow-unsortable\n", source.c_str(),
-                     p.ToString().c_str());
-        return 2;
-      }
+    const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(*twin, kinematics::PaperArm(), "overhead");
+    if (!problems.empty() && !allow_unsortable) {
+      std::fprintf(stderr, "mearm-view: %s\n", sim::NotAdmitted(problems, source, "--allow-unsortable").c_str());
+      return 2;
+    }
+    for (const sim::LayoutProblem& p : problems) {
       std::fprintf(stderr, "mearm-view: outside the admitted area: %s\n", p.ToString().c_str());
     }
   }

@@ -77,6 +77,13 @@ std::string LayoutProblem::ToString() const {
   return "objects[" + std::to_string(object) + "] (" + name + ") at (" + Cm(p_cm.x()) + ", " + Cm(p_cm.y()) + ") cm: " + what;
 }
 
+std::string NotAdmitted(const std::vector<LayoutProblem>& problems, const std::string& source, const std::string& flag) {
+  if (problems.empty()) return "";
+  const std::string more = problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : "";
+  return source + ": " + problems.front().ToString() + more + ": move it into the admitted area (README: the workspace), or " +
+         flag + " for a test of a failure";
+}
+
 std::vector<LayoutProblem> FindLayoutProblems(const Twin& cell, const kinematics::ArmModel& arm, const std::string& camera,
                                               const AdmittedArea& a) {
   const vision::PinholeCamera cam = CameraFromModel(cell.model(), cell.data(), camera, a.frame_width_px, a.frame_height_px);

@@ -43,6 +43,12 @@ struct LayoutProblem {
   std::string ToString() const;
 };
 
+/// The one line that refuses a cell: "SOURCE: <the first problem> (and N
+/// more): move it into the admitted area (README: the workspace), or FLAG
+/// for a test of a failure". `flag`: how the caller lets it run anyway
+/// ("--allow-unsortable", or a trial file's "allow_unsortable").
+std::string NotAdmitted(const std::vector<LayoutProblem>& problems, const std::string& source, const std::string& flag);
+
 /// The objects of `cell` outside the admitted area (empty: all admitted),
 /// in object order, one problem per object (the first rule it breaks).
 /// `camera`: the MJCF camera that sees the table. Throws SimError for an

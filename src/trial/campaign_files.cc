@@ -27,8 +27,6 @@ namespace mearm::trial {
 
 namespace {
 
-std::vector<std::string> Cells(const std::string& line) { return SplitCsvLine(line); }
-
 // What a cell of a campaign CSV may hold.
 enum class Cell { kCount, kSeed, kReal, kNonNegative, kBit, kStep, kColor, kBody };
 
@@ -191,12 +189,12 @@ KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& rou
   const std::size_t routes_col = ColumnIndex(CampaignCsv::kTrials, "routes");
   std::size_t r = 1;
   auto trial_of_route = [&](std::size_t j) {
-    const std::vector<std::string> cells = Cells(routes.lines[j]);
+    const std::vector<std::string> cells = SplitCsvLine(routes.lines[j]);
     CheckCampaignRow(CampaignCsv::kRoutes, routes_path, j + 1, cells);
     return LeadingInt(cells[0]);
   };
   for (std::size_t i = 1; i < trials.lines.size(); ++i) {
-    const std::vector<std::string> cells = Cells(trials.lines[i]);
+    const std::vector<std::string> cells = SplitCsvLine(trials.lines[i]);
     CheckCampaignRow(CampaignCsv::kTrials, trials_path, i + 1, cells);
     if (LeadingInt(cells[0]) != kept.trials) {
       throw TrialError(trials_path + ":" + std::to_string(i + 1) + ": trial " + cells[0] + " where trial " +
@@ -216,8 +214,8 @@ KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& rou
   }
   const std::size_t unfinished = routes.lines.size() - r;
   for (std::size_t j = r; j < routes.lines.size(); ++j) {  // the unfinished trial's: dropped whatever they hold
-    if (LeadingInt(Cells(routes.lines[j])[0]) != kept.trials) {
-      throw TrialError(routes_path + ":" + std::to_string(j + 1) + ": a route of trial " + Cells(routes.lines[j])[0] +
+    if (LeadingInt(SplitCsvLine(routes.lines[j])[0]) != kept.trials) {
+      throw TrialError(routes_path + ":" + std::to_string(j + 1) + ": a route of trial " + SplitCsvLine(routes.lines[j])[0] +
                        " after trial " + std::to_string(kept.trials - 1) +
                        ", the last trials.csv lists: not a stopped campaign's file (was it edited?)");
     }
@@ -229,7 +227,7 @@ KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& rou
   std::error_code ec;
   if (std::filesystem::exists(timing_path, ec)) {
     for (const std::string& line : io::ReadWholeLines(timing_path).lines) {
-      const long t = LeadingInt(Cells(line)[0]);
+      const long t = LeadingInt(SplitCsvLine(line)[0]);
       if (t >= 0 && t < kept.trials) kept.timing_rows += line + "\n";
     }
   }

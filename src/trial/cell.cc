@@ -24,14 +24,11 @@ std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& c, const kinematics::ArmM
 }
 
 std::vector<std::string> CheckAdmitted(const TrialConfig& c, const kinematics::ArmModel& arm, const sim::Twin& cell,
-                                       const std::string& name) {
+                                       const std::string& name, const std::string& flag) {
+  const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(cell, arm, "overhead");
+  if (!problems.empty() && !c.allow_unsortable) throw TrialError("scene and layout: " + sim::NotAdmitted(problems, name, flag));
   std::vector<std::string> lost;
-  for (const sim::LayoutProblem& p : sim::FindLayoutProblems(cell, arm, "overhead")) lost.push_back(p.ToString());
-  if (!lost.empty() && !c.allow_unsortable) {
-    throw TrialError("scene and layout: " + name + ": " + lost.front() +
-                     (lost.size() > 1 ? " (and " + std::to_string(lost.size() - 1) + " more)" : "") +
-                     ": move it into the admitted area (README: the workspace), or allow_unsortable for a test of a failure");
-  }
+  for (const sim::LayoutProblem& p : problems) lost.push_back(p.ToString());
   return lost;
 }
 

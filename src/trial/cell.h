@@ -19,10 +19,11 @@ namespace mearm::trial {
 std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& config, const kinematics::ArmModel& arm, std::string* name);
 
 /// The cell's objects outside the admitted area (sim/workspace.h), in words.
-/// Throws TrialError naming the first unless config.allow_unsortable, which
-/// returns them: the objects the run expects to lose.
+/// Throws TrialError "scene and layout: NAME: ..." (sim::NotAdmitted) naming
+/// the first unless config.allow_unsortable, which returns them: the objects
+/// the run expects to lose. `flag`: how the caller's user allows it.
 std::vector<std::string> CheckAdmitted(const TrialConfig& config, const kinematics::ArmModel& arm, const sim::Twin& cell,
-                                       const std::string& name);
+                                       const std::string& name, const std::string& flag = "allow_unsortable");
 
 /// An empty cell (the arm, the table, the bins), for a twin that mirrors the
 /// real arm.
