@@ -13,6 +13,7 @@ mearm_add_library(cli
     cmd_board.cc
     cmd_calibrate_camera.cc
     cmd_montecarlo.cc
+    cmd_pickmap.cc
     progress.cc
   DEPS mearm::io mearm::trial mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::control mearm::stats
        CLI11::CLI11

@@ -13,7 +13,9 @@
 #include "io/output_dir.h"
 #include "capture/frame_sources.h"
 #include "config/vision_config.h"
+#include "kinematics/arm_model.h"
 #include "sim/scene.h"
+#include "sim/workspace.h"
 #include "vision/camera_calibration.h"
 #include "vision/detector.h"
 
@@ -34,6 +36,7 @@ struct CameraCalibrationArgs {
   double object_height_cm = 1.0;
   std::string out;
   bool json = false;
+  bool allow_unsortable = false;
 };
 
 cv::Size ParseCorners(const std::string& text) {
@@ -84,9 +87,26 @@ void FitIntrinsics(const CameraCalibrationArgs& a, cv::Size corners, std::ostrea
   log << buf;
 }
 
+std::string LayoutPath(const CameraCalibrationArgs& a) {
+  return a.layout.empty() ? sim::DataDir() + "/scenes/paper12.json" : a.layout;
+}
+
+// The layout the objects stand on obeys the rule every command's does (the
+// shipped cell's view and bins): objects that touch, or stand by a bin or
+// outside the view, fit a pose badly or not at all. Before any camera opens.
+void CheckLayout(const CameraCalibrationArgs& a, const kinematics::ArmModel& arm, std::ostream& log) {
+  const std::unique_ptr<sim::Twin> cell = sim::LoadLayoutScene(sim::LoadLayout(LayoutPath(a)), LayoutPath(a));
+  const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(*cell, arm, "overhead");
+  if (problems.empty()) return;
+  if (!a.allow_unsortable) {
+    throw UsageError("calibrate-camera: " + sim::NotAdmitted(problems, "--layout " + LayoutPath(a), "--allow-unsortable"));
+  }
+  for (const sim::LayoutProblem& p : problems) log << "calibrate-camera: outside the admitted area: " << p.ToString() << "\n";
+}
+
 // --camera: the pose from one frame of objects standing on a layout's places.
 void FitPose(const CameraCalibrationArgs& a, std::ostream& log, vision::PinholeCamera* camera, Json* report) {
-  const sim::Layout layout = sim::LoadLayout(a.layout.empty() ? sim::DataDir() + "/scenes/paper12.json" : a.layout);
+  const sim::Layout layout = sim::LoadLayout(LayoutPath(a));
   std::vector<vision::TablePoint> known;
   for (const sim::LayoutObject& o : layout.objects) known.push_back({o.color, {o.x_cm, o.y_cm}});
   std::unique_ptr<backend::FrameSource> source =
@@ -117,7 +137,7 @@ void FitPose(const CameraCalibrationArgs& a, std::ostream& log, vision::PinholeC
   }
 }
 
-ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
+ExitCode RunCalibrateCamera(const GlobalOptions& global, const CameraCalibrationArgs& a) {
   if (a.camera.empty() && a.chessboard.empty()) {
     throw UsageError("calibrate-camera: give --chessboard DIR (intrinsics), --camera SPEC (the pose over the table), or both");
   }
@@ -132,6 +152,7 @@ ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
   Json report = Json::object();
   std::ostream& log = a.json ? std::cerr : std::cout;
   try {
+    if (!a.camera.empty()) CheckLayout(a, global.LoadConfig().model, log);
     if (!a.chessboard.empty()) {
       FitIntrinsics(a, corners, log, &camera, &report);
     } else if (a.guess.empty()) {
@@ -152,7 +173,7 @@ ExitCode RunCalibrateCamera(const CameraCalibrationArgs& a) {
 
 }  // namespace
 
-void RegisterCameraCalibrationCommands(CLI::App& app, const GlobalOptions&, CommandBody* selected) {
+void RegisterCameraCalibrationCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected) {
   auto a = std::make_shared<CameraCalibrationArgs>();
   CLI::App* c = app.add_subcommand(
       "calibrate-camera",
@@ -170,7 +191,9 @@ void RegisterCameraCalibrationCommands(CLI::App& app, const GlobalOptions&, Comm
   c->add_option("--object-height-cm", a->object_height_cm, "The objects' height (default 1)");
   c->add_option("--out", a->out, "The calibration file to write")->required();
   c->add_flag("--json", a->json, "Print the fit as JSON");
-  c->callback([a, selected] { *selected = [a] { return RunCalibrateCamera(*a); }; });
+  c->add_flag("--allow-unsortable", a->allow_unsortable,
+              "Take a --layout with objects outside the admitted area (README: the workspace), naming them");
+  c->callback([a, &global, selected] { *selected = [a, &global] { return RunCalibrateCamera(global, *a); }; });
 }
 
 }  // namespace mearm::app

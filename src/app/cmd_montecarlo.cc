@@ -36,7 +36,7 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   const trial::CampaignOutcome o = trial::RunCampaign(c, [&](int done, int total, int resumed_from, double elapsed_s) {
     if (!opened) {
       opened = true;
-      std::cerr << "mearm montecarlo: " << total << " trials, seed " << c.seed << ", profile " << c.profile << ", "
+      std::cerr << "mearm montecarlo: " << total << " trials, seed " << c.seed << ", profile " << c.profile << ", area " << c.area << ", "
                 << c.jobs << (c.jobs == 1 ? " job" : " jobs")
                 << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
       return;
@@ -64,6 +64,9 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   mc->add_option("--jobs", c.jobs, "Worker processes (default 1); the results do not depend on it");
   mc->add_option("--profile", c.profile,
                  "Error-model profile: paper (default, fitted to the paper's hardware), sourced, or nominal (no errors)");
+  mc->add_option("--area", c.area,
+                 "Where the random layouts draw: admitted (default: the whole admitted area, README: the workspace) "
+                 "or paper (the box [-11, 17] x [32, 57] cm of earlier campaigns, for comparison)");
   mc->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
   mc->add_option("--out", c.out, "Folder for routes.csv, trials.csv, summary.json (default montecarlo_out)");
   mc->add_flag("--resume", c.resume, "Finish a campaign in --out that was stopped");

@@ -41,6 +41,7 @@ trial::TrialConfig ResolveConfig(const GlobalOptions& global, const SortArgs& a,
   MEARM_TAKE("--scene", scene);
   MEARM_TAKE("--layout", layout);
   MEARM_TAKE("--seed", seed);
+  MEARM_TAKE("--area", area);
   MEARM_TAKE("--servos", servo_file);
   MEARM_TAKE("--servo-profile", servo_profile);
   MEARM_TAKE("--errors", errors);
@@ -204,6 +205,8 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--trial", a->trial_file, "A trial file (YAML, the keys of trial.yaml); options given here override it");
   sort->add_option("--scene", t.scene, "paper12 (default), random (from --seed), or an MJCF file");
   sort->add_option("--layout", t.layout, "A layout JSON instead of a scene");
+  sort->add_option("--area", t.area,
+                   "--scene random draws from: admitted (default, the whole admitted area) or paper (the old box)");
   sort->add_option("--backend", a->backend,
                    "sim (default): the servo model drives the twin; hil: the firmware ELF in simavr over a pty drives it; "
                    "serial: the Uno on --port, the table seen by --camera");

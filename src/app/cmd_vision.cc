@@ -41,6 +41,7 @@ struct RenderArgs {
   std::string camera = "overhead";
   std::vector<double> pose_deg;
   std::uint64_t seed = 1;
+  std::string area = "admitted";
   bool allow_unsortable = false;
 };
 
@@ -90,6 +91,8 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   cell.scene = a.scene;
   cell.layout = a.layout;
   cell.seed = a.seed;
+  if (a.area != "admitted" && a.area != "paper") throw UsageError("render: --area '" + a.area + "' must be admitted or paper");
+  cell.area = a.area;
   std::unique_ptr<sim::Twin> twin = trial::LoadCell(cell, cfg.model, &scene_name);
   const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(*twin, cfg.model, "overhead");
   if (!problems.empty() && !a.allow_unsortable) {
@@ -280,6 +283,7 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
   CLI::App* render = app.add_subcommand("render", "Render the twin's overhead camera offscreen to an image");
   render->add_option("--scene", r->scene, "paper12 (default), random (from --seed), or an MJCF file");
   render->add_option("--seed", r->seed, "Seed of the random layout for --scene random");
+  render->add_option("--area", r->area, "--scene random draws from: admitted (default) or paper (the old box)");
   render->add_option("--layout", r->layout, "A layout JSON {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
   render->add_option("--out", r->out, "Output image (PNG)")->required();
   render->add_option("--ids", r->ids_out, "Also write the segmentation: 16-bit PNG of body id + 1");

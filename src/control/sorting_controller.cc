@@ -144,17 +144,29 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
   pick.object = object_;
   pick.color = next.detection->color;
   pick.step = Step::kPick;
-  pick.target_cm = {next.xy_cm.x(), next.xy_cm.y(), options_.pick_height_cm};
+  const Eigen::Vector3d grip_cm{next.xy_cm.x(), next.xy_cm.y(), options_.pick_height_cm};
+  const kinematics::IkResult at_grip = kinematics::SolveIk(model_, grip_cm, q_, ik_);
+  // Above the pick first: the gripper arm swings down clear of the bins' walls.
+  pick.target_cm = grip_cm + Eigen::Vector3d(0, 0, options_.approach_cm);
   gripper_deg_ = options_.gripper_open_deg;
-  if (!Move(&pick)) return Handled::kRedetect;  // the arm was jogged: look again
-  if (pick.status != kinematics::IkStatus::kConverged) {
-    Skipped({pick.color, next.xy_cm,
-             std::string("cannot reach the pick target: ") + std::string(kinematics::ToString(pick.status))});
+  if (at_grip.ok() && !Move(&pick)) return Handled::kRedetect;  // the arm was jogged: look again
+  if (!at_grip.ok() || pick.status != kinematics::IkStatus::kConverged) {
+    const kinematics::IkStatus why = at_grip.ok() ? pick.status : at_grip.status;
+    Skipped({pick.color, next.xy_cm, std::string("cannot reach the pick target: ") + std::string(kinematics::ToString(why))});
     return Handled::kSkipped;
+  }
+  Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.pitch_move_s);
+  if (!Straight(&pick, -options_.approach_cm)) return Handled::kRedetect;
+  if (options_.approach_cm > 0) {  // the servos catch up with the last step before the grip
+    Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.descent_settle_s);
+    pick.end_s = arm_.Read().time_s;
   }
   result_.routes.push_back(pick);
   if (observer_) observer_->OnRouteEnd(pick);
-  LowerSetLift(options_.gripper_open_deg, options_.gripper_closed_deg);
+  Hold(options_.pitch_grip_deg, options_.gripper_closed_deg, options_.grip_move_s);
+  Route rise = pick;
+  Straight(&rise, options_.approach_cm);
+  Hold(options_.pitch_travel_deg, options_.gripper_closed_deg, options_.pitch_move_s);
   if (observer_) observer_->OnGripperDone(pick);
   Route place;
   place.object = object_;
@@ -181,20 +193,41 @@ bool SortingController::Move(Route* route) {
     // The iterations are the servo trajectory: one per control period.
     for (std::size_t k = 1; k < ik.path_rad.size(); ++k) {
       q_ = ik.path_rad[k];
-      arm_.Send(Servos());
-      arm_.Wait(options_.control_period_s);
-      if (observer_) {
-        Iteration it{route, static_cast<int>(k), 0.0, Servos(), {}, {}, 0.0};
-        const backend::ServoReadback now = arm_.Read();
-        it.time_s = now.time_s;
-        it.measured_deg = now.measured_deg;
-        it.s_B_cm = kinematics::EndEffectorPosition(model_, q_);
-        it.error_cm = (route->target_cm - it.s_B_cm).norm();
-        observer_->OnIteration(it);
-      }
-      if (Checkpoint()) return false;
+      if (SendPeriod(*route, static_cast<int>(k))) return false;
     }
     q_ = ik.q_rad;
+  }
+  route->end_s = arm_.Read().time_s;
+  return true;
+}
+
+bool SortingController::SendPeriod(const Route& route, int index) {
+  arm_.Send(Servos());
+  arm_.Wait(options_.control_period_s);
+  if (observer_) {
+    Iteration it{&route, index, 0.0, Servos(), {}, {}, 0.0};
+    const backend::ServoReadback now = arm_.Read();
+    it.time_s = now.time_s;
+    it.measured_deg = now.measured_deg;
+    it.s_B_cm = kinematics::EndEffectorPosition(model_, q_);
+    it.error_cm = (route.target_cm - it.s_B_cm).norm();
+    observer_->OnIteration(it);
+  }
+  return Checkpoint();
+}
+
+bool SortingController::Straight(Route* route, double dz_cm) {
+  if (dz_cm == 0) return true;  // the paper's sequence: the gripper arm swings at the pick
+  const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dz_cm) / options_.descent_step_cm)));
+  const Eigen::Vector3d from_cm = route->target_cm;
+  route->target_cm.z() += dz_cm;
+  kinematics::IkOptions step_ik = ik_;
+  step_ik.record_path = false;
+  for (int k = 1; k <= steps; ++k) {
+    const Eigen::Vector3d via_cm = from_cm + Eigen::Vector3d(0, 0, dz_cm * k / steps);
+    const kinematics::IkResult ik = kinematics::SolveIk(model_, via_cm, q_, step_ik);
+    if (ik.ok()) q_ = ik.q_rad;  // else hold: the last reachable step
+    if (SendPeriod(*route, route->iterations + k)) return false;
   }
   route->end_s = arm_.Read().time_s;
   return true;
@@ -205,6 +238,8 @@ void SortingController::MoveReplanning(Route* route) {
 }
 
 void SortingController::Hold(double pitch_deg, double gripper_deg, double seconds) {
+  // An emergency stop asked for since the last wait: the gripper does not move again.
+  if (supervisor_ && supervisor_->emergency_stop_requested()) throw backend::Aborted();
   pitch_deg_ = pitch_deg;
   gripper_deg_ = gripper_deg;
   arm_.Send(Servos());

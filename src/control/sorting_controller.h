@@ -2,9 +2,10 @@
 /// @file
 /// The paper's colour-sorting loop over any backend: start in the initial
 /// pose; read a frame and detect; take the next object in colour order;
-/// stream the PD-PIJ path to the servos one iteration per control period;
-/// lower the gripper arm (+30° → −60°), close, lift; carry to the colour's
-/// bin, lower, release, lift; detect again; stop when nothing is left, and
+/// stream the PD-PIJ path to the servos one iteration per control period,
+/// to a point `approach_cm` above the object; lower the gripper arm
+/// (+30° → −60°), descend straight, close, rise, lift; carry to the
+/// colour's bin, lower, release, lift; detect again; stop when nothing is left, and
 /// return to the initial pose. An object it cannot reach is skipped with the
 /// reason, never a crash.
 
@@ -47,6 +48,17 @@ struct SortingOptions {
   /// thrown out of its bin by the grip's release.
   double gripper_open_deg = 60, gripper_closed_deg = 30;
   double pitch_move_s = 0.5;         ///< wait for the gripper arm to swing
+  /// The gripper arm swings down (and up) this high above the pick, and `s`
+  /// descends to the pick and rises again straight along z: swung down at
+  /// the pick height, the open pad struck a bin wall beside the object
+  /// (models/README.md: the pick). 0: swing at the pick height (the paper).
+  double approach_cm = 5.0;
+  /// The descent's and the rise's steps along z, one a control period, each
+  /// solved by the route's IK from the last (cm).
+  double descent_step_cm = 1.0;
+  /// The wait at the end of the descent, for the servos (and a board's
+  /// reports of them) to catch up with its last step.
+  double descent_settle_s = 0.2;
   double grip_move_s = 0.4;          ///< wait for the fingers
   int max_routes = 200;              ///< a guard against a scene that never empties
   int max_attempts = 3;              ///< picks of one object before it is skipped
@@ -155,11 +167,18 @@ class SortingController {
   /// Streams the PD-PIJ path to route->target_cm, one iteration a control
   /// period; false when a jog while paused cut it short (the arm moved).
   bool Move(Route* route);
+  /// Sends the joints, waits one control period, tells the observer
+  /// (iteration `index` of the route); true when a jog while paused moved the arm.
+  bool SendPeriod(const Route& route, int index);
   /// Moves to the route's target, planning again from where a jog left the arm.
   void MoveReplanning(Route* route);
   void Hold(double pitch_deg, double gripper_deg, double seconds);
   /// Lowers the gripper arm, moves the fingers from `from_deg` to `to_deg`, lifts it again.
   void LowerSetLift(double from_deg, double to_deg);
+  /// Moves `s` from route->target_cm by dz_cm straight along z, one step of
+  /// at most descent_step_cm a control period; the gripper arm stays as it
+  /// is. False when a jog while paused cut it short.
+  bool Straight(Route* route, double dz_cm);
   void GoHome();
   /// Holds while the supervisor says pause; true when a jog moved the arm.
   bool Checkpoint();

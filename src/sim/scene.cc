@@ -208,32 +208,4 @@ std::unique_ptr<Twin> LoadLayoutScene(const Layout& layout, const std::string& s
   return twin;
 }
 
-Layout RandomLayout(std::uint64_t seed, const kinematics::ArmModel& arm, const RandomLayoutOptions& o) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> ux(o.x_min_cm, o.x_max_cm), uy(o.y_min_cm, o.y_max_cm);
-  Layout layout;
-  const double min_dist = 2 * o.radius_cm + o.min_gap_cm;
-  for (int k = 0; k < o.per_color; ++k) {
-    for (const std::string& color : LayoutColors()) {
-      bool placed = false;
-      for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
-        const double x = ux(rng), y = uy(rng);
-        bool clear = true;
-        for (const LayoutObject& other : layout.objects) {
-          clear &= std::hypot(x - other.x_cm, y - other.y_cm) >= min_dist;
-        }
-        if (!clear) continue;
-        if (!kinematics::CheckTarget(arm, {x, y, o.pick_height_cm}).ok()) continue;
-        layout.objects.push_back({color, x, y});
-        placed = true;
-      }
-      if (!placed) {
-        throw SimError("random layout (seed " + std::to_string(seed) + "): no room for another object " +
-                       std::to_string(min_dist) + " cm from the others: widen the area or lower per_color");
-      }
-    }
-  }
-  return layout;
-}
-
 }  // namespace mearm::sim

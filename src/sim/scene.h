@@ -65,21 +65,5 @@ std::unique_ptr<Twin> LoadLayoutScene(const Layout& layout, const std::string& s
 /// Applies an appearance to a loaded twin's model.
 void ApplyAppearance(const Appearance& appearance, Twin* twin);
 
-struct RandomLayoutOptions {
-  int per_color = 4;
-  double min_gap_cm = 1.0;   ///< edge to edge between objects (paper: at least 1 cm)
-  double radius_cm = 1.0;    ///< object radius
-  /// Where centres may fall: inside the camera's view and the detection ROI
-  /// with a margin, clear of the bins (from x = −11 cm, the paper's leftmost
-  /// object, the open pads clear the bins' 4 cm walls while the gripper arm
-  /// swings down).
-  double x_min_cm = -11.0, x_max_cm = 17.0, y_min_cm = 32.0, y_max_cm = 57.0;
-  double pick_height_cm = 12.73;  ///< every object must be reachable there
-};
-
-/// A layout from its own seeded stream: per_color objects of each colour, at
-/// least min_gap_cm apart, each reachable by `arm` at the pick height.
-/// Throws SimError when the area cannot hold them.
-Layout RandomLayout(std::uint64_t seed, const kinematics::ArmModel& arm, const RandomLayoutOptions& options = {});
 
 }  // namespace mearm::sim

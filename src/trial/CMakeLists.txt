@@ -22,6 +22,8 @@ mearm_add_library(trial
     report.cc
     campaign.cc
     campaign_files.cc
+    pickmap.cc
+    workers.cc
   DEPS mearm::io mearm::config mearm::control mearm::sim mearm::sim_render mearm::vision mearm::capture mearm::serial
        mearm::stats nlohmann_json::nlohmann_json opencv_videoio)
 

@@ -26,6 +26,7 @@
 #include "trial/report.h"
 #include "trial/run_trial.h"
 #include "trial/summary.h"
+#include "trial/workers.h"
 
 namespace mearm::trial {
 
@@ -130,6 +131,7 @@ pid_t StartWorker(const TrialInputs& base, const CampaignConfig& c, const Files&
 TrialInputs CampaignInputs(const CampaignConfig& c) {
   TrialConfig t;
   t.scene = "random";
+  t.area = c.area;
   t.errors = c.profile;
   t.errors_file = c.errors_file;
   t.arm_config = c.arm_config;
@@ -146,16 +148,18 @@ Json CampaignJson(const CampaignConfig& c) {
       {"errors", Fingerprint(ReadFileBytes(errors, "montecarlo: --errors-file"))},
       {"arm", c.arm_config.empty() ? std::string("built-in") : Fingerprint(ReadFileBytes(c.arm_config, "--config"))},
       {"servos", Fingerprint(ReadFileBytes(servos, "montecarlo: servo model"))}};
-  return {{"seed", c.seed}, {"profile", c.profile}, {"errors_file", errors},
+  return {{"seed", c.seed}, {"profile", c.profile}, {"area", c.area}, {"errors_file", errors},
           {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files}};
 }
 
 // Refuses a resume whose configuration differs from the one the campaign began with.
 void CheckSameCampaign(const Json& before, const Json& now, const std::string& path) {
-  for (const char* key : {"seed", "profile"}) {
-    if (before.value(key, Json()) != now[key]) {
+  for (const char* key : {"seed", "profile", "area"}) {
+    // A campaign from before the admitted area drew from the paper's box.
+    const Json began = before.value(key, key == std::string("area") ? Json("paper") : Json());
+    if (began != now[key]) {
       throw TrialError("montecarlo: --resume with " + std::string(key) + " " + now[key].dump() + ", but " + path +
-                       " began with " + before.value(key, Json()).dump() + ": give the same --" + key);
+                       " began with " + began.dump() + ": give the same --" + key);
     }
   }
   const Json was = before.value("fingerprints", Json::object());
@@ -267,6 +271,7 @@ void CampaignConfig::Validate() const {
     throw std::invalid_argument("--trials " + std::to_string(trials) + " must be in 1.." + std::to_string(kMaxTrials));
   }
   if (jobs < 1 || jobs > 64) throw std::invalid_argument("--jobs " + std::to_string(jobs) + " must be in 1..64");
+  if (area != "admitted" && area != "paper") throw std::invalid_argument("--area '" + area + "' must be admitted or paper");
 }
 
 CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress) {
@@ -292,6 +297,7 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
   fs::create_directories(files.workers);
   if (progress) progress(done, c.trials, done, 0.0);
   // The workers start before this process touches MuJoCo or GL.
+  CheckCanForkWorkers("montecarlo");
   std::fflush(stdout);
   std::vector<pid_t> workers;
   for (int j = 0; j < c.jobs && done < c.trials; ++j) workers.push_back(StartWorker(base, c, files, done, j, lock.fd()));

@@ -31,6 +31,9 @@ struct CampaignConfig {
   std::uint64_t seed = 1;  ///< trial i draws from DeriveSeed(seed, i)
   int jobs = 1;            ///< worker processes; the results do not depend on it
   std::string profile = "paper";
+  /// Where the random layouts draw: "admitted" (the whole admitted area) or
+  /// "paper" (the old box, for comparison).
+  std::string area = "admitted";
   std::string errors_file;  ///< "": models/mearm/errors.yaml
   std::string arm_config;   ///< "": the built-in arm
   std::string out = "montecarlo_out";

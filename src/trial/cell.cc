@@ -6,15 +6,23 @@
 
 namespace mearm::trial {
 
-std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& c, const kinematics::ArmModel& arm, std::string* name) {
+std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& c, const kinematics::ArmModel& arm, std::string* name,
+                                    const sim::Layout* given) {
   try {
+    if (given) {
+      *name = "a layout of " + std::to_string(given->objects.size()) + " objects";
+      return sim::LoadLayoutScene(*given, *name);
+    }
     if (!c.layout.empty()) {
       *name = c.layout;
       return sim::LoadLayoutScene(sim::LoadLayout(c.layout), c.layout);
     }
     if (c.scene == "random") {
       *name = "random(seed " + std::to_string(c.seed) + ")";
-      return sim::LoadLayoutScene(sim::RandomLayout(c.seed, arm), *name);
+      if (c.area != "admitted") *name += " in the paper's area";
+      sim::RandomLayoutOptions o;
+      o.area = *sim::ParseLayoutArea(c.area);
+      return sim::LoadLayoutScene(sim::RandomLayout(c.seed, arm, o), *name);
     }
     *name = c.scene.empty() ? "paper12" : c.scene;
     return sim::Twin::LoadFile(sim::ResolveScenePath(*name));

@@ -9,14 +9,17 @@
 #include <vector>
 
 #include "kinematics/arm_model.h"
+#include "sim/scene.h"
 #include "sim/twin.h"
 #include "trial/trial_config.h"
 
 namespace mearm::trial {
 
 /// Loads the config's scene or layout (default paper12; "random" draws a
-/// layout from its seed); sets *name for logs. Throws TrialError.
-std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& config, const kinematics::ArmModel& arm, std::string* name);
+/// layout from its seed), or `given` when there is one; sets *name for logs.
+/// Throws TrialError.
+std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& config, const kinematics::ArmModel& arm, std::string* name,
+                                    const sim::Layout* given = nullptr);
 
 /// The cell's objects outside the admitted area (sim/workspace.h), in words.
 /// Throws TrialError "scene and layout: NAME: ..." (sim::NotAdmitted) naming

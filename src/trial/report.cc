@@ -125,49 +125,60 @@ bool IsWholePng(const std::string& path) {
 }
 
 void RunGnuplot(const std::string& plots, const Json& summary) {
+  DrawWithGnuplot(plots, "plots.gp", ReportPlots(), "report", [&](std::map<std::string, std::string> out) {
+    std::ostringstream gp;
+    gp << "set terminal png size 800,500\nset grid\nset key top right\n"
+       << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
+       << out["error_pdf"] << "set title 'Final EE-to-target error (all routes)'\n"
+       << "set xlabel 'xyz error (cm)'\nset ylabel 'probability density (1/cm)'\nset style fill solid 0.5\n"
+       << ErrorPdfPlot(summary["weibull"])
+       << out["success_vs_error"] << "set title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
+       << "set ylabel 'success rate'\nset yrange [0:1.05]\n"
+       << "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\nset yrange [*:*]\n"
+       << out["error_vs_iteration"] << "set title 'One route: error against iteration'\nset xlabel 'iteration'\n"
+       << "set ylabel 'error (cm)'\nset logscale y\n"
+       << "plot 'route_iterations.dat' using 1:2 with lines lw 2 title 'PD-PIJ'\nunset logscale y\n"
+       << out["ee_trajectory_3d"] << "set title 'One route: the trajectory of s'\n"
+       << "set xlabel 'x (cm)'\nset ylabel 'y (cm)'\nset zlabel 'z (cm)'\n"
+       << "set ticslevel 0\nsplot 'route_iterations.dat' using 3:4:5 with linespoints pt 7 ps 0.5 title 's'\n"
+       << out["joint_angles"] << "set title 'One route: joint angles against iteration'\nset xlabel 'iteration'\n"
+       << "set ylabel 'angle (deg)'\n"
+       << "plot 'route_iterations.dat' using 1:6 with lines lw 2 title 'theta1', '' using 1:7 with lines lw 2 title "
+          "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\nset output\n";
+    return gp.str();
+  });
+}
+
+}  // namespace
+
+void DrawWithGnuplot(const std::string& dir, const std::string& script, const std::vector<std::string>& plots,
+                     const std::string& who, const std::function<std::string(std::map<std::string, std::string>)>& text) {
   // Each plot is drawn into a temporary file beside it and renamed over it
   // once whole: a full disk or a kill leaves the old plot or the new one.
   std::vector<std::unique_ptr<io::TempBeside>> pngs;
-  std::map<std::string, std::string> out;  // plot → its temporary file's name in plots/
-  for (const std::string& p : ReportPlots()) {
-    pngs.push_back(std::make_unique<io::TempBeside>(plots + "/" + p + ".png"));
+  std::map<std::string, std::string> out;  // plot → "set output" its temporary file in dir
+  for (const std::string& p : plots) {
+    pngs.push_back(std::make_unique<io::TempBeside>(dir + "/" + p + ".png"));
     out[p] = "set output '" + fs::path(pngs.back()->temp_path()).filename().string() + "'\n";
   }
-  std::ostringstream gp;
-  gp << "set terminal png size 800,500\nset grid\nset key top right\n"
-     << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
-     << out["error_pdf"] << "set title 'Final EE-to-target error (all routes)'\n"
-     << "set xlabel 'xyz error (cm)'\nset ylabel 'probability density (1/cm)'\nset style fill solid 0.5\n"
-     << ErrorPdfPlot(summary["weibull"])
-     << out["success_vs_error"] << "set title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
-     << "set ylabel 'success rate'\nset yrange [0:1.05]\n"
-     << "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\nset yrange [*:*]\n"
-     << out["error_vs_iteration"] << "set title 'One route: error against iteration'\nset xlabel 'iteration'\n"
-     << "set ylabel 'error (cm)'\nset logscale y\n"
-     << "plot 'route_iterations.dat' using 1:2 with lines lw 2 title 'PD-PIJ'\nunset logscale y\n"
-     << out["ee_trajectory_3d"] << "set title 'One route: the trajectory of s'\n"
-     << "set xlabel 'x (cm)'\nset ylabel 'y (cm)'\nset zlabel 'z (cm)'\n"
-     << "set ticslevel 0\nsplot 'route_iterations.dat' using 3:4:5 with linespoints pt 7 ps 0.5 title 's'\n"
-     << out["joint_angles"] << "set title 'One route: joint angles against iteration'\nset xlabel 'iteration'\n"
-     << "set ylabel 'angle (deg)'\n"
-     << "plot 'route_iterations.dat' using 1:6 with lines lw 2 title 'theta1', '' using 1:7 with lines lw 2 title "
-        "'theta2', '' using 1:8 with lines lw 2 title 'theta3'\nset output\n";
-  io::WriteFileAtomically(plots + "/plots.gp", gp.str());
+  io::WriteFileAtomically(dir + "/" + script, text(out));
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
-    throw TrialError("report: gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
+    throw TrialError(who + ": gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
   }
-  const std::string cmd = "cd " + ShellQuoted(plots) + " && gnuplot plots.gp > gnuplot.log 2>&1";
+  const std::string cmd = "cd " + ShellQuoted(dir) + " && gnuplot " + ShellQuoted(script) + " > gnuplot.log 2>&1";
   const int status = std::system(cmd.c_str());
   for (std::size_t i = 0; i < pngs.size(); ++i) {
     if (!IsWholePng(pngs[i]->temp_path())) {
-      throw io::WriteError("report: " + pngs[i]->path() + ": gnuplot's PNG is missing or cut short (a full disk? " +
-                           (status != 0 ? "gnuplot failed: see " + plots + "/gnuplot.log" : std::string("check the space")) +
+      throw io::WriteError(who + ": " + pngs[i]->path() + ": gnuplot's PNG is missing or cut short (a full disk? " +
+                           (status != 0 ? "gnuplot failed: see " + dir + "/gnuplot.log" : std::string("check the space")) +
                            ")");
     }
   }
-  if (status != 0) throw TrialError("report: gnuplot failed: see " + plots + "/gnuplot.log");
+  if (status != 0) throw TrialError(who + ": gnuplot failed: see " + dir + "/gnuplot.log");
   for (const auto& png : pngs) png->Commit();
 }
+
+namespace {
 
 void WriteHtml(const std::string& dir, const Json& s) {
   std::ostringstream h;

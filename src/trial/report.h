@@ -4,6 +4,8 @@
 /// from data files in DIR/plots/) and DIR/report.html, all rebuilt from
 /// DIR/routes.csv and DIR/trials.csv.
 
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -20,5 +22,13 @@ const std::vector<std::string>& ReportPlots();
 /// stands in for the fit). Throws TrialError for unreadable files and when
 /// gnuplot is missing or fails.
 std::string WriteReport(const std::string& dir, const config::ArmConfig& arm);
+
+/// Draws `plots` (DIR/<name>.png) with gnuplot from DIR/SCRIPT, whose text
+/// `text` returns given each plot's "set output" line: each PNG is drawn
+/// beside its place and renamed over it once whole (a full disk or a kill
+/// leaves the old plot or the new). Throws TrialError ("WHO: ...") when
+/// gnuplot is missing or fails, io::WriteError when a PNG is cut short.
+void DrawWithGnuplot(const std::string& dir, const std::string& script, const std::vector<std::string>& plots,
+                     const std::string& who, const std::function<std::string(std::map<std::string, std::string>)>& text);
 
 }  // namespace mearm::trial

@@ -20,6 +20,7 @@
 #include "control/supervisor.h"
 #include "serial/serial_backend.h"
 #include "sim/error_model.h"
+#include "sim/scene.h"
 #include "sim/servo_model.h"
 #include "trial/observer.h"
 #include "trial/trial_config.h"
@@ -49,6 +50,10 @@ struct TrialInputs {
   std::array<serial::JointCalibration, backend::kServoCount> servo_calibration = serial::DefaultCalibration();
   /// With sleep on: two idle steps taken as one (off only to measure what it buys).
   bool merge_idle_steps = true;
+  /// The controller's options (the colours it sorts, its timings).
+  control::SortingOptions sorting;
+  /// A layout given in memory (the pick map's), instead of config's scene or layout.
+  std::optional<sim::Layout> layout;
 };
 
 /// Reads every file the config names and checks every value; nothing is

@@ -48,6 +48,7 @@ void ValidateSerialOptions(const TrialConfig& c) {
 void TrialConfig::Validate() const {
   if (!scene.empty() && !layout.empty()) Refuse("scene and layout: give one, not both");
   if (trial < 0) Refuse("trial: must be 0 or more");
+  if (area != "admitted" && area != "paper") Refuse("area: '" + area + "' must be admitted or paper");
   if (backend == Backend::kSerial) {
     ValidateSerialOptions(*this);
   } else {

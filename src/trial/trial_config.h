@@ -34,6 +34,9 @@ struct TrialConfig {
   /// (trial i of a campaign has seed DeriveSeed(campaign seed, i)).
   std::uint64_t seed = 1;
   int trial = 0;  ///< its number in a campaign (routes.csv's first column)
+  /// Where scene "random" draws: "admitted" (the whole admitted area) or
+  /// "paper" (the old box [−11, 17] × [32, 57] cm, for comparison).
+  std::string area = "admitted";
 
   Backend backend = Backend::kSim;
   std::string arm_config;         ///< "": the built-in arm (= models/mearm/arm.yaml)
@@ -63,6 +66,7 @@ struct TrialConfig {
     a->Visit(MEARM_NVP(layout));
     a->Visit(MEARM_NVP(seed));
     a->Visit(MEARM_NVP(trial));
+    a->Visit(MEARM_NVP(area));
     a->Visit(MEARM_NVP(backend));
     a->Visit(MEARM_NVP(arm_config));
     a->Visit(MEARM_NVP(servo_file));

@@ -106,7 +106,7 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   TrialResult out;
   out.config = in.config;
   out.servo_profile = in.servo_profile;
-  std::unique_ptr<sim::Twin> twin = LoadCell(in.config, in.arm.model, &out.scene);
+  std::unique_ptr<sim::Twin> twin = LoadCell(in.config, in.arm.model, &out.scene, in.layout ? &*in.layout : nullptr);
   out.expected_lost = CheckAdmitted(in.config, in.arm.model, *twin, out.scene);
   out.errors = sim::DrawErrors(in.errors, stats::DeriveSeed(in.config.seed, 1));
   sim::ApplyToScene(in.errors, out.errors, twin.get());

@@ -829,8 +829,13 @@ TEST(CliCalibrateCamera, BadInputIsNamed) {
   ASSERT_EQ(Mearm("render --scene paper12 --out " + dir + "/table.png").exit_code, 0);
   std::ofstream(dir + "/elsewhere.json") << R"({"objects": [{"color": "red", "x_cm": 30, "y_cm": 20},
     {"color": "green", "x_cm": 32, "y_cm": 22}, {"color": "blue", "x_cm": 34, "y_cm": 20}, {"color": "red", "x_cm": 30, "y_cm": 25}]})";
+  // Outside the camera's view: refused before the camera opens, as every command refuses it.
   ExpectOneLineError(Mearm("calibrate-camera --camera " + dir + "/table.png --layout " + dir + "/elsewhere.json --out " +
                            dir + "/x.yaml"),
+                     2, "objects[0] (obj00_red) at (30.00, 20.00) cm: not wholly inside the camera's 640x480 view");
+  // Allowed, the fit finds none of them.
+  ExpectOneLineError(Mearm("calibrate-camera --camera " + dir + "/table.png --layout " + dir + "/elsewhere.json --out " +
+                           dir + "/x.yaml --allow-unsortable"),
                      2, "0 of 4 known objects matched");
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.yaml"));
 }

@@ -183,16 +183,33 @@ TEST(SortingController, StreamsOneIkIterationPerControlPeriod) {
   ASSERT_EQ(r.routes.size(), 2u);
   const Route& pick = r.routes[0];
   EXPECT_GT(pick.iterations, 40);
-  EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05, 1e-9);
+  // The PD-PIJ path to 5 cm above the object, the gripper arm's swing (0.5 s),
+  // then the descent: five 1 cm steps, one a period, and its settling.
+  EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05 + o.pitch_move_s + 5 * 0.05 + o.descent_settle_s, 1e-9);
   // During the route the gripper arm stays up and the gripper open.
   for (int k = 0; k < pick.iterations; ++k) {
     EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripperPitch], 30);
     EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripper], 60);
   }
-  // Then: lower, close, lift.
-  EXPECT_EQ(rig.backend.sends[pick.iterations][backend::Servo::kGripperPitch], -60);
-  EXPECT_EQ(rig.backend.sends[pick.iterations + 1][backend::Servo::kGripper], 30);
-  EXPECT_EQ(rig.backend.sends[pick.iterations + 2][backend::Servo::kGripperPitch], 30);
+  auto s_cm = [&](int k) {
+    const backend::ServoDegrees& t = rig.backend.sends[k];
+    return kinematics::EndEffectorPosition(
+        rig.arm, kinematics::JointVector(kinematics::DegToRad(t[0]), kinematics::DegToRad(t[1]), kinematics::DegToRad(t[2])));
+  };
+  const int n = pick.iterations;
+  EXPECT_NEAR(s_cm(n - 1).z(), o.pick_height_cm + 5, 0.05);
+  // Then: lower the gripper arm above the object, descend straight, close, rise, lift.
+  EXPECT_EQ(rig.backend.sends[n][backend::Servo::kGripperPitch], -60);
+  EXPECT_EQ(rig.backend.sends[n][backend::Servo::kGripper], 60);
+  for (int k = 1; k <= 5; ++k) {
+    EXPECT_NEAR(s_cm(n + k).z(), o.pick_height_cm + 5 - k, 0.05) << k;
+    EXPECT_NEAR((s_cm(n + k) - s_cm(n)).head<2>().norm(), 0.0, 0.05) << k;  // straight down
+    EXPECT_EQ(rig.backend.sends[n + k][backend::Servo::kGripperPitch], -60);
+  }
+  EXPECT_EQ(rig.backend.sends[n + 6][backend::Servo::kGripper], 60);  // settling
+  EXPECT_EQ(rig.backend.sends[n + 7][backend::Servo::kGripper], 30);
+  for (int k = 1; k <= 5; ++k) EXPECT_NEAR(s_cm(n + 7 + k).z(), o.pick_height_cm + k, 0.05) << k;
+  EXPECT_EQ(rig.backend.sends[n + 13][backend::Servo::kGripperPitch], 30);
 }
 
 TEST(SortingController, SkipsAnUnreachableObjectWithItsReason) {

@@ -7,6 +7,7 @@
 #include "kinematics/analytic_ik.h"
 #include "kinematics/forward_kinematics.h"
 #include "sim/scene.h"
+#include "sim/workspace.h"
 #include "sim/twin.h"
 
 namespace mearm::sim {

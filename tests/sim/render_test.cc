@@ -11,6 +11,7 @@
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
 #include "sim/scene.h"
+#include "sim/workspace.h"
 #include "sim/sim_backend.h"
 #include "vision/detector.h"
 

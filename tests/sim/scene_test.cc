@@ -1,4 +1,5 @@
 #include "sim/scene.h"
+#include "sim/workspace.h"
 
 #include <gtest/gtest.h>
 
