@@ -146,8 +146,9 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
   pick.step = Step::kPick;
   const Eigen::Vector3d grip_cm{next.xy_cm.x(), next.xy_cm.y(), options_.pick_height_cm};
   const kinematics::IkResult at_grip = kinematics::SolveIk(model_, grip_cm, q_, ik_);
-  // Above the pick first: the gripper arm swings down clear of the bins' walls.
-  pick.target_cm = grip_cm + Eigen::Vector3d(0, 0, options_.approach_cm);
+  // Beside a bin, above the pick first: the gripper arm swings down clear of its walls.
+  const double approach_cm = ApproachCm(next.xy_cm);
+  pick.target_cm = grip_cm + Eigen::Vector3d(0, 0, approach_cm);
   gripper_deg_ = options_.gripper_open_deg;
   if (at_grip.ok() && !Move(&pick)) return Handled::kRedetect;  // the arm was jogged: look again
   if (!at_grip.ok() || pick.status != kinematics::IkStatus::kConverged) {
@@ -155,17 +156,20 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
     Skipped({pick.color, next.xy_cm, std::string("cannot reach the pick target: ") + std::string(kinematics::ToString(why))});
     return Handled::kSkipped;
   }
-  Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.pitch_move_s);
-  if (!Straight(&pick, -options_.approach_cm)) return Handled::kRedetect;
-  if (options_.approach_cm > 0) {  // the servos catch up with the last step before the grip
-    Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.descent_settle_s);
+  if (approach_cm > 0) {  // beside a bin: swing down above its walls, descend straight
+    Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.pitch_move_s);
+    if (!Straight(&pick, -approach_cm)) return Handled::kRedetect;
+    Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.descent_settle_s);  // the servos catch up
     pick.end_s = arm_.Read().time_s;
   }
   result_.routes.push_back(pick);
   if (observer_) observer_->OnRouteEnd(pick);
+  if (approach_cm == 0) Hold(options_.pitch_grip_deg, options_.gripper_open_deg, options_.pitch_move_s);
   Hold(options_.pitch_grip_deg, options_.gripper_closed_deg, options_.grip_move_s);
-  Route rise = pick;
-  Straight(&rise, options_.approach_cm);
+  if (approach_cm > 0) {
+    Route rise = pick;
+    Straight(&rise, approach_cm);
+  }
   Hold(options_.pitch_travel_deg, options_.gripper_closed_deg, options_.pitch_move_s);
   if (observer_) observer_->OnGripperDone(pick);
   Route place;
@@ -181,6 +185,14 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
   if (observer_) observer_->OnGripperDone(place);
   ++object_;
   return Handled::kDone;
+}
+
+double SortingController::ApproachCm(const Eigen::Vector2d& xy_cm) const {
+  for (const auto& [color, bin_cm] : options_.bins_cm) {
+    const Eigen::Vector2d outside = ((xy_cm - bin_cm.head<2>()).cwiseAbs().array() - options_.bin_half_cm).cwiseMax(0.0);
+    if (outside.norm() < options_.swing_clearance_cm) return options_.approach_cm;
+  }
+  return 0.0;
 }
 
 bool SortingController::Move(Route* route) {
@@ -217,7 +229,6 @@ bool SortingController::SendPeriod(const Route& route, int index) {
 }
 
 bool SortingController::Straight(Route* route, double dz_cm) {
-  if (dz_cm == 0) return true;  // the paper's sequence: the gripper arm swings at the pick
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(dz_cm) / options_.descent_step_cm)));
   const Eigen::Vector3d from_cm = route->target_cm;
   route->target_cm.z() += dz_cm;

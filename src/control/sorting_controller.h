@@ -48,11 +48,16 @@ struct SortingOptions {
   /// thrown out of its bin by the grip's release.
   double gripper_open_deg = 60, gripper_closed_deg = 30;
   double pitch_move_s = 0.5;         ///< wait for the gripper arm to swing
-  /// The gripper arm swings down (and up) this high above the pick, and `s`
-  /// descends to the pick and rises again straight along z: swung down at
-  /// the pick height, the open pad struck a bin wall beside the object
-  /// (models/README.md: the pick). 0: swing at the pick height (the paper).
+  /// Beside a bin the gripper arm swings down (and up) this high above the
+  /// pick, and `s` descends to the pick and rises again straight along z:
+  /// swung down at the pick height, the open pad strikes the bin's wall
+  /// (models/README.md: the pick). 0: the paper's swing everywhere.
   double approach_cm = 5.0;
+  /// "Beside a bin": the object's centre within this of a bin's walls (the
+  /// swinging pad reaches 3.5 cm beyond the object's centre). Elsewhere the
+  /// paper's swing at the pick height, which forgives offsets better.
+  double swing_clearance_cm = 5.0;
+  double bin_half_cm = 4.8;  ///< the bins' walls: a square this far each side of bins_cm (scenes/table.xml)
   /// The descent's and the rise's steps along z, one a control period, each
   /// solved by the route's IK from the last (cm).
   double descent_step_cm = 1.0;
@@ -163,6 +168,8 @@ class SortingController {
   /// The object a requested point names, else the next in colour order.
   Target SelectNext(const std::vector<vision::Detection>& found);
   bool WasSkipped(const std::string& color, const Eigen::Vector2d& xy_cm) const;
+  /// How high above the pick at xy the gripper arm swings: approach_cm beside a bin, else 0.
+  double ApproachCm(const Eigen::Vector2d& xy_cm) const;
   Handled PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm);
   /// Streams the PD-PIJ path to route->target_cm, one iteration a control
   /// period; false when a jog while paused cut it short (the arm moved).

@@ -183,14 +183,33 @@ TEST(SortingController, StreamsOneIkIterationPerControlPeriod) {
   ASSERT_EQ(r.routes.size(), 2u);
   const Route& pick = r.routes[0];
   EXPECT_GT(pick.iterations, 40);
-  // The PD-PIJ path to 5 cm above the object, the gripper arm's swing (0.5 s),
-  // then the descent: five 1 cm steps, one a period, and its settling.
-  EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05 + o.pitch_move_s + 5 * 0.05 + o.descent_settle_s, 1e-9);
+  EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05, 1e-9);
   // During the route the gripper arm stays up and the gripper open.
   for (int k = 0; k < pick.iterations; ++k) {
     EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripperPitch], 30);
     EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripper], 60);
   }
+  // Then: lower, close, lift.
+  EXPECT_EQ(rig.backend.sends[pick.iterations][backend::Servo::kGripperPitch], -60);
+  EXPECT_EQ(rig.backend.sends[pick.iterations + 1][backend::Servo::kGripper], 30);
+  EXPECT_EQ(rig.backend.sends[pick.iterations + 2][backend::Servo::kGripperPitch], 30);
+}
+
+// Beside a bin (here 3.2 cm from its walls, where the swinging pad would
+// strike them) the gripper arm swings down 5 cm above the object and `s`
+// descends straight to it, and rises so after the grip.
+TEST(SortingController, BesideABinThePickDescendsStraightFromAbove) {
+  Rig rig;
+  rig.world = {{"red", {-12, 45}}};
+  SortingOptions o;
+  o.control_period_s = 0.05;
+  const SortingResult r = rig.Run(o);
+  ASSERT_EQ(r.routes.size(), 2u);
+  const Route& pick = r.routes[0];
+  EXPECT_GT(pick.iterations, 40);
+  // The PD-PIJ path to 5 cm above the object, the gripper arm's swing (0.5 s),
+  // then the descent: five 1 cm steps, one a period, and its settling.
+  EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05 + o.pitch_move_s + 5 * 0.05 + o.descent_settle_s, 1e-9);
   auto s_cm = [&](int k) {
     const backend::ServoDegrees& t = rig.backend.sends[k];
     return kinematics::EndEffectorPosition(
