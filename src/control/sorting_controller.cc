@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "kinematics/forward_kinematics.h"
 #include "kinematics/ik_solver.h"
@@ -144,6 +145,12 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
   pick.object = object_;
   pick.color = next.detection->color;
   pick.step = Step::kPick;
+  if (const double edge_cm = FromTheBinsCm(next.xy_cm) - options_.object_radius_cm; edge_cm < options_.wall_gap_cm) {
+    Skipped({pick.color, next.xy_cm,
+             Format("its edge %.2f cm from a bin's walls (under %.2f cm the pads come down on them)", std::max(edge_cm, 0.0),
+                    options_.wall_gap_cm)});
+    return Handled::kSkipped;
+  }
   const Eigen::Vector3d grip_cm{next.xy_cm.x(), next.xy_cm.y(), options_.pick_height_cm};
   const kinematics::IkResult at_grip = kinematics::SolveIk(model_, grip_cm, q_, ik_);
   // Beside a bin, above the pick first: the gripper arm swings down clear of its walls.
@@ -187,12 +194,17 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
   return Handled::kDone;
 }
 
-double SortingController::ApproachCm(const Eigen::Vector2d& xy_cm) const {
+double SortingController::FromTheBinsCm(const Eigen::Vector2d& xy_cm) const {
+  double nearest = std::numeric_limits<double>::infinity();
   for (const auto& [color, bin_cm] : options_.bins_cm) {
     const Eigen::Vector2d outside = ((xy_cm - bin_cm.head<2>()).cwiseAbs().array() - options_.bin_half_cm).cwiseMax(0.0);
-    if (outside.norm() < options_.swing_clearance_cm) return options_.approach_cm;
+    nearest = std::min(nearest, outside.norm());
   }
-  return 0.0;
+  return nearest;
+}
+
+double SortingController::ApproachCm(const Eigen::Vector2d& xy_cm) const {
+  return FromTheBinsCm(xy_cm) < options_.swing_clearance_cm ? options_.approach_cm : 0.0;
 }
 
 bool SortingController::Move(Route* route) {

@@ -58,6 +58,11 @@ struct SortingOptions {
   /// paper's swing at the pick height, which forgives offsets better.
   double swing_clearance_cm = 5.0;
   double bin_half_cm = 4.8;  ///< the bins' walls: a square this far each side of bins_cm (scenes/table.xml)
+  /// An object seen with its edge closer than this to a bin's walls (pushed
+  /// there by a missed pick) is skipped, not picked: its pads would come down
+  /// on the wall (the admitted area's 1 cm, sim/workspace.h).
+  double wall_gap_cm = 1.0;
+  double object_radius_cm = 1.0;  ///< the objects' radius (scenes/table.xml's layouts)
   /// The descent's and the rise's steps along z, one a control period, each
   /// solved by the route's IK from the last (cm).
   double descent_step_cm = 1.0;
@@ -168,6 +173,8 @@ class SortingController {
   /// The object a requested point names, else the next in colour order.
   Target SelectNext(const std::vector<vision::Detection>& found);
   bool WasSkipped(const std::string& color, const Eigen::Vector2d& xy_cm) const;
+  /// How far the centre at xy lies outside the nearest bin's walls (0 inside), cm.
+  double FromTheBinsCm(const Eigen::Vector2d& xy_cm) const;
   /// How high above the pick at xy the gripper arm swings: approach_cm beside a bin, else 0.
   double ApproachCm(const Eigen::Vector2d& xy_cm) const;
   Handled PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm);

@@ -3,6 +3,7 @@
 // `mearm montecarlo`) turned into the README's table by
 // tools/twin_vs_paper.py, and trials of those campaigns replayed by
 // `mearm sort` to the same outcome.
+#include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -59,6 +60,24 @@ void ExpectReplayed(const std::string& campaign, const std::string& profile, int
 TEST(ReadmeFigures, KeptCampaignTrialsReplayToTheirRecordedOutcome) {
   ExpectReplayed("paper_seed1", "paper", 0);    // all twelve sorted
   ExpectReplayed("paper_seed99", "paper", 42);  // 10 of 12 sorted, one skipped after three picks
+}
+
+// The README's pick-map figures are the kept maps' own (bench/pickmap_*/,
+// written by the commands the README names), to the point and the 0.1%.
+TEST(ReadmeFigures, ThePickMapFractionsAreTheKeptMaps) {
+  const std::string readme = ReadFile(kSource + "/README.md");
+  for (const std::string map : {"pickmap_nominal", "pickmap_paper_swing"}) {
+    const Json j = Json::parse(ReadFile(kSource + "/bench/" + map + "/pickmap.json"));
+    char admitted[96], view[96];
+    std::snprintf(admitted, sizeof admitted, "%.1f%% (%d of %d points)", 100.0 * j["admitted_fraction"].get<double>(),
+                  j["pickable_admitted"].get<int>(), j["admitted_points"].get<int>());
+    std::snprintf(view, sizeof view, "%.1f%% (%d of %d points)", 100.0 * j["view_fraction"].get<double>(),
+                  j["pickable_view"].get<int>(), j["view_points"].get<int>());
+    EXPECT_NE(readme.find(admitted), std::string::npos) << map << ": " << admitted;
+    EXPECT_NE(readme.find(view), std::string::npos) << map << ": " << view;
+    const Csv csv = ReadCsv(kSource + "/bench/" + map + "/pickmap.csv");
+    EXPECT_EQ(csv.rows.size(), 3u * j["view_points"].get<std::size_t>()) << map;  // every colour
+  }
 }
 
 }  // namespace
