@@ -23,11 +23,13 @@ const std::string kSource = MEARM_SOURCE_DIR;
 const std::string kCampaigns = kSource + "/bench/campaigns";
 
 // The command the README names for its table, and its columns.
-const std::string kTableCommand = "/usr/bin/python3 " + kSource + "/tools/twin_vs_paper.py " + kCampaigns +
-                                  "/paper_seed1='`paper`, seed 1 (fitted: set to match)' " + kCampaigns +
-                                  "/paper_seed99='`paper`, seed 99 (held out)' " + kCampaigns +
-                                  "/sourced_seed1='`sourced`, seed 1 (nothing set to match)' " + kCampaigns +
-                                  "/nominal_seed1='`nominal`, seed 1 (no errors)'";
+const std::string kTableCommand =
+    "/usr/bin/python3 " + kSource + "/tools/twin_vs_paper.py " + kCampaigns +
+    "/paper_seed1_paperbox='`paper`, seed 1, the paper box (fitted there: set to match)' " + kCampaigns +
+    "/paper_seed1='`paper`, seed 1, whole admitted area' " + kCampaigns +
+    "/paper_seed99='`paper`, seed 99, whole admitted area (held out)' " + kCampaigns +
+    "/sourced_seed1='`sourced`, seed 1 (nothing set to match)' " + kCampaigns +
+    "/nominal_seed1='`nominal`, seed 1 (no errors)'";
 
 TEST(ReadmeFigures, TheMonteCarloTableIsTheToolsOutputOnTheKeptCampaigns) {
   const CommandResult r = RunCommand(kTableCommand);
@@ -40,14 +42,15 @@ TEST(ReadmeFigures, TheMonteCarloTableIsTheToolsOutputOnTheKeptCampaigns) {
 
 // Trial `trial` of a kept campaign, replayed from its seed, ends as
 // trials.csv says it did.
-void ExpectReplayed(const std::string& campaign, const std::string& profile, int trial) {
+void ExpectReplayed(const std::string& campaign, const std::string& profile, int trial,
+                    const std::string& area = "admitted") {
   const Csv trials = ReadCsv(kCampaigns + "/" + campaign + "/trials.csv");
   ASSERT_LT(static_cast<std::size_t>(trial), trials.rows.size());
   const std::size_t row = static_cast<std::size_t>(trial);
   ASSERT_EQ(trials.Str(row, "trial"), std::to_string(trial));
   const std::string out = ::testing::TempDir() + "/replay_" + campaign;
   const CommandResult r = RunCommand(kMearm + " sort --scene random --seed " + trials.Str(row, "seed") + " --errors " +
-                                     profile + " --json --out " + out);
+                                     profile + " --area " + area + " --json --out " + out);
   ASSERT_LE(r.exit_code, 1) << r.err;  // 1: an object left unsorted, which the errors may cause
   const Json t = Json::parse(r.out);
   EXPECT_EQ(t["picked"], trials.Num(row, "picked")) << campaign << " trial " << trial;
@@ -58,8 +61,9 @@ void ExpectReplayed(const std::string& campaign, const std::string& profile, int
 }
 
 TEST(ReadmeFigures, KeptCampaignTrialsReplayToTheirRecordedOutcome) {
-  ExpectReplayed("paper_seed1", "paper", 0);    // all twelve sorted
-  ExpectReplayed("paper_seed99", "paper", 42);  // 10 of 12 sorted, one skipped after three picks
+  ExpectReplayed("paper_seed1", "paper", 0);                     // all twelve sorted
+  ExpectReplayed("paper_seed99", "paper", 3);                    // 10 of 12 placed, one skipped
+  ExpectReplayed("paper_seed1_paperbox", "paper", 2, "paper");   // the box: 9 of 12 placed, two skipped
 }
 
 // The README's pick-map figures are the kept maps' own (bench/pickmap_*/,

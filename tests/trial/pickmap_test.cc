@@ -15,6 +15,7 @@
 #include "sim/workspace.h"
 #include "trial/cell.h"
 #include "trial/run_trial.h"
+#include "trial/workers.h"
 
 namespace mearm::trial {
 namespace {
@@ -100,12 +101,18 @@ TEST(Pickmap, ACoarseMapInThisProcessAndItsRefusals) {
   bad.color = "purple";
   EXPECT_THROW(RunPickmap(bad), TrialError);
   EXPECT_FALSE(fs::exists(bad.out + "/pickmap.csv"));
-  bad = Map(8.0, "pickmap_bad");  // jobs 2, and this process has rendered
-  try {
-    RunPickmap(bad);
-    ADD_FAILURE() << "workers forked from a process that has rendered";
-  } catch (const TrialError& e) {
-    EXPECT_NE(std::string(e.what()).find("it has rendered"), std::string::npos) << e.what();
+  // jobs 2, and this process has rendered: refused while the renderer runs
+  // threads here (llvmpipe starts one a core; a one-core machine none).
+  bad = Map(8.0, "pickmap_forked");
+  if (ThreadCount() > 1) {
+    try {
+      RunPickmap(bad);
+      ADD_FAILURE() << "workers forked from a process running " << ThreadCount() << " threads";
+    } catch (const TrialError& e) {
+      EXPECT_NE(std::string(e.what()).find("it has rendered"), std::string::npos) << e.what();
+    }
+  } else {
+    EXPECT_EQ(RunPickmap(bad).pickable_admitted, r.pickable_admitted);
   }
 }
 
