@@ -26,12 +26,14 @@ ExitCode RunPickmapCommand(const GlobalOptions& global, trial::PickmapConfig c) 
     throw UsageError("pickmap: " + std::string(e.what()));
   }
   CampaignProgressBar bar(isatty(2));
-  std::cerr << "mearm pickmap: profile " << c.profile << ", " << c.step_cm << " cm grid, "
-            << (c.color.empty() ? std::string("each colour") : c.color) << ", " << c.SeedsPerPoint()
-            << (c.SeedsPerPoint() == 1 ? " trial" : " trials") << " a point, seed " << c.seed
-            << (c.neighbours ? ", with neighbours" : "") << ", " << c.jobs << (c.jobs == 1 ? " job" : " jobs") << "\n";
-  const trial::PickmapResult r =
-      trial::RunPickmap(c, [&](int done, int total, double elapsed_s) { bar.Update(done, total, 0, elapsed_s); });
+  const trial::PickmapResult r = trial::RunPickmap(c, [&](int done, int total, double elapsed_s) {
+    if (done > 0) return bar.Update(done, total, 0, elapsed_s);
+    // The banner once every input is checked: a bad one is the only line.
+    std::cerr << "mearm pickmap: " << total << " trials: profile " << c.profile << ", " << c.step_cm << " cm grid, "
+              << (c.color.empty() ? std::string("each colour") : c.color) << ", " << c.SeedsPerPoint()
+              << (c.SeedsPerPoint() == 1 ? " trial" : " trials") << " a point, seed " << c.seed
+              << (c.neighbours ? ", with neighbours" : "") << ", " << c.jobs << (c.jobs == 1 ? " job" : " jobs") << "\n";
+  });
   int knocked = 0;
   for (const trial::PickmapPoint& p : r.points) knocked += p.neighbours_moved;
   std::cout << "pickable: " << Percent(r.pickable_admitted, r.admitted_points) << " of the admitted area, "

@@ -436,6 +436,7 @@ PickmapResult RunPickmap(const PickmapConfig& c, const PickmapProgress& progress
     r.points = GridPoints(c, w);
     tasks = Tasks(c, r.points);
   }
+  if (progress) progress(0, static_cast<int>(tasks.size()), 0.0);  // every input checked: it begins
   Tally(tasks, RunTasks(c, r.points, tasks, base, progress), &r.points);
   Fractions(&r);
   fs::create_directories(c.out);

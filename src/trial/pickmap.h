@@ -73,7 +73,8 @@ struct PickmapResult {
   }
 };
 
-/// After each trial: done of total, seconds since the start.
+/// Once with done = 0 when every input is checked and the trials begin, then
+/// after each trial: done of total, seconds since the start.
 using PickmapProgress = std::function<void(int done, int total, double elapsed_s)>;
 
 /// Runs the map and writes its files. With jobs > 1 it forks its workers, so

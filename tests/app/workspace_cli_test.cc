@@ -72,6 +72,8 @@ TEST(CliPickmap, TheSameMapWhateverTheWorkers) {
   ExpectOneLineError(Mearm("pickmap --step-cm 0 --out " + Fresh("pickmap_zero")), 2,
                      "pickmap: --step-cm 0.000 must be in [0.25, 10]");
   ExpectOneLineError(Mearm("pickmap --approach-cm nan --out " + Fresh("pickmap_nan")), 2, "--approach-cm");
+  ExpectOneLineError(Mearm("pickmap --profile bogus --out " + Fresh("pickmap_bogus")), 2, "profiles.bogus: no such entry");
+  EXPECT_FALSE(fs::exists(Tmp("pickmap_bogus")));
 }
 
 struct Rule {
