@@ -98,7 +98,7 @@ class Workspace {
   std::string OutOfView(const Eigen::Vector2d& p_cm) const;
   /// The bin whose walls surround p ("": none).
   std::string InsideABin(const Eigen::Vector2d& p_cm) const;
-  const kinematics::ArmModel& arm_;
+  kinematics::ArmModel arm_;  // a copy: a temporary may be passed
   AdmittedArea area_;
   vision::PinholeCamera camera_;
   std::vector<WallFootprint> walls_;
