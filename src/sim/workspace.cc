@@ -74,6 +74,12 @@ Workspace::Workspace(const Twin& cell, const kinematics::ArmModel& arm, const st
       view_max_cm_ = view_max_cm_.cwiseMax(p.head<2>());
     }
   }
+  // A camera whose frame's corners do not all meet the table has no bounded
+  // view to draw layouts or a pick map's grid from.
+  if (!view_min_cm_.allFinite() || !view_max_cm_.allFinite() || (view_max_cm_ - view_min_cm_).norm() > 1000) {
+    throw SimError("camera '" + camera + "': its frame's corners do not all meet the table (it looks above the "
+                   "horizon): point it at the table");
+  }
 }
 
 std::string Workspace::OutOfView(const Eigen::Vector2d& p_cm) const {

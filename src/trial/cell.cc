@@ -33,7 +33,12 @@ std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& c, const kinematics::ArmM
 
 std::vector<std::string> CheckAdmitted(const TrialConfig& c, const kinematics::ArmModel& arm, const sim::Twin& cell,
                                        const std::string& name, const std::string& flag) {
-  const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(cell, arm, "overhead");
+  std::vector<sim::LayoutProblem> problems;
+  try {
+    problems = sim::FindLayoutProblems(cell, arm, "overhead");
+  } catch (const sim::SimError& e) {  // the cell's camera: bad input
+    throw TrialError("scene and layout: " + name + ": " + e.what());
+  }
   if (!problems.empty() && !c.allow_unsortable) throw TrialError("scene and layout: " + sim::NotAdmitted(problems, name, flag));
   std::vector<std::string> lost;
   for (const sim::LayoutProblem& p : problems) lost.push_back(p.ToString());
