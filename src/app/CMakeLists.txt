@@ -14,6 +14,7 @@ mearm_add_library(cli
     cmd_calibrate_camera.cc
     cmd_montecarlo.cc
     cmd_pickmap.cc
+    cmd_panel.cc
     progress.cc
   DEPS mearm::io mearm::trial mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::control mearm::stats
        CLI11::CLI11
@@ -38,4 +39,19 @@ if(glfw3_FOUND AND OpenGL_FOUND)
   target_link_libraries(mearm-view PRIVATE mearm::sim CLI11::CLI11 glfw OpenGL::GL opencv_imgcodecs opencv_imgproc
                         mearm::warnings)
   set_target_properties(mearm-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
+
+# The control panel: GLFW + Dear ImGui (Debian's libimgui-dev, its GLFW and
+# OpenGL3 backends compiled in) + MuJoCo through GLX. Like mearm-view it
+# links no OSMesa; its trial runs in a `mearm sort` child (panel/).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
+endif()
+if(glfw3_FOUND AND OpenGL_FOUND AND IMGUI_FOUND)
+  add_executable(mearm-panel panel_main.cc panel_views.cc)
+  target_link_libraries(mearm-panel PRIVATE mearm::panel mearm::mujoco PkgConfig::IMGUI glfw OpenGL::GL CLI11::CLI11
+                        nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs mearm::warnings)
+  set_target_properties(mearm-panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  add_dependencies(mearm-panel mearm)  # the trial it starts
 endif()

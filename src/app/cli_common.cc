@@ -32,6 +32,7 @@ void RegisterCommands(CLI::App& app, const GlobalOptions& global, CommandBody* s
   RegisterCalibrateCommands(app, global, selected);
   RegisterCameraCalibrationCommands(app, global, selected);
   RegisterBoardCommands(app, global, selected);
+  RegisterPanelCommands(app, global, selected);
 }
 
 // A number option's value must be finite ("nan", "inf", 1e309 refused); an

@@ -56,6 +56,9 @@ void RegisterCameraCalibrationCommands(CLI::App& app, const GlobalOptions& globa
 /// Registers `board` (the virtual Uno).
 void RegisterBoardCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
+/// Registers `panel` (it runs mearm-panel).
+void RegisterPanelCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
 /// Registers `pickmap`.
 void RegisterPickmapCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 

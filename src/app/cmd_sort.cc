@@ -1,5 +1,9 @@
 // `mearm sort`: one closed-loop sorting trial on any backend — the options
 // become a trial::TrialConfig, the trial library runs it, this prints.
+#include <fcntl.h>
+#include <signal.h>
+
+#include <cmath>
 #include <cstdio>
 #include <string_view>
 #include <filesystem>
@@ -10,6 +14,7 @@
 #include "app/cli_common.h"
 #include "app/progress.h"
 #include "io/output_dir.h"
+#include "trial/event_stream.h"
 #include "trial/outputs.h"
 #include "trial/run_trial.h"
 #include "trial/video.h"
@@ -30,6 +35,9 @@ struct SortArgs {
   bool no_sleep = false;
   bool allow_unsortable = false;
   bool force = false;
+  int events_fd = -1, commands_fd = -1;  ///< a front end's pipes (trial/event_stream.h)
+  bool start_paused = false;
+  double pace = 0.0;
 };
 
 // The trial: --trial FILE's, then every option given on the command line.
@@ -161,7 +169,30 @@ trial::TrialInputs LoadInputs(const trial::TrialConfig& config, const SortArgs& 
   }
 }
 
+// --events-fd, --commands-fd, --start-paused and --pace: checked before anything runs.
+void CheckServing(const SortArgs& a, const CLI::App& cmd) {
+  auto open_fd = [](int fd) { return fd >= 0 && ::fcntl(fd, F_GETFD) != -1; };
+  if (cmd.count("--events-fd") && (a.events_fd < 3 || !open_fd(a.events_fd))) {
+    throw UsageError("sort: --events-fd " + std::to_string(a.events_fd) +
+                     ": not an open descriptor above 2 (stdout carries the log): e.g. --events-fd 3 3>events.bin");
+  }
+  if (cmd.count("--commands-fd") && !open_fd(a.commands_fd)) {
+    throw UsageError("sort: --commands-fd " + std::to_string(a.commands_fd) + ": not an open descriptor (0 reads stdin)");
+  }
+  if (cmd.count("--commands-fd") && !cmd.count("--events-fd")) {
+    throw UsageError("sort: --commands-fd needs --events-fd (commands are answered on the event stream)");
+  }
+  if (a.start_paused && !cmd.count("--commands-fd")) {
+    throw UsageError("sort: --start-paused needs --commands-fd (nothing could resume it)");
+  }
+  if (!std::isfinite(a.pace) || a.pace < 0.0) {
+    throw UsageError("sort: --pace " + std::to_string(a.pace) + ": simulated seconds per wall second, 0 (as fast as "
+                     "possible) or more");
+  }
+}
+
 ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App& cmd) {
+  CheckServing(a, cmd);
   const trial::TrialConfig config = ResolveConfig(global, a, cmd);
   const trial::TrialInputs inputs = LoadInputs(config, a, cmd);
   CheckOutputs(a, config, cmd);
@@ -181,9 +212,18 @@ ExitCode RunSort(const GlobalOptions& global, const SortArgs& a, const CLI::App&
   observers.Add(&journal);
   observers.Add(&start);
   observers.Add(&progress);
+  trial::TrialControls controls;
+  controls.pace = a.pace;
+  if (a.start_paused) controls.supervisor.Pause();
+  std::unique_ptr<trial::EventStream> events;
+  if (a.events_fd >= 0) {
+    ::signal(SIGPIPE, SIG_IGN);  // a front end gone is an EPIPE the stream answers with an emergency stop
+    events = std::make_unique<trial::EventStream>(a.events_fd, a.commands_fd, &controls, config.backend);
+    observers.Add(events.get());
+  }
   const trial::TrialResult r = [&] {
     try {
-      return trial::RunTrial(inputs, &observers);
+      return trial::RunTrial(inputs, &observers, &controls);
     } catch (const trial::TrialError& e) {  // bad input found only as the trial starts (the camera's frames, the port)
       throw UsageError("sort: " + AsOptions(e.what(), a, cmd));
     }
@@ -239,6 +279,15 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
                  "Keep every object in the contact solver all the time (slower; resting objects sleep by default)");
   sort->add_flag("--force", a->force,
                  "Write into --out (and --record-frames) even when it holds files other than an earlier trial's");
+  sort->add_option("--pace", a->pace,
+                   "Simulated seconds per wall second on the twin: 0 (default) as fast as possible, 1 real time, 10");
+  sort->add_option("--events-fd", a->events_fd,
+                   "Serve a front end (mearm-panel): the trial's events on this descriptor (README: the event stream)");
+  sort->add_option("--commands-fd", a->commands_fd,
+                   "With --events-fd: read pause, resume, stop, estop, pick, jog, pace, break from this descriptor "
+                   "(0: stdin); its end is an emergency stop");
+  sort->add_flag("--start-paused", a->start_paused,
+                 "With --commands-fd: connect and arm, then hold before the first frame until `resume`");
   sort->add_flag("--json", a->json, "Print the trial summary as JSON on stdout (progress goes to stderr)");
   sort->callback([a, &global, selected, sort] { *selected = [a, &global, sort] { return RunSort(global, *a, *sort); }; });
 }

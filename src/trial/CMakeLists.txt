@@ -24,8 +24,9 @@ mearm_add_library(trial
     campaign_files.cc
     pickmap.cc
     workers.cc
+    event_stream.cc
   DEPS mearm::io mearm::config mearm::control mearm::sim mearm::sim_render mearm::vision mearm::capture mearm::serial
-       mearm::stats nlohmann_json::nlohmann_json opencv_videoio)
+       mearm::stats mearm::stream nlohmann_json::nlohmann_json opencv_videoio)
 
 # `backend: hil` when the firmware and simavr are there.
 if(TARGET mearm_hil AND TARGET firmware)

@@ -12,6 +12,7 @@
 #include "control/sorting_controller.h"
 #include "trial/route_record.h"
 #include "vision/detector.h"
+#include "vision/projection.h"
 
 namespace mearm::sim {
 class Twin;
@@ -37,6 +38,15 @@ struct IterationEvent {
   std::optional<Eigen::Vector3d> true_s_cm;  ///< the physics' `s` (sim, hil)
 };
 
+/// How the controller sees the table: its pixel-to-table map, the camera it
+/// believes in, the detector's region of interest, its options (the bins).
+struct ControllerView {
+  control::SortingController::Projector projector;
+  vision::PinholeCamera camera;
+  std::optional<cv::Rect> roi_px;  ///< detections outside are ignored
+  control::SortingOptions options;
+};
+
 class TrialObserver {
  public:
   virtual ~TrialObserver() = default;
@@ -44,6 +54,9 @@ class TrialObserver {
   /// simulated cell, or the one mirroring the real arm). An observer may keep
   /// the twin to read it, and to pose it in OnEnd; never change it before.
   virtual void OnStart(const std::string& /*scene*/, sim::Twin& /*twin*/) {}
+  /// Right after OnStart: how the controller sees the table, to place what a
+  /// frame shows as it does.
+  virtual void OnController(const ControllerView&) {}
   /// Every frame the controller reads, with its detections.
   virtual void OnFrame(const cv::Mat& /*bgr*/, const std::vector<vision::Detection>& /*found*/) {}
   /// Every control period of every route.
@@ -72,6 +85,7 @@ class ObserverList : public TrialObserver {
   }
   bool empty() const { return observers_.empty(); }
   void OnStart(const std::string& s, sim::Twin& t) override { Each([&](TrialObserver* o) { o->OnStart(s, t); }); }
+  void OnController(const ControllerView& v) override { Each([&](TrialObserver* o) { o->OnController(v); }); }
   void OnFrame(const cv::Mat& f, const std::vector<vision::Detection>& d) override {
     Each([&](TrialObserver* o) { o->OnFrame(f, d); });
   }

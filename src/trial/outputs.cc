@@ -91,7 +91,8 @@ Json TwinJson(const TrialResult& r, const std::optional<VideoInfo>& video) {
           {"link", link},               {"seed", c.seed},
           {"servo_profile", r.servo_profile}, {"errors", c.errors},
           {"objects", r.twin.objects},  {"picked", r.twin.picked},
-          {"placed", r.twin.placed},    {"routes", r.routes.size()},
+          {"placed", r.twin.placed},    {"end", std::string(ToString(r.end))},
+          {"routes", r.routes.size()},
           {"frames", r.sorting.frames}, {"per_color", per_color},
           {"skipped", SkippedJson(r)},  {"sim_s", r.sim_s},
           {"wall_s", r.wall_s},         {"warnings", r.warnings},
@@ -117,7 +118,7 @@ Json ArmJson(const TrialResult& r, const std::optional<VideoInfo>& video) {
           {"replayed", r.replayed ? Json(*r.replayed) : Json(nullptr)}, {"replay_repeats", r.replay_repeats},
           {"mirror_states", r.mirror.size()}, {"mirror_scene", r.scene},
           {"video", video ? Json(video->path) : Json(nullptr)}, {"video_frames", video ? video->frames : 0},
-          {"interrupted", r.end == TrialEnd::kEmergencyStop},
+          {"interrupted", r.end == TrialEnd::kEmergencyStop}, {"end", std::string(ToString(r.end))},
           {"error", r.error.empty() ? Json(nullptr) : Json(r.error)}, {"wall_s", r.wall_s}};
 }
 

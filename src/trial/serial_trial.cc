@@ -114,6 +114,7 @@ TrialResult RunSerialTrial(const TrialInputs& in, TrialObserver* observer, Trial
     if (observer) judged ? observer->OnJudged(r) : observer->OnRoute(r);
   });
   if (observer) observer->OnStart(out.scene, *mirror);
+  if (observer) observer->OnController(wiring.View());
   TrialControls own;
   TrialControls* c = controls ? controls : &own;
   {

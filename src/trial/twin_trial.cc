@@ -119,6 +119,7 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   const std::unique_ptr<TwinCamera> camera = MakeCamera(in, out.errors, twin.get());
   ControllerWiring wiring(in, arm, *backend.arm, *camera->frames, camera->pinhole);
   if (observer) observer->OnStart(out.scene, *twin);
+  if (observer) observer->OnController(wiring.View());
   Pacer pacer(controls ? &controls->pace : nullptr);
   HookObservers(&backend, observer, &pacer);
   PhysicsJudge judge(twin.get(), in.config.trial, [observer](const RouteRecord& r, bool judged) {

@@ -8,6 +8,7 @@ namespace mearm::trial {
 ControllerWiring::ControllerWiring(const TrialInputs& in, const kinematics::ArmModel& arm, backend::ArmBackend& backend,
                                    backend::FrameSource& frames, const vision::PinholeCamera& pinhole)
     : pinhole_(pinhole),
+      roi_px_(in.detection.roi_px),
       options_(in.sorting),
       detector_(in.detection),
       projector_([this](double u, double v, Eigen::Vector2d* xy) {

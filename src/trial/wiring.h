@@ -23,6 +23,8 @@ class ControllerWiring {
                    backend::FrameSource& frames, const vision::PinholeCamera& pinhole);
   const control::SortingController::Projector& projector() const { return projector_; }
   const control::SortingOptions& options() const { return options_; }
+  /// What observers are told of how the controller sees the table.
+  ControllerView View() const { return {projector_, pinhole_, roi_px_, options_}; }
   /// Runs the controller: its events to `judge` first, then to `observer`
   /// (with the twin's true `s` when `twin` is given); controls when given.
   control::SortingResult Run(control::SortingObserver* judge, TrialObserver* observer, const sim::Twin* twin,
@@ -30,6 +32,7 @@ class ControllerWiring {
 
  private:
   const vision::PinholeCamera pinhole_;
+  const std::optional<cv::Rect> roi_px_;
   const control::SortingOptions options_;
   const vision::Detector detector_;
   const control::SortingController::Projector projector_;

@@ -1,0 +1,163 @@
+// The control panel as a user runs it, under Xvfb: a script of clicks keyed
+// to the trial's events plays into the real window (GLFW, Dear ImGui,
+// MuJoCo through GLX) while the trial runs as `mearm sort` in its child.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "../support/csv.h"
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+using Json = nlohmann::json;
+
+const std::string kBin = std::string(MEARM_BINARY_DIR) + "/bin";
+const std::string kMearm = kBin + "/mearm";
+const std::string kPanel = kBin + "/mearm-panel";
+
+#define REQUIRE_PANEL()                                                                                  \
+  do {                                                                                                   \
+    if (RunCommand("command -v xvfb-run").exit_code != 0) GTEST_SKIP() << "xvfb-run is not installed";   \
+    if (RunCommand("test -x " + kPanel).exit_code != 0) GTEST_SKIP() << "mearm-panel was not built";     \
+  } while (false)
+
+std::string Fresh(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/panel_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Plays `script` in the panel (the window under Xvfb); its files go to DIR/out.
+CommandResult Panel(const std::string& dir, const std::string& script, const std::string& options = "") {
+  std::ofstream(dir + "/script.txt") << script;
+  return RunCommand("ASAN_OPTIONS=detect_leaks=0 timeout 600 xvfb-run -a -s '-screen 0 1600x1000x24' " + kPanel +
+                    " --script " + dir + "/script.txt --out " + dir + "/out " + options);
+}
+
+Json ReadJson(const std::string& path) { return Json::parse(ReadFile(path)); }
+
+// routes.csv rows as lines, the header dropped.
+std::vector<std::string> Rows(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) rows.push_back(line);
+  return rows;
+}
+
+// A row without its `success` cell (the second last): a route cut by an ESTOP is judged at the cut.
+std::string WithoutSuccess(const std::string& row) {
+  const std::size_t last = row.rfind(','), before = row.rfind(',', last - 1);
+  return row.substr(0, before) + row.substr(last);
+}
+
+TEST(Panel, ScriptedRunPausesHoldsStillResumesAndEstopsLikeSort) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("pause_estop");
+  const CommandResult r = Panel(dir,
+                                "start: click Connect\n"
+                                "connected: click Start\n"
+                                "after route 3: click Pause; screenshot paused_a\n"
+                                "after 50 frames: screenshot paused_b; click Resume\n"
+                                "after route 5: click ESTOP\n"
+                                "end: screenshot final\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Paused: over 50 UI frames the twin's simulated time and `s` stand still.
+  const Json a = ReadJson(dir + "/out/paused_a.json"), b = ReadJson(dir + "/out/paused_b.json");
+  EXPECT_TRUE(a["paused"].get<bool>());
+  EXPECT_GE(b["ui_frame"].get<int>() - a["ui_frame"].get<int>(), 50);
+  EXPECT_EQ(a["sim_s"].get<double>(), b["sim_s"].get<double>());
+  EXPECT_EQ(a["s_cm"], b["s_cm"]);
+  EXPECT_GT(a["sim_s"].get<double>(), 10.0);  // three routes ran
+  EXPECT_EQ(a["routes"].get<int>(), 3);
+  // The ESTOP ended the trial, its files written as sort writes them.
+  const Json t = ReadJson(dir + "/out/trial/trial.json");
+  EXPECT_EQ(t["end"], "emergency stop");
+  const std::vector<std::string> panel_rows = Rows(dir + "/out/trial/routes.csv");
+  ASSERT_GE(panel_rows.size(), 5u);
+  ASSERT_LE(panel_rows.size(), 6u);
+  // The routes that ran are `mearm sort`'s first routes, cell for cell.
+  const std::string ref = dir + "/sort";
+  ASSERT_EQ(RunCommand(kMearm + " sort --scene paper12 --out " + ref).exit_code, 0);
+  const std::vector<std::string> sort_rows = Rows(ref + "/routes.csv");
+  for (std::size_t i = 0; i < panel_rows.size(); ++i) {
+    if (i + 1 < panel_rows.size()) {
+      EXPECT_EQ(panel_rows[i], sort_rows.at(i)) << "route " << i + 1;
+    } else {
+      EXPECT_EQ(WithoutSuccess(panel_rows[i]), WithoutSuccess(sort_rows.at(i))) << "route " << i + 1;
+    }
+  }
+  const Json stats = ReadJson(dir + "/out/panel.json");
+  EXPECT_EQ(stats["trial_end"], "emergency stop");
+  EXPECT_EQ(stats["trial_exit"], 1);  // sort's exit: objects left unsorted
+}
+
+// The camera pane shows the detections (the overlay's magenta dot at every
+// centroid) and the 3D pane shows the twin (its pixels vary; a blank pane's do not).
+TEST(Panel, PanesShowTheDetectionsAndTheTwin) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("panes");
+  const CommandResult r = Panel(dir,
+                                "start: screenshot blank; click Connect\n"
+                                "connected: click Start\n"
+                                "after route 1: screenshot shown; click ESTOP\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json shot = ReadJson(dir + "/out/shown.json");
+  const cv::Mat img = cv::imread(dir + "/out/shown.png"), blank = cv::imread(dir + "/out/blank.png");
+  ASSERT_FALSE(img.empty());
+  ASSERT_EQ(shot["detections"].size(), 12u);  // paper12's first frame
+  for (const Json& d : shot["detections"]) {
+    const int x = static_cast<int>(std::lround(d["x_win"].get<double>()));
+    const int y = static_cast<int>(std::lround(d["y_win"].get<double>()));
+    const cv::Vec3b px = img.at<cv::Vec3b>(y, x);  // BGR
+    EXPECT_GT(px[0], 200) << d;
+    EXPECT_LT(px[1], 60) << d;
+    EXPECT_GT(px[2], 200) << d;
+  }
+  const cv::Rect twin(0, 30, 700, 480);
+  cv::Scalar mean, std_shown, std_blank;
+  cv::meanStdDev(img(twin), mean, std_shown);
+  cv::meanStdDev(blank(twin), mean, std_blank);
+  EXPECT_LT(std_blank[0] + std_blank[1] + std_blank[2], 3.0);
+  EXPECT_GT(std_shown[0] + std_shown[1] + std_shown[2], 30.0);
+}
+
+// A click on the blue object at its pixel makes it the next route's target
+// (the paper's order would take a red one next).
+TEST(Panel, AClickOnTheBlueObjectPicksItNext) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("click");
+  const CommandResult r = Panel(dir,
+                                "start: click Connect\n"
+                                "connected: click Start\n"
+                                "after route 2: click object blue; screenshot clicked\n"
+                                "after route 3: click ESTOP\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json shot = ReadJson(dir + "/out/clicked.json");
+  EXPECT_NE(shot["next"].get<std::string>().find("next: blue"), std::string::npos) << shot["next"];
+  const Csv routes = ReadCsv(dir + "/out/trial/routes.csv");
+  ASSERT_GE(routes.rows.size(), 3u);
+  EXPECT_EQ(routes.Str(2, "color"), "blue");
+  EXPECT_EQ(routes.Str(2, "step"), "pick");
+  double nearest = 1e9;  // the clicked object: the first blue one in the frame shown
+  for (const Json& d : shot["detections"]) {
+    if (d["color"] != "blue") continue;
+    nearest = std::hypot(d["xy_cm"][0].get<double>() - routes.Num(2, "target_x_cm"),
+                         d["xy_cm"][1].get<double>() - routes.Num(2, "target_y_cm"));
+    break;
+  }
+  EXPECT_LT(nearest, 0.05);
+}
+
+}  // namespace
+}  // namespace mearm::testing
