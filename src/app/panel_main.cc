@@ -3,6 +3,7 @@
 // error, the routes, and Connect, Start, Pause, Stop and ESTOP for every
 // backend. The trial is `mearm sort` in a child process serving its events
 // (panel/trial_process.h): this process draws, it never computes a trial.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -47,6 +48,7 @@ struct Options {
 };
 
 const char* const kBackends[] = {"sim", "hil", "serial"};
+const char* const kServoNames[] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
 const char* const kPaces[] = {"real time", "10x", "fast"};
 const char* const kPaceValues[] = {"1", "10", "0"};
 
@@ -171,12 +173,10 @@ std::string Panel::Phase() const {
 
 void Panel::Connect() {
   std::vector<std::string> args;
-  if (!o_.layout.empty()) {
-    args = {"--layout", o_.layout};
-  } else {
-    args = {"--scene", o_.scene};
-  }
   const std::string backend = kBackends[backend_index_];
+  if (backend != "serial") {  // the real arm's twin is the empty cell, mirroring it
+    args = o_.layout.empty() ? std::vector<std::string>{"--scene", o_.scene} : std::vector<std::string>{"--layout", o_.layout};
+  }
   args.insert(args.end(), {"--backend", backend, "--seed", o_.seed, "--out", o_.out + "/trial",
                            "--pace", kPaceValues[pace_index_]});
   if (backend != "serial") args.insert(args.end(), {"--errors", o_.errors});
@@ -219,8 +219,11 @@ void Panel::CameraPane() {
     ImGui::End();
     return;
   }
+  ImGui::Text("frame %d, %zu detections: click an object to pick it next. %s", s_.frames, s_.detections.size(),
+              picked_note_.c_str());
   const ImVec2 at = ImGui::GetCursorScreenPos();
-  const float scale = std::min(1.0f, (kWindowW - kTwinW - 20.0f) / static_cast<float>(s_.frame_w));
+  const float scale = std::min({1.0f, (kWindowW - kTwinW - 20.0f) / static_cast<float>(s_.frame_w),
+                                 (kTopH - 8.0f - ImGui::GetCursorPosY()) / static_cast<float>(s_.frame_h)});
   widgets_.camera_min = at;
   widgets_.camera_scale = scale;
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(frame_.id())),
@@ -266,8 +269,6 @@ void Panel::CameraPane() {
     }
   }
   dl->PopClipRect();
-  ImGui::Text("frame %d, %zu detections; click an object to pick it next. %s", s_.frames, s_.detections.size(),
-              picked_note_.c_str());
   ImGui::End();
 }
 
@@ -336,16 +337,15 @@ void Panel::ControlsPane() {
   ImGui::TextDisabled("Jog (while paused; refusals below)");
   ImGui::BeginDisabled(!live || !s_.paused);
   ImGui::SetNextItemWidth(120);
-  const char* servos[] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
-  ImGui::Combo("##servo", &jog_servo_, servos, 5);
+  ImGui::Combo("##servo", &jog_servo_, kServoNames, 5);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(60);
   ImGui::InputFloat("deg", &jog_deg_, 0, 0, "%.1f");
   ImGui::SameLine();
   char c[96];
-  if (Button("joint -")) std::snprintf(c, sizeof c, "jog servo %s %.3f", servos[jog_servo_], -jog_deg_), Command(c);
+  if (Button("joint -")) std::snprintf(c, sizeof c, "jog servo %s %.3f", kServoNames[jog_servo_], -jog_deg_), Command(c);
   ImGui::SameLine();
-  if (Button("joint +")) std::snprintf(c, sizeof c, "jog servo %s %.3f", servos[jog_servo_], jog_deg_), Command(c);
+  if (Button("joint +")) std::snprintf(c, sizeof c, "jog servo %s %.3f", kServoNames[jog_servo_], jog_deg_), Command(c);
   ImGui::SetNextItemWidth(60);
   ImGui::InputFloat("cm", &jog_cm_, 0, 0, "%.1f");
   const char* axes[] = {"x", "y", "z"};
@@ -365,8 +365,11 @@ void Panel::ControlsPane() {
   if (s_.link) {
     const panel::LinkView& l = *s_.link;
     ImGui::Separator();
-    ImGui::Text("link: %s%s%s%s, reset cause 0x%02x", l.armed ? "armed " : "disarmed ", l.holding ? "holding " : "",
-                l.detached ? "detached " : "", l.estop ? "ESTOP" : "", l.reset_cause);
+    std::string flags = l.armed ? "armed" : "disarmed";
+    for (const auto& [on, name] : {std::pair{l.holding, "holding"}, {l.detached, "detached"}, {l.estop, "ESTOP"}}) {
+      if (on) flags += std::string(", ") + name;
+    }
+    ImGui::Text("board: %s; reset cause 0x%02x", flags.c_str(), l.reset_cause);
     ImGui::Text("round trip %.1f ms (max %.1f), %d trips", l.last_round_trip_ms, l.max_round_trip_ms, l.round_trips);
   }
   ImGui::Separator();
@@ -413,10 +416,12 @@ void Panel::StatusPane() {
     const panel::LiveRoute& r = *s_.live;
     ImGui::Text("route %d: object %d (%s), %s, iteration %d", r.route, r.object, r.color.c_str(), r.step.c_str(), r.k);
     ImGui::Text("target (%.2f, %.2f, %.2f) cm, error %.3f cm", r.target_cm[0], r.target_cm[1], r.target_cm[2], r.error_cm);
-    if (ImGui::BeginTable("joints", 3, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
+    const int columns = s_.link ? 4 : 3;
+    if (ImGui::BeginTable("joints", columns, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
       ImGui::TableSetupColumn("servo");
       ImGui::TableSetupColumn("commanded deg");
       ImGui::TableSetupColumn("read back deg");
+      if (s_.link) ImGui::TableSetupColumn("board now deg");
       ImGui::TableHeadersRow();
       const char* names[] = {"base", "shoulder", "elbow", "gripper pitch", "gripper"};
       for (int i = 0; i < 5; ++i) {
@@ -426,8 +431,11 @@ void Panel::StatusPane() {
         ImGui::TableNextColumn();
         ImGui::Text("%8.2f", r.commanded_deg[static_cast<std::size_t>(i)]);
         ImGui::TableNextColumn();
-        ImGui::Text("%8.2f", s_.link ? s_.link->applied_deg[static_cast<std::size_t>(i)]
-                                     : r.measured_deg[static_cast<std::size_t>(i)]);
+        ImGui::Text("%8.2f", r.measured_deg[static_cast<std::size_t>(i)]);
+        if (s_.link) {
+          ImGui::TableNextColumn();
+          ImGui::Text("%8.2f", s_.link->applied_deg[static_cast<std::size_t>(i)]);
+        }
       }
       ImGui::EndTable();
     }
@@ -535,6 +543,11 @@ void Panel::PlayAction(const panel::Action& a) {
       quit_ = true, exit_code_ = 1;
       return;
     case K::kKeySpace: input_.Space(); return;
+    case K::kSet:
+      if (a.text == "jog_deg") jog_deg_ = std::stof(a.value);
+      if (a.text == "jog_cm") jog_cm_ = std::stof(a.value);
+      for (int i = 0; i < 5 && a.text == "servo"; ++i) jog_servo_ = a.value == kServoNames[i] ? i : jog_servo_;
+      return;
     case K::kScreenshot: pending_shots_.push_back(a.text); return;
     case K::kQuit: quit_ = true; return;
   }

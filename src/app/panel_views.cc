@@ -64,8 +64,8 @@ bool TwinView::Load(const std::vector<unsigned char>& mjb) {
   scene_.flags[mjRND_SHADOW] = 0;
   scene_.flags[mjRND_REFLECTION] = 0;
   mjv_defaultFreeCamera(m, &camera_);
-  camera_.lookat[0] = -0.05, camera_.lookat[1] = 0.35, camera_.lookat[2] = 0.08;
-  camera_.distance = 0.85, camera_.azimuth = 200, camera_.elevation = -35;
+  camera_.lookat[0] = -0.05, camera_.lookat[1] = 0.3, camera_.lookat[2] = 0.12;
+  camera_.distance = 1.0, camera_.azimuth = 200, camera_.elevation = -32;
   mj_forward(model_, data_);
   why_.clear();
   return true;

@@ -1,6 +1,8 @@
 #include "panel/script.h"
 
+#include <algorithm>
 #include <charconv>
+#include <iterator>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -13,7 +15,8 @@ namespace {
 
 constexpr const char* kTriggers = "start, connected, after route N, at sim T, after N frames, end";
 constexpr const char* kActions =
-    "click LABEL, click camera U V, click object COLOR, key space, screenshot NAME, quit";
+    "click LABEL, click camera U V, click object COLOR, key space, set jog_deg|jog_cm|servo VALUE, screenshot NAME, "
+    "quit";
 
 std::string Trim(const std::string& s) {
   const std::size_t a = s.find_first_not_of(" \t\r");
@@ -100,6 +103,17 @@ Action ParseAction(const std::string& text, const Where& at) {
     return a;
   }
   if (w.size() == 1 && w[0] == "quit") return a.kind = K::kQuit, a;
+  if (w.size() == 3 && w[0] == "set") {
+    static const char* const kServos[] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
+    const bool servo = w[1] == "servo" && std::find(std::begin(kServos), std::end(kServos), w[2]) != std::end(kServos);
+    const bool number = (w[1] == "jog_deg" || w[1] == "jog_cm") && Number(w[2]);
+    if (!servo && !number) {
+      at.Fail("set '" + w[1] + " " + w[2] + "': jog_deg DEG, jog_cm CM (numbers) or servo base|shoulder|elbow|"
+              "gripper_pitch|gripper");
+    }
+    a.kind = K::kSet, a.text = w[1], a.value = w[2];
+    return a;
+  }
   at.Fail("'" + text + "' is not an action (" + kActions + ")");
 }
 

@@ -19,7 +19,8 @@
 /// goes on afterwards unless the step clicked Pause.
 /// Actions: click LABEL (a button as labelled) | click camera U V (a frame
 /// pixel) | click object COLOR (the first detection of that colour in the
-/// frame shown) | key space | screenshot NAME | quit.
+/// frame shown) | key space | set jog_deg D | set jog_cm C | set servo NAME
+/// (the jog fields, as typed) | screenshot NAME | quit.
 
 #include <optional>
 #include <stdexcept>
@@ -43,9 +44,10 @@ struct Trigger {
 };
 
 struct Action {
-  enum class Kind { kClick, kClickCamera, kClickObject, kKeySpace, kScreenshot, kQuit };
+  enum class Kind { kClick, kClickCamera, kClickObject, kKeySpace, kSet, kScreenshot, kQuit };
   Kind kind = Kind::kClick;
-  std::string text;  ///< kClick: the label; kClickObject: the colour; kScreenshot: the name
+  std::string text;  ///< kClick: the label; kClickObject: the colour; kScreenshot: the name; kSet: the field
+  std::string value;  ///< kSet: what is typed into it
   double u_px = 0.0, v_px = 0.0;
 };
 

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "../support/chessboard.h"
+#include "../support/virtual_board.h"
 #include "../support/csv.h"
 #include "../support/run_command.h"
 
@@ -570,31 +571,15 @@ TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {
 namespace mearm::testing {
 namespace {
 
-// Runs `command` in a shell with a virtual board linked at `link`.
-CommandResult RunBash(const std::string& dir, const std::string& script) {
-  const std::string path = dir + "/run.sh";
-  std::ofstream(path) << "set -u\n" << script;
-  return RunCommand("bash " + path);
-}
-
-// Starts a virtual board linked at `link` and waits for its first line (it
-// is printed once the link is there): a blocking read of a FIFO, no polling.
-std::string StartBoard(const std::string& dir, const std::string& link) {
-  return "mkfifo " + dir + "/board.out; " + kMearm + " board --link " + link + " --seconds 150 > " + dir +
-         "/board.out 2>&1 & B=$!\nexec 3<" + dir + "/board.out; read -r _ <&3\n";
-}
-
-// Runs `command` with a virtual board linked at `link`.
 CommandResult WithBoard(const std::string& link, const std::string& command) {
-  const std::string dir = std::filesystem::path(link).parent_path();
-  return RunBash(dir, StartBoard(dir, link) + command + "\nrc=$?; kill $B; wait $B; exit $rc\n");
+  return testing::WithBoard(kMearm, link, command);
 }
 
 // Runs `sort` on a board and, as its first route's line comes out (read
 // line by line from a FIFO), runs `act` ("kill -INT $S", "kill $B").
 CommandResult SortActingAtTheFirstRoute(const std::string& dir, const std::string& sort_args, const std::string& act) {
   const std::string link = dir + "/uno";
-  return RunBash(dir, StartBoard(dir, link) + "mkfifo " + dir + "/sort.out; " + kMearm + " sort --backend serial --port " +
+  return RunBash(dir, StartBoard(kMearm, dir, link) + "mkfifo " + dir + "/sort.out; " + kMearm + " sort --backend serial --port " +
                           link + " " + sort_args + " > " + dir + "/sort.out 2> " + dir + "/sort.err & S=$!\n" +
                           "exec 4<" + dir + "/sort.out\nwhile read -r line <&4; do echo \"$line\"; case \"$line\" in "
                           "*\"object  0\"*) " + act + "; break;; esac; done\ncat <&4\nwait $S; rc=$?\ncat " + dir +

@@ -6,4 +6,7 @@ if(TARGET mearm-panel)
   mearm_add_test(panel_cli_test SOURCES panel_cli_test.cc DEPS nlohmann_json::nlohmann_json opencv_imgcodecs
                  PROPERTIES RESOURCE_LOCK xvfb)
   add_dependencies(panel_cli_test mearm mearm-panel)
+  if(TARGET mearm_hil AND TARGET firmware)
+    target_compile_definitions(panel_cli_test PRIVATE MEARM_TEST_HAVE_HIL=1)
+  endif()
 endif()

@@ -13,6 +13,7 @@
 
 #include "../support/csv.h"
 #include "../support/run_command.h"
+#include "../support/virtual_board.h"
 
 namespace mearm::testing {
 namespace {
@@ -157,6 +158,96 @@ TEST(Panel, AClickOnTheBlueObjectPicksItNext) {
     break;
   }
   EXPECT_LT(nearest, 0.05);
+}
+
+// Jogs while paused: a joint and `s` move, a jog past a limit is refused
+// with the reason shown; the trial then goes on and sorts both objects.
+TEST(Panel, JogsWhilePausedMoveOrAreRefusedWithTheReason) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("jog");
+  std::ofstream(dir + "/layout.json")
+      << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
+  const CommandResult r = Panel(dir,
+                                "start: click Connect\n"
+                                "connected: click Start\n"
+                                "after route 2: click Pause; set servo base; set jog_deg 5; click joint +\n"
+                                "after 20 frames: set jog_deg 400; click joint +\n"
+                                "after 20 frames: set jog_cm 1; click s z+\n"
+                                "after 20 frames: screenshot jogged; click Resume\n"
+                                "end: screenshot final\n",
+                                "--layout " + dir + "/layout.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json shot = ReadJson(dir + "/out/jogged.json");
+  const std::vector<std::string> notices = shot["notices"];
+  ASSERT_EQ(notices.size(), 3u) << shot["notices"];
+  EXPECT_EQ(notices[0], "jogged servo 1 by 5.00 deg");
+  EXPECT_EQ(notices[1].rfind("jog refused: theta1 would be", 0), 0u) << notices[1];
+  EXPECT_NE(notices[1].find("beyond its limits"), std::string::npos) << notices[1];
+  EXPECT_EQ(notices[2].rfind("jogged s to (", 0), 0u) << notices[2];
+  const Json t = ReadJson(dir + "/out/trial/trial.json");
+  EXPECT_EQ(t["placed"], 2);
+  EXPECT_EQ(t["end"], "done");
+}
+
+// The firmware in simavr over a pty drives the twin (hil): paper12 sorted
+// 12/12, the link's state shown (armed, reset cause, round trips).
+TEST(Panel, HilSortsPaper12AndShowsTheLink) {
+  REQUIRE_PANEL();
+#ifndef MEARM_TEST_HAVE_HIL
+  GTEST_SKIP() << "--backend hil is not in this build (gcc-avr, avr-libc, libsimavr-dev)";
+#endif
+  const std::string dir = Fresh("hil");
+  const CommandResult r = Panel(dir,
+                                "start: click Connect\n"
+                                "connected: click Start\n"
+                                "after route 2: screenshot link\n"
+                                "end: screenshot final\n",
+                                "--backend hil");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json t = ReadJson(dir + "/out/trial/trial.json");
+  EXPECT_EQ(t["backend"], "hil");
+  EXPECT_EQ(t["placed"], 12);
+  EXPECT_EQ(t["end"], "done");
+  const Json shot = ReadJson(dir + "/out/link.json");
+  ASSERT_TRUE(shot.contains("link")) << shot;
+  EXPECT_TRUE(shot["link"]["armed"].get<bool>());
+  EXPECT_FALSE(shot["link"]["estop"].get<bool>());
+  EXPECT_GT(shot["link"]["round_trips"].get<int>(), 100);
+  EXPECT_EQ(ReadJson(dir + "/out/final.json")["phase"], "ended: done");
+}
+
+// The real-arm path on a virtual board: the panel connects, two routes run
+// (frames the twin recorded stand in for the camera), and ESTOP stops the
+// pulses: the board's last STATE says so.
+TEST(Panel, SerialOnAVirtualBoardRunsTwoRoutesAndEstopStopsThePulses) {
+  REQUIRE_PANEL();
+  const CommandResult probe = RunCommand(kMearm + " board --seconds 0.01");
+  if (probe.exit_code == 2 && probe.err.find("not in this build") != std::string::npos) GTEST_SKIP() << probe.err;
+  const std::string dir = Fresh("serial");
+  std::ofstream(dir + "/layout.json")
+      << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
+  ASSERT_EQ(RunCommand(kMearm + " sort --layout " + dir + "/layout.json --record-frames " + dir + "/frames --out " +
+                       dir + "/sim").exit_code, 0);
+  std::ofstream(dir + "/script.txt") << "start: click Connect\n"
+                                        "connected: click Start\n"
+                                        "after route 2: screenshot armed; click ESTOP\n"
+                                        "end: screenshot final\n";
+  const CommandResult r = WithBoard(kMearm, dir + "/uno",
+                                    "ASAN_OPTIONS=detect_leaks=0 timeout 300 xvfb-run -a -s '-screen 0 1600x1000x24' " +
+                                        kPanel + " --script " + dir + "/script.txt --out " + dir + "/out --backend serial "
+                                        "--port " + dir + "/uno --camera " + dir + "/frames");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const Json t = ReadJson(dir + "/out/trial/trial.json");
+  EXPECT_EQ(t["backend"], "serial");
+  EXPECT_EQ(t["end"], "emergency stop");
+  EXPECT_EQ(t["routes"], 2);
+  EXPECT_TRUE(ReadJson(dir + "/out/armed.json")["link"]["armed"].get<bool>());
+  const Json final_shot = ReadJson(dir + "/out/final.json");
+  EXPECT_TRUE(final_shot["link"]["estop"].get<bool>()) << final_shot;
+  EXPECT_FALSE(final_shot["link"]["armed"].get<bool>());
+  const Csv mirror = ReadCsv(dir + "/out/trial/mirror.csv");
+  ASSERT_FALSE(mirror.rows.empty());
+  EXPECT_EQ(static_cast<int>(mirror.Num(mirror.rows.size() - 1, "flags")) & 0x08, 0x08) << "MEARM_FLAG_ESTOP";
 }
 
 }  // namespace

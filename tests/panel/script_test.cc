@@ -61,10 +61,14 @@ TEST(Script, EveryMistakeIsNamedByFileAndLine) {
   EXPECT_EQ(ErrorOf("at sim nan: quit"), "script s.txt:1: at sim 'nan': simulated seconds, 0 or more");
   EXPECT_EQ(ErrorOf("at sim inf: quit"), "script s.txt:1: at sim 'inf': simulated seconds, 0 or more");
   EXPECT_EQ(ErrorOf("at sim -3: quit"), "script s.txt:1: at sim '-3': simulated seconds, 0 or more");
-  EXPECT_EQ(ErrorOf("start:"), "script s.txt:1: no action after ':' (click LABEL, click camera U V, click object "
-                               "COLOR, key space, screenshot NAME, quit)");
-  EXPECT_EQ(ErrorOf("start: dance"), "script s.txt:1: 'dance' is not an action (click LABEL, click camera U V, click "
-                                     "object COLOR, key space, screenshot NAME, quit)");
+  const std::string actions = "(click LABEL, click camera U V, click object COLOR, key space, set jog_deg|jog_cm|servo "
+                              "VALUE, screenshot NAME, quit)";
+  EXPECT_EQ(ErrorOf("start:"), "script s.txt:1: no action after ':' " + actions);
+  EXPECT_EQ(ErrorOf("start: dance"), "script s.txt:1: 'dance' is not an action " + actions);
+  EXPECT_EQ(ErrorOf("start: set jog_deg lots"),
+            "script s.txt:1: set 'jog_deg lots': jog_deg DEG, jog_cm CM (numbers) or servo base|shoulder|elbow|"
+            "gripper_pitch|gripper");
+  EXPECT_EQ(ErrorOf("start: set servo wrist").rfind("script s.txt:1: set 'servo wrist'", 0), 0u);
   EXPECT_EQ(ErrorOf("start: screenshot ../../etc/x"),
             "script s.txt:1: screenshot '../../etc/x': a name of letters, digits, _ and - (the file NAME.png)");
   EXPECT_EQ(ErrorOf("start: click camera -1 5"), "script s.txt:1: click camera '-1 5': a frame pixel U V, from 0");
