@@ -23,6 +23,7 @@ packages=(
   libmujoco-dev libosmesa6-dev                     # sim, sim/render (offscreen GL)
   libmujoco-samples                                # mujoco-simulate, to view models
   libglfw3-dev xvfb xauth libgl1-mesa-dri          # mearm-view (window), tested under Xvfb
+  libimgui-dev                                     # mearm-panel: Dear ImGui (its GLFW + OpenGL3 backends)
   libyaml-cpp-dev                                  # config
   libcli11-dev nlohmann-json3-dev                  # app
   gnuplot-nox                                      # app: montecarlo report plots

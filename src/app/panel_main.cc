@@ -5,6 +5,7 @@
 // (panel/trial_process.h): this process draws, it never computes a trial.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -98,9 +99,10 @@ struct ScriptedInput {
 
 class Panel {
  public:
-  Panel(Options options, std::optional<panel::Script> script)
+  Panel(Options options, std::optional<panel::Script> script, bool own_raster_threads)
       : o_(std::move(options)), trial_(&model_) {
     if (script) player_.emplace(std::move(*script));
+    if (own_raster_threads) trial_.DropFromEnvironment("LP_NUM_THREADS");
     for (int i = 0; i < 3; ++i) backend_index_ = o_.backend == kBackends[i] ? i : backend_index_;
     for (int i = 0; i < 3; ++i) pace_index_ = o_.pace == kPaceValues[i] || o_.pace == kPaces[i] ? i : pace_index_;
   }
@@ -628,6 +630,7 @@ bool Panel::Screenshot(const std::string& name, int fb_w, int fb_h) {
   j["detections"] = dets;
   j["next"] = picked_note_;
   j["phase"] = Phase();
+  j["trial_error"] = trial_.last_error();
   j["notices"] = s_.notices;
   if (s_.link) {
     j["link"] = {{"armed", s_.link->armed}, {"holding", s_.link->holding}, {"detached", s_.link->detached},
@@ -778,6 +781,11 @@ int Main(int argc, char** argv) {
     std::fprintf(stderr, "mearm-panel: --out %s: %s\n", o.out.c_str(), ec.message().c_str());
     return 2;
   }
+  // Mesa's software GL (llvmpipe) rasterizes on every core by default; the
+  // panel takes one, so the trial beside it keeps the rest (a 2-core machine:
+  // 40 frames a second and a trial 17% slower, against 20 and 60% with both).
+  const bool own_raster_threads = std::getenv("LP_NUM_THREADS") == nullptr;
+  if (own_raster_threads) ::setenv("LP_NUM_THREADS", "1", 0);
   if (!glfwInit()) {
     std::fprintf(stderr, "mearm-panel: no display: GLFW cannot start (set DISPLAY, or run under xvfb-run -a -s "
                          "\"-screen 0 1600x1000x24\")\n");
@@ -799,7 +807,7 @@ int Main(int argc, char** argv) {
   ImGui_ImplOpenGL3_Init("#version 130");
   int code = 0;
   {
-    Panel panel(o, std::move(script));
+    Panel panel(o, std::move(script), own_raster_threads);
     code = panel.Run(window);
   }
   ImGui_ImplOpenGL3_Shutdown();

@@ -58,6 +58,10 @@ bool TwinView::Load(const std::vector<unsigned char>& mjb) {
   model_ = m;
   data_ = mj_makeData(m);
   mjv_makeScene(m, &scene_, 4000);
+  // Software GL is bound by the cylinders' triangles: 12 slices (MuJoCo's
+  // default 28) nearly double the frame rate under llvmpipe.
+  m->vis.quality.numslices = 12;
+  m->vis.quality.numstacks = 6;
   mjr_makeContext(m, &context_, mjFONTSCALE_100);
   // Software GL (llvmpipe, Xvfb) spends most of a frame on shadow maps and
   // reflections: the panel shows the arm without them.

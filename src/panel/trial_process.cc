@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 
+extern char** environ;
+
 namespace mearm::panel {
 
 namespace {
@@ -70,6 +72,13 @@ bool TrialProcess::Start(const std::string& mearm, const std::vector<std::string
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<char*> envp;  // built before the fork: the child only calls exec
+  for (char** e = environ; *e; ++e) {
+    bool dropped = false;
+    for (const std::string& name : dropped_env_) dropped |= std::strncmp(*e, (name + "=").c_str(), name.size() + 1) == 0;
+    if (!dropped) envp.push_back(*e);
+  }
+  envp.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
     Line(std::string("cannot start the trial: ") + std::strerror(errno), true);
@@ -87,7 +96,7 @@ bool TrialProcess::Start(const std::string& mearm, const std::vector<std::string
     MoveFd(ev, 3);
     MoveFd(cm, 4);
     ::close_range(5, ~0U, 0);  // nothing else of the window's (its X socket) goes with the trial
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     const char* why = std::strerror(errno);
     const char prefix[] = "mearm-panel: cannot run the trial: ";
     (void)!::write(2, prefix, sizeof prefix - 1);

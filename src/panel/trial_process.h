@@ -30,6 +30,8 @@ class TrialProcess {
   /// Starts `mearm sort <sort_args> --events-fd 3 --commands-fd 4
   /// --start-paused`; false, with the reason in output(), when it cannot.
   bool Start(const std::string& mearm, const std::vector<std::string>& sort_args);
+  /// Environment variables the trial does not inherit (the panel's own GL settings).
+  void DropFromEnvironment(std::string name) { dropped_env_.push_back(std::move(name)); }
   /// One command line (pause, resume, estop, pick X Y, ...); dropped when
   /// no trial runs.
   void Send(const std::string& command);
@@ -51,6 +53,7 @@ class TrialProcess {
   void Line(const std::string& line, bool is_error);
 
   PanelModel* model_;
+  std::vector<std::string> dropped_env_;
   pid_t pid_ = -1;
   int commands_fd_ = -1;
   std::atomic<bool> running_{false};

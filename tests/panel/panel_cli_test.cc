@@ -37,11 +37,22 @@ std::string Fresh(const std::string& name) {
   return dir;
 }
 
+// Runs `command` under Xvfb and returns its own exit code (xvfb-run's may
+// be its own: "problem while cleaning up temporary directory").
+CommandResult UnderXvfb(const std::string& dir, const std::string& command) {
+  std::ofstream(dir + "/xvfb_cmd.sh") << command << "\necho $? > " << dir << "/xvfb_rc\n";
+  std::filesystem::remove(dir + "/xvfb_rc");
+  CommandResult r = RunCommand("ASAN_OPTIONS=detect_leaks=0 timeout 600 xvfb-run -a -s '-screen 0 1600x1000x24' bash " +
+                               dir + "/xvfb_cmd.sh");
+  const std::string rc = ReadFile(dir + "/xvfb_rc");
+  if (!rc.empty()) r.exit_code = std::stoi(rc);
+  return r;
+}
+
 // Plays `script` in the panel (the window under Xvfb); its files go to DIR/out.
 CommandResult Panel(const std::string& dir, const std::string& script, const std::string& options = "") {
   std::ofstream(dir + "/script.txt") << script;
-  return RunCommand("ASAN_OPTIONS=detect_leaks=0 timeout 600 xvfb-run -a -s '-screen 0 1600x1000x24' " + kPanel +
-                    " --script " + dir + "/script.txt --out " + dir + "/out " + options);
+  return UnderXvfb(dir, kPanel + " --script " + dir + "/script.txt --out " + dir + "/out " + options);
 }
 
 Json ReadJson(const std::string& path) { return Json::parse(ReadFile(path)); }
@@ -189,6 +200,71 @@ TEST(Panel, JogsWhilePausedMoveOrAreRefusedWithTheReason) {
   EXPECT_EQ(t["end"], "done");
 }
 
+void ExpectOneLineError(const CommandResult& r, int code, const std::string& has) {
+  EXPECT_EQ(r.exit_code, code) << r.err;
+  EXPECT_EQ(r.ErrLines(), 1) << r.err;
+  EXPECT_NE(r.err.find(has), std::string::npos) << r.err;
+}
+
+TEST(Panel, BadInputIsOneLineAndExit2) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("bad");
+  ExpectOneLineError(RunCommand(kPanel + " --script " + dir + "/none.txt --out " + dir + "/o"), 2,
+                     "mearm-panel: script " + dir + "/none.txt: cannot be read");
+  std::ofstream(dir + "/bad.txt") << "start: click Connect\nafter 3 seconds: quit\n";
+  ExpectOneLineError(RunCommand(kPanel + " --script " + dir + "/bad.txt --out " + dir + "/o"), 2,
+                     "bad.txt:2: 'after 3 seconds' is not a trigger");
+  std::ofstream(dir + "/ok.txt") << "start: quit\n";
+  std::ofstream(dir + "/file") << "x";
+  ExpectOneLineError(RunCommand(kPanel + " --script " + dir + "/ok.txt --out " + dir + "/file"), 2, "--out");
+  ExpectOneLineError(RunCommand(kPanel + " --pace 5 --script " + dir + "/ok.txt"), 2, "--pace");
+  ExpectOneLineError(RunCommand("env -u DISPLAY " + kPanel + " --script " + dir + "/ok.txt --out " + dir + "/o"), 2,
+                     "mearm-panel: no display");
+  // `mearm panel` is the same program.
+  ExpectOneLineError(RunCommand(kMearm + " panel --script " + dir + "/none.txt"), 2, "cannot be read");
+  const CommandResult quits = UnderXvfb(dir, kPanel + " --script " + dir + "/ok.txt --out " + dir + "/o");
+  EXPECT_EQ(quits.exit_code, 0) << quits.err;
+}
+
+// A trial that cannot start (a scene that is not there) is shown in the
+// window with sort's own one line; a script waiting for it fails, naming its step.
+TEST(Panel, ATrialThatCannotStartIsShownNotACrash) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("no_scene");
+  const CommandResult r = Panel(dir, "start: click Connect\nafter 30 frames: screenshot failed\nconnected: quit\n",
+                                "--scene nosuch");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("script.txt:3: 'connected: quit' never came (the trial ended first)"), std::string::npos)
+      << r.err;
+  const Json shot = ReadJson(dir + "/out/failed.json");
+  EXPECT_EQ(shot["phase"], "trial gone (exit 2)");
+  EXPECT_NE(shot["trial_error"].get<std::string>().find("nosuch"), std::string::npos) << shot;
+}
+
+// sort's serving options checked before anything runs.
+TEST(Panel, SortsServingOptionsAreChecked) {
+  const std::string out = " --out " + Fresh("serve_bad") + "/o";
+  ExpectOneLineError(RunCommand(kMearm + " sort --events-fd 1" + out), 2,
+                     "sort: --events-fd 1: not an open descriptor above 2");
+  ExpectOneLineError(RunCommand(kMearm + " sort --events-fd 77" + out), 2, "sort: --events-fd 77");
+  ExpectOneLineError(RunCommand(kMearm + " sort --events-fd 3 --commands-fd 78 3>/dev/null" + out), 2,
+                     "sort: --commands-fd 78: not an open descriptor");
+  ExpectOneLineError(RunCommand(kMearm + " sort --commands-fd 0" + out), 2, "--commands-fd needs --events-fd");
+  ExpectOneLineError(RunCommand(kMearm + " sort --events-fd 3 --start-paused 3>/dev/null" + out), 2,
+                     "--start-paused needs --commands-fd");
+  ExpectOneLineError(RunCommand(kMearm + " sort --pace -1" + out), 2, "sort: --pace");
+  ExpectOneLineError(RunCommand(kMearm + " sort --pace nan" + out), 2, "--pace");
+  // Served to a file, the stream holds the whole trial (its end last), the trial's own files beside.
+  const std::string dir = Fresh("serve_file");
+  std::ofstream(dir + "/one.json") << R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 45}]})";
+  const CommandResult r = RunCommand(kMearm + " sort --layout " + dir + "/one.json --events-fd 3 --out " + dir +
+                                     "/o 3>" + dir + "/events.bin");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string events = ReadFile(dir + "/events.bin");
+  EXPECT_EQ(events.rfind("{\"backend\":\"sim\"", 0), 0u) << events.substr(0, 80);
+  EXPECT_NE(events.find("\"type\":\"end\""), std::string::npos);
+}
+
 // The firmware in simavr over a pty drives the twin (hil): paper12 sorted
 // 12/12, the link's state shown (armed, reset cause, round trips).
 TEST(Panel, HilSortsPaper12AndShowsTheLink) {
@@ -232,10 +308,13 @@ TEST(Panel, SerialOnAVirtualBoardRunsTwoRoutesAndEstopStopsThePulses) {
                                         "connected: click Start\n"
                                         "after route 2: screenshot armed; click ESTOP\n"
                                         "end: screenshot final\n";
-  const CommandResult r = WithBoard(kMearm, dir + "/uno",
-                                    "ASAN_OPTIONS=detect_leaks=0 timeout 300 xvfb-run -a -s '-screen 0 1600x1000x24' " +
-                                        kPanel + " --script " + dir + "/script.txt --out " + dir + "/out --backend serial "
-                                        "--port " + dir + "/uno --camera " + dir + "/frames");
+  std::ofstream(dir + "/panel.sh") << kPanel << " --script " << dir << "/script.txt --out " << dir
+                                    << "/out --backend serial --port " << dir << "/uno --camera " << dir << "/frames\n"
+                                    << "echo $? > " << dir << "/panel_rc\n";
+  CommandResult r = WithBoard(kMearm, dir + "/uno",
+                              "ASAN_OPTIONS=detect_leaks=0 timeout 300 xvfb-run -a -s '-screen 0 1600x1000x24' bash " +
+                                  dir + "/panel.sh");
+  if (!ReadFile(dir + "/panel_rc").empty()) r.exit_code = std::stoi(ReadFile(dir + "/panel_rc"));
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   const Json t = ReadJson(dir + "/out/trial/trial.json");
   EXPECT_EQ(t["backend"], "serial");
