@@ -309,6 +309,11 @@ void Panel::ControlsPane() {
     ImGui::TextWrapped("%s", trial_.last_error().c_str());
     ImGui::PopStyleColor();
   }
+  if (s_.end && !s_.end->error.empty()) {  // a board or camera lost mid-trial: sort's line, with its fix
+    ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.4f, 0.4f, 1.0f));
+    ImGui::TextWrapped("%s", s_.end->error.c_str());
+    ImGui::PopStyleColor();
+  }
   if (!s_.stream_error.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", s_.stream_error.c_str());
   ImGui::Separator();
   const bool live = running && s_.started && !s_.end;
@@ -322,12 +327,13 @@ void Panel::ControlsPane() {
     Command(user_paused_ ? "pause" : "resume");
   }
   ImGui::SameLine();
-  if (Button("Stop")) Command("stop");
+  if (Button("Stop")) Command("stop"), user_paused_ = false;  // a stop goes on to home, paused or not
   ImGui::EndDisabled();
   ImGui::SameLine();
   ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.8f, 0.05f, 0.05f, 1));
   ImGui::PushStyleColor(ImGuiCol_ButtonHovered, ImVec4(1.0f, 0.1f, 0.1f, 1));
-  if (Button("ESTOP", ImVec2(90, 0)) || ImGui::IsKeyPressed(GLFW_KEY_SPACE, false)) Command("estop");
+  const bool space = ImGui::IsKeyPressed(GLFW_KEY_SPACE, false) && !ImGui::GetIO().WantTextInput;  // not while typing
+  if (Button("ESTOP", ImVec2(90, 0)) || space) Command("estop");
   ImGui::PopStyleColor(2);
   ImGui::SameLine();
   ImGui::TextDisabled("(space)");
@@ -416,7 +422,11 @@ void Panel::StatusPane() {
   ImGui::Text("s = (%.2f, %.2f, %.2f) cm   t = %.2f s simulated", s_.s_cm[0], s_.s_cm[1], s_.s_cm[2], s_.sim_s);
   if (s_.live) {
     const panel::LiveRoute& r = *s_.live;
-    ImGui::Text("route %d: object %d (%s), %s, iteration %d", r.route, r.object, r.color.c_str(), r.step.c_str(), r.k);
+    if (r.color.empty()) {  // the move home at the end
+      ImGui::Text("going home, iteration %d", r.k);
+    } else {
+      ImGui::Text("route %d: object %d (%s), %s, iteration %d", r.route, r.object, r.color.c_str(), r.step.c_str(), r.k);
+    }
     ImGui::Text("target (%.2f, %.2f, %.2f) cm, error %.3f cm", r.target_cm[0], r.target_cm[1], r.target_cm[2], r.error_cm);
     const int columns = s_.link ? 4 : 3;
     if (ImGui::BeginTable("joints", columns, ImGuiTableFlags_Borders | ImGuiTableFlags_SizingFixedFit)) {
@@ -732,7 +742,7 @@ void Panel::WriteStats() {
   try {
     io::WriteFileAtomically(o_.out + "/panel.json", j.dump(2) + "\n");
   } catch (const io::WriteError& e) {
-    std::fprintf(stderr, "mearm-panel: %s\n", e.what());
+    if (exit_code_ == 0) std::fprintf(stderr, "mearm-panel: %s\n", e.what());  // one line: the first failure's
     exit_code_ = exit_code_ ? exit_code_ : 1;
   }
 }

@@ -1360,6 +1360,55 @@ add("view-ok-layout", "ok", ["mearm-view", "--layout", "one.json", "--camera", "
 add("view-no-display", "env", ["mearm-view", "--frames", "1"], "error|fail", any=["display"], xvfb=False,
     note="no xvfb and no DISPLAY: one line saying so")
 
+# ======================================================================= mearm-panel (under xvfb-run)
+PANEL_OK = "start: click Connect\nconnected: click Start\nend: screenshot s\n"
+add("panel-script-missing", "file-missing", ["mearm-panel", "--script", "none.txt", "--out", "o"], "error",
+    token=["none.txt", "cannot be read"])
+add("panel-script-dir", "file-dir", ["mearm-panel", "--script", "sdir", "--out", "o"], "error", token="sdir",
+    setup=[("mkdir", "sdir")])
+add("panel-script-binary", "file-binary", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error", token="s.txt",
+    setup=[("write", "s.txt", b"start: quit\n\x00\xff\xfe")])
+add("panel-script-huge", "file-huge", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error",
+    token=["s.txt", "1 MiB"], setup=[("write", "s.txt", "start: quit\n" * 100000)])
+add("panel-script-wall-time", "script", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error",
+    token=["s.txt:1", "not a trigger"], setup=[("write", "s.txt", "after 2 seconds: quit\n")])
+add("panel-script-route-nan", "script", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error",
+    token=["s.txt:1", "after route"], setup=[("write", "s.txt", "after route nan: quit\n")])
+add("panel-script-shot-traversal", "script", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error",
+    token=["s.txt:1", "screenshot"], setup=[("write", "s.txt", "start: screenshot ../../x\n")])
+add("panel-script-empty", "file-empty", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error",
+    token=["s.txt", "no steps"], setup=[("write", "s.txt", "")])
+add("panel-out-file", "out-path", ["mearm-panel", "--script", "s.txt", "--out", "f"], "error", token="--out",
+    setup=[("write", "s.txt", PANEL_OK), ("write", "f", "x")], preserve=["f"])
+add("panel-out-foreign", "out-path", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error", token="--out",
+    setup=[("write", "s.txt", PANEL_OK), ("mkdir", "o"), ("write", "o/mine.txt", "keep")], preserve=["o/mine.txt"])
+for label, v in (("neg", "-1"), ("nan", "nan"), ("five", "5")):
+    add("panel-pace-" + label, "cli-number", ["mearm-panel", "--pace", v, "--script", "s.txt", "--out", "o"], "error",
+        token="--pace", setup=[("write", "s.txt", PANEL_OK)])
+add("panel-max-frames-0", "cli-number", ["mearm-panel", "--max-frames", "0", "--script", "s.txt", "--out", "o"], "error",
+    token="--max-frames", setup=[("write", "s.txt", PANEL_OK)])
+add("panel-backend-bogus", "cli-string", ["mearm-panel", "--backend", "uno", "--script", "s.txt", "--out", "o"], "error",
+    token="--backend", setup=[("write", "s.txt", PANEL_OK)])
+add("panel-no-display", "env", ["mearm-panel", "--script", "s.txt", "--out", "o"], "error", any=["display"], xvfb=False,
+    setup=[("write", "s.txt", PANEL_OK)], note="no xvfb and no DISPLAY: one line saying so")
+add("panel-scene-missing", "file-missing", ["mearm-panel", "--scene", "nothere.xml", "--script", "s.txt", "--out", "o"],
+    "fail", token=["s.txt:2", "never came"], setup=[("write", "s.txt", PANEL_OK)], timeout=60,
+    note="the trial's own error is shown in the window; the script waiting for it fails naming its step")
+add("panel-ok", "ok", ["mearm-panel", "--layout", "one.json", "--script", "s.txt", "--out", "o"], "ok",
+    setup=[("write", "one.json", ONE_JSON), ("write", "s.txt", PANEL_OK)], timeout=120,
+    checks=[("valid", "o/s.png", "png"), ("valid", "o/trial/trial.json", "json")])
+add("panel-out-full-disk", "disk-full", ["mearm-panel", "--layout", "one.json", "--script", "s.txt", "--out", "full/o"],
+    "error|fail", any=["full/o", "screenshot", "never came"],
+    setup=[("write", "one.json", ONE_JSON), ("write", "s.txt", "start: screenshot s\n"), ("tmpfs", "full", {"size": "64k"})],
+    checks=[("absent_or_valid", "full/o/s.png", "png")], timeout=60)
+add("panel-via-mearm", "cli-parse", ["mearm", "panel", "--script", "none.txt"], "error", token="cannot be read")
+# sort serving a front end: its descriptors and pace checked before anything runs
+for label, argv in (("events-stdout", ["--events-fd", "1"]), ("events-closed", ["--events-fd", "77"]),
+                    ("commands-alone", ["--commands-fd", "0"]), ("pace-inf", ["--pace", "inf"]),
+                    ("pace-neg", ["--pace", "-3"])):
+    add("sort-serve-" + label, "cli-number", ["mearm", "sort", "--out", "o"] + argv, "error",
+        any=["--events-fd", "--commands-fd", "--pace"])
+
 # ======================================================================= fixtures
 # Built once per run by the binary under test, in their own folders; cases copy from them.
 FIXTURES = {

@@ -320,12 +320,14 @@ class Ctx:
         a = [self.subst(x, case_dir) for x in argv]
         if a[0] == "mearm":
             return [self.args.mearm] + a[1:]
-        if a[0] == "mearm-view":
+        if a[0] in ("mearm-view", "mearm-panel"):
+            exe = self.args.mearm_view if a[0] == "mearm-view" else os.path.join(os.path.dirname(self.args.mearm),
+                                                                                 "mearm-panel")
             if case.get("xvfb", True) and self.xvfb:
                 # Leak checks off for the viewer, as tests/app/cli_test.cc has them: Mesa's llvmpipe keeps
                 # allocations from its JIT-compiled code until exit, where LeakSanitizer cannot attribute them.
-                return ["env", "ASAN_OPTIONS=detect_leaks=0", self.xvfb, "-a", "-n", str(n), self.args.mearm_view] + a[1:]
-            return ["env", "ASAN_OPTIONS=detect_leaks=0", self.args.mearm_view] + a[1:]
+                return ["env", "ASAN_OPTIONS=detect_leaks=0", self.xvfb, "-a", "-n", str(n), exe] + a[1:]
+            return ["env", "ASAN_OPTIONS=detect_leaks=0", exe] + a[1:]
         return a
 
     def env(self, case_dir):
