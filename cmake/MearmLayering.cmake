@@ -40,7 +40,7 @@ function(mearm_forbid_links)
 endfunction()
 
 # kinematics, stats, protocol: neither MuJoCo nor OpenCV; vision: no MuJoCo;
-# config: no MuJoCo, no serial code.
+# config: no MuJoCo, no serial code; stream, panel and mearm-panel: no OSMesa.
 function(mearm_check_layering)
   set(mujoco "mujoco" "mearm_sim$" "mearm::sim$" "sim_render")
   set(opencv "opencv" "mearm_vision" "mearm::vision")
@@ -51,4 +51,13 @@ function(mearm_check_layering)
   endforeach()
   mearm_forbid_links(TARGET mearm_vision FORBIDDEN ${mujoco})
   mearm_forbid_links(TARGET mearm_config FORBIDDEN ${mujoco} "mearm_serial" "mearm::serial" "mearm_hil")
+  # stream and panel: no GL, no MuJoCo, no trial (the panel's window must never load OSMesa).
+  foreach(lib stream panel)
+    if(TARGET mearm_${lib})
+      mearm_forbid_links(TARGET mearm_${lib} FORBIDDEN ${mujoco} ${opencv} "OSMesa" "mearm_trial" "mearm::trial")
+    endif()
+  endforeach()
+  if(TARGET mearm-panel)
+    mearm_forbid_links(TARGET mearm-panel FORBIDDEN "OSMesa" "sim_render" "mearm_trial" "mearm::trial")
+  endif()
 endfunction()

@@ -2,7 +2,7 @@
 # The layering of the README's Layout section, in the sources: nothing below
 # the app includes the app's headers; kinematics, stats and protocol include
 # neither MuJoCo nor OpenCV; vision includes no MuJoCo; config no MuJoCo and
-# no serial code. Prints each offending line; exit 1 if there is one.
+# no serial code; stream and panel no GL, MuJoCo or trial code. Prints each offending line; exit 1 if there is one.
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bad=0
@@ -20,4 +20,5 @@ check "$below_app" '#include "app/' "only the app includes the app"
 check "src/kinematics src/stats src/protocol" '#include [<"](mujoco|opencv2)/' "kinematics, stats and protocol use neither MuJoCo nor OpenCV"
 check "src/vision" '#include [<"](mujoco/|sim/)' "vision uses no MuJoCo"
 check "src/config" '#include [<"](mujoco/|sim/|serial/|hil/)' "config uses no MuJoCo and no serial code"
+check "src/stream src/panel" '#include [<"](mujoco/|GL/|GLFW/|opencv2/|sim/|trial/|control/)' "stream and panel use no GL, MuJoCo or trial code (the panel's window loads no OSMesa)"
 exit $bad

@@ -523,6 +523,7 @@ panel::ScriptWorld Panel::World() const {
   w.trial_paused = s_.paused;
   w.ended = s_.end.has_value() || (connected_once_ && !trial_.running());
   w.sim_s = s_.sim_s;
+  w.notices = s_.notice_count;
   w.held = s_.held;
   return w;
 }

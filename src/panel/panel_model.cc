@@ -186,6 +186,7 @@ void PanelModel::ApplyLocked(const stream::Message& m) {
     KeepLast(&s.skips, 50);
   } else if (type == "notice") {
     s.notices.push_back(h.at("text").get<std::string>());
+    ++s.notice_count;
     KeepLast(&s.notices, 50);
   } else if (type == "link") {
     LinkView l;

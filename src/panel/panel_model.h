@@ -85,7 +85,8 @@ struct PanelState {
   std::vector<std::vector<float>> error_series;
   std::vector<Vec3> path_s_cm;  ///< `s` at each iteration of the live route (the physics' where known)
   std::vector<RouteRow> routes;
-  std::vector<std::string> skips, notices;  ///< the latest last
+  std::vector<std::string> skips, notices;  ///< the latest last (the last 50)
+  int notice_count = 0;                     ///< every notice so far
   std::optional<LinkView> link;
   bool paused = false;
   std::vector<std::string> held;  ///< breakpoints reached, in order

@@ -13,7 +13,7 @@ namespace mearm::panel {
 
 namespace {
 
-constexpr const char* kTriggers = "start, connected, after route N, at sim T, after N frames, end";
+constexpr const char* kTriggers = "start, connected, after route N, at sim T, after N frames, after notice N, end";
 constexpr const char* kActions =
     "click LABEL, click camera U V, click object COLOR, key space, set jog_deg|jog_cm|servo VALUE, screenshot NAME, "
     "quit";
@@ -56,6 +56,12 @@ Trigger ParseTrigger(const std::string& text, const Where& at) {
     const std::optional<int> n = Count(w[2], 1, 100000);
     if (!n) at.Fail("after route '" + w[2] + "': a route number from 1");
     t.kind = K::kAfterRoute, t.count = *n;
+    return t;
+  }
+  if (w.size() == 3 && w[0] == "after" && w[1] == "notice") {
+    const std::optional<int> n = Count(w[2], 1, 1000000);
+    if (!n) at.Fail("after notice '" + w[2] + "': a notice number from 1");
+    t.kind = K::kAfterNotice, t.count = *n;
     return t;
   }
   if (w.size() == 3 && w[0] == "after" && w[2] == "frames") {
@@ -203,6 +209,7 @@ bool ScriptPlayer::Holds(const Trigger& t, const ScriptWorld& w) const {
     case K::kStart: return w.frame >= 2;  // the widgets have been laid out once
     case K::kConnected: return w.connected;
     case K::kAfterFrames: return w.frame >= last_fired_frame_ + t.count;
+    case K::kAfterNotice: return w.notices >= t.count;
     case K::kEnd: return w.ended;
     case K::kAfterRoute:
     case K::kAtSim: return HeldAt(t, w.held) && (w.trial_paused || w.ended);
@@ -219,6 +226,7 @@ const Step* ScriptPlayer::Due(const ScriptWorld& world) {
 bool ScriptPlayer::Stuck(const ScriptWorld& world) const {
   if (done() || !world.ended) return false;
   const Trigger& t = script_.steps[next_].trigger;
+  if (t.kind == Trigger::Kind::kAfterNotice) return world.notices < t.count;
   return t.kind == Trigger::Kind::kConnected ? !world.connected : t.holds_trial() && !HeldAt(t, world.held);
 }
 

@@ -14,7 +14,8 @@
 ///
 /// Triggers: start | connected | after route N (route N has ended) |
 /// at sim T (simulated seconds) | after N frames (UI frames since the last
-/// step played) | end (the trial is over). "after route" and "at sim" hold the
+/// step played) | after notice N (the trial's Nth notice: a jog done or
+/// refused, a chosen object) | end (the trial is over). "after route" and "at sim" hold the
 /// trial there (a breakpoint in it) until the step has played; the trial
 /// goes on afterwards unless the step clicked Pause.
 /// Actions: click LABEL (a button as labelled) | click camera U V (a frame
@@ -36,9 +37,9 @@ class ScriptError : public std::invalid_argument {
 };
 
 struct Trigger {
-  enum class Kind { kStart, kConnected, kAfterRoute, kAtSim, kAfterFrames, kEnd };
+  enum class Kind { kStart, kConnected, kAfterRoute, kAtSim, kAfterFrames, kAfterNotice, kEnd };
   Kind kind = Kind::kStart;
-  int count = 0;       ///< kAfterRoute: the route; kAfterFrames: the frames
+  int count = 0;       ///< kAfterRoute: the route; kAfterFrames: the frames; kAfterNotice: the notices
   double sim_s = 0.0;  ///< kAtSim
   bool holds_trial() const { return kind == Kind::kAfterRoute || kind == Kind::kAtSim; }
 };
@@ -78,6 +79,7 @@ struct ScriptWorld {
   bool trial_paused = false;      ///< the trial says it holds
   bool ended = false;             ///< the trial's end event has come, or its process is gone
   double sim_s = 0.0;
+  int notices = 0;                ///< the trial's notices so far
   std::vector<std::string> held;  ///< breakpoints the trial reached ("route 3", "sim 12.000000")
 };
 

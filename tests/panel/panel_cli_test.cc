@@ -182,9 +182,9 @@ TEST(Panel, JogsWhilePausedMoveOrAreRefusedWithTheReason) {
                                 "start: click Connect\n"
                                 "connected: click Start\n"
                                 "after route 2: click Pause; set servo base; set jog_deg 5; click joint +\n"
-                                "after 20 frames: set jog_deg 400; click joint +\n"
-                                "after 20 frames: set jog_cm 1; click s z+\n"
-                                "after 20 frames: screenshot jogged; click Resume\n"
+                                "after notice 1: set jog_deg 400; click joint +\n"
+                                "after notice 2: set jog_cm 1; click s z+\n"
+                                "after notice 3: screenshot jogged; click Resume\n"
                                 "end: screenshot final\n",
                                 "--layout " + dir + "/layout.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -231,7 +231,7 @@ TEST(Panel, BadInputIsOneLineAndExit2) {
 TEST(Panel, ATrialThatCannotStartIsShownNotACrash) {
   REQUIRE_PANEL();
   const std::string dir = Fresh("no_scene");
-  const CommandResult r = Panel(dir, "start: click Connect\nafter 30 frames: screenshot failed\nconnected: quit\n",
+  const CommandResult r = Panel(dir, "start: click Connect\nend: screenshot failed\nconnected: quit\n",
                                 "--scene nosuch");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("script.txt:3: 'connected: quit' never came (the trial ended first)"), std::string::npos)

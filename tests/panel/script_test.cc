@@ -54,7 +54,8 @@ TEST(Script, EveryMistakeIsNamedByFileAndLine) {
   EXPECT_EQ(ErrorOf("\n\nclick Start\n"), "script s.txt:3: 'click Start' has no ':' (TRIGGER: ACTION; ACTION)");
   EXPECT_EQ(ErrorOf("after 2 seconds: click Start"),
             "script s.txt:1: 'after 2 seconds' is not a trigger (start, connected, after route N, at sim T, after N "
-            "frames, end; never wall time)");
+            "frames, after notice N, end; never wall time)");
+  EXPECT_EQ(ErrorOf("after notice 0: quit"), "script s.txt:1: after notice '0': a notice number from 1");
   EXPECT_EQ(ErrorOf("after route 0: quit"), "script s.txt:1: after route '0': a route number from 1");
   EXPECT_EQ(ErrorOf("after route 2.5: quit"), "script s.txt:1: after route '2.5': a route number from 1");
   EXPECT_EQ(ErrorOf("after -1 frames: quit"), "script s.txt:1: after '-1' frames: a whole number of UI frames from 0");
@@ -123,6 +124,18 @@ TEST(ScriptPlayer, AStepTheEndedTrialCanNoLongerReachIsStuck) {
   w.ended = true;
   EXPECT_TRUE(p.Stuck(w));
   EXPECT_EQ(p.waiting()->line, 2);
+}
+
+TEST(ScriptPlayer, NoticeTriggersCountTheTrialsNotices) {
+  ScriptPlayer p(ParseScript("after notice 2: quit\n", "s.txt"));
+  ScriptWorld w;
+  w.notices = 1;
+  EXPECT_EQ(p.Due(w), nullptr);
+  w.ended = true;
+  EXPECT_TRUE(p.Stuck(w));
+  w.notices = 2;
+  EXPECT_FALSE(p.Stuck(w));
+  EXPECT_NE(p.Due(w), nullptr);
 }
 
 TEST(ScriptPlayer, SimTimeTriggersMatchTheBreakpointTheTrialReached) {
