@@ -793,10 +793,10 @@ int Main(int argc, char** argv) {
     return 2;
   }
   // Mesa's software GL (llvmpipe) rasterizes on every core by default; the
-  // panel takes one, so the trial beside it keeps the rest (a 2-core machine:
-  // 40 frames a second and a trial 17% slower, against 20 and 60% with both).
+  // panel's rasterizes in its drawing thread, so the trial beside it keeps
+  // the other cores (README, Benchmarks: the control panel).
   const bool own_raster_threads = std::getenv("LP_NUM_THREADS") == nullptr;
-  if (own_raster_threads) ::setenv("LP_NUM_THREADS", "1", 0);
+  if (own_raster_threads) ::setenv("LP_NUM_THREADS", "0", 0);
   if (!glfwInit()) {
     std::fprintf(stderr, "mearm-panel: no display: GLFW cannot start (set DISPLAY, or run under xvfb-run -a -s "
                          "\"-screen 0 1600x1000x24\")\n");
