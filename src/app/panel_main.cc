@@ -767,7 +767,12 @@ int Main(int argc, char** argv) {
   app.add_option("--script", o.script, "Play this script of clicks and keys (panel/script.h), then exit");
   app.add_option("--max-frames", o.max_frames, "With --script: fail after this many UI frames (default 200000)")
       ->check(CLI::Range(1, 100000000));
-  app.add_option("--fps-cap", o.fps_cap, "The UI's frame-rate cap (default 60)")->check(CLI::Range(1.0, 1000.0));
+  app.add_option("--fps-cap", o.fps_cap, "The UI's frame-rate cap, 1 to 1000 (default 60)")
+      ->check([](const std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        return end && *end == '\0' && std::isfinite(x) && x >= 1.0 && x <= 1000.0 ? "" : "'" + v + "': frames a second, 1 to 1000";
+      });
   app.add_option("--mearm", o.mearm, "The mearm program that runs the trial (default: the one beside mearm-panel)");
   try {
     app.parse(argc, argv);

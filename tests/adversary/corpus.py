@@ -1385,6 +1385,9 @@ add("panel-out-foreign", "out-path", ["mearm-panel", "--script", "s.txt", "--out
 for label, v in (("neg", "-1"), ("nan", "nan"), ("five", "5")):
     add("panel-pace-" + label, "cli-number", ["mearm-panel", "--pace", v, "--script", "s.txt", "--out", "o"], "error",
         token="--pace", setup=[("write", "s.txt", PANEL_OK)])
+for label, v in (("nan", "nan"), ("inf", "inf"), ("zero", "0")):
+    add("panel-fps-cap-" + label, "cli-number", ["mearm-panel", "--fps-cap", v, "--script", "s.txt", "--out", "o"],
+        "error", token="--fps-cap", setup=[("write", "s.txt", PANEL_OK)])
 add("panel-max-frames-0", "cli-number", ["mearm-panel", "--max-frames", "0", "--script", "s.txt", "--out", "o"], "error",
     token="--max-frames", setup=[("write", "s.txt", PANEL_OK)])
 add("panel-backend-bogus", "cli-string", ["mearm-panel", "--backend", "uno", "--script", "s.txt", "--out", "o"], "error",
