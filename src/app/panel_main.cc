@@ -186,6 +186,9 @@ void Panel::Connect() {
   if (!o_.calibration.empty()) args.insert(args.end(), {"--calibration", o_.calibration});
   trial_.Close();  // an earlier trial's threads are done before its state goes
   model_.Reset();
+  s_ = model_.State();  // this frame's copy too: nothing of the last trial is seen after Connect
+  model_version_ = 0;  // the next trial's model and frames are new whatever their numbers
+  frame_.Reset();
   connected_once_ = true;
   breakpoints_sent_ = started_ = user_paused_ = false;
   trial_.Start(o_.mearm, args);

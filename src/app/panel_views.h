@@ -64,6 +64,8 @@ class FrameTexture {
   unsigned int id() const { return texture_; }
   int version() const { return version_; }
   bool empty() const { return version_ == 0; }
+  /// Shows nothing until the next Update.
+  void Reset() { version_ = 0; }
 
  private:
   unsigned int texture_ = 0;

@@ -52,7 +52,7 @@ CommandResult UnderXvfb(const std::string& dir, const std::string& command) {
 // Plays `script` in the panel (the window under Xvfb); its files go to DIR/out.
 CommandResult Panel(const std::string& dir, const std::string& script, const std::string& options = "") {
   std::ofstream(dir + "/script.txt") << script;
-  return UnderXvfb(dir, kPanel + " --script " + dir + "/script.txt --out " + dir + "/out " + options);
+  return UnderXvfb(dir, kPanel + " --max-frames 10000 --script " + dir + "/script.txt --out " + dir + "/out " + options);
 }
 
 Json ReadJson(const std::string& path) { return Json::parse(ReadFile(path)); }
@@ -200,6 +200,27 @@ TEST(Panel, JogsWhilePausedMoveOrAreRefusedWithTheReason) {
   EXPECT_EQ(t["end"], "done");
 }
 
+// Connect again after a trial: a fresh trial, its own model, frames and routes.
+TEST(Panel, ASecondConnectRunsAFreshTrial) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("again");
+  std::ofstream(dir + "/layout.json") << R"({"objects": [{"color": "green", "x_cm": 2, "y_cm": 47}]})";
+  const CommandResult r = Panel(dir,
+                                "start: click Connect\nconnected: click Start\nend: screenshot first\n"
+                                "after 1 frames: click Connect\nconnected: click Start\nend: screenshot second\n",
+                                "--layout " + dir + "/layout.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json first = ReadJson(dir + "/out/first.json"), second = ReadJson(dir + "/out/second.json");
+  EXPECT_EQ(first["routes"], 2);
+  EXPECT_EQ(second["routes"], 2);
+  EXPECT_EQ(second["frame"], 2);  // the second trial's frames, counted afresh
+  EXPECT_EQ(second["phase"], "ended: done");
+  const cv::Mat img = cv::imread(dir + "/out/second.png");
+  cv::Scalar mean, std_twin;
+  cv::meanStdDev(img(cv::Rect(0, 30, 700, 480)), mean, std_twin);
+  EXPECT_GT(std_twin[0] + std_twin[1] + std_twin[2], 30.0);  // the twin drawn again
+}
+
 void ExpectOneLineError(const CommandResult& r, int code, const std::string& has) {
   EXPECT_EQ(r.exit_code, code) << r.err;
   EXPECT_EQ(r.ErrLines(), 1) << r.err;
@@ -308,7 +329,7 @@ TEST(Panel, SerialOnAVirtualBoardRunsTwoRoutesAndEstopStopsThePulses) {
                                         "connected: click Start\n"
                                         "after route 2: screenshot armed; click ESTOP\n"
                                         "end: screenshot final\n";
-  std::ofstream(dir + "/panel.sh") << kPanel << " --script " << dir << "/script.txt --out " << dir
+  std::ofstream(dir + "/panel.sh") << kPanel << " --max-frames 10000 --script " << dir << "/script.txt --out " << dir
                                     << "/out --backend serial --port " << dir << "/uno --camera " << dir << "/frames\n"
                                     << "echo $? > " << dir << "/panel_rc\n";
   CommandResult r = WithBoard(kMearm, dir + "/uno",
