@@ -474,7 +474,10 @@ void Panel::RoutesPane() {
     objects += t.placed;
   }
   ImGui::Text("placed %d; picked/placed by colour: %s", objects, totals.c_str());
-  if (s_.end) {
+  if (s_.end && s_.backend == "serial") {  // no physics: the routes and what the camera confirmed
+    ImGui::Text("%s: %d routes (%d skipped), %.1f s", s_.end->end.c_str(), s_.end->routes, s_.end->skipped,
+                s_.end->wall_s);
+  } else if (s_.end) {
     ImGui::Text("%s: picked %d, placed %d of %d (%d skipped), %.1f s simulated", s_.end->end.c_str(), s_.end->picked,
                 s_.end->placed, s_.end->objects, s_.end->skipped, s_.end->sim_s);
   }
@@ -645,6 +648,7 @@ bool Panel::Screenshot(const std::string& name, int fb_w, int fb_h) {
   j["next"] = picked_note_;
   j["phase"] = Phase();
   j["trial_error"] = trial_.last_error();
+  if (s_.end) j["trial_end_error"] = s_.end->error;  // what the window shows in red
   j["notices"] = s_.notices;
   if (s_.link) {
     j["link"] = {{"armed", s_.link->armed}, {"holding", s_.link->holding}, {"detached", s_.link->detached},

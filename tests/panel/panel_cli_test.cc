@@ -200,6 +200,18 @@ TEST(Panel, JogsWhilePausedMoveOrAreRefusedWithTheReason) {
   EXPECT_EQ(t["end"], "done");
 }
 
+// Closing the window while a trial runs stops it with an ESTOP, its files written.
+TEST(Panel, ClosingTheWindowMidTrialStopsTheTrialWithAnEstop) {
+  REQUIRE_PANEL();
+  const std::string dir = Fresh("close");
+  const CommandResult r = Panel(dir, "start: click Connect\nconnected: click Start\nafter route 1: quit\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json t = ReadJson(dir + "/out/trial/trial.json");
+  EXPECT_EQ(t["end"], "emergency stop");
+  EXPECT_EQ(t["routes"], 1);
+  EXPECT_EQ(ReadJson(dir + "/out/panel.json")["trial_exit"], 1);
+}
+
 // Connect again after a trial: a fresh trial, its own model, frames and routes.
 TEST(Panel, ASecondConnectRunsAFreshTrial) {
   REQUIRE_PANEL();
@@ -348,6 +360,40 @@ TEST(Panel, SerialOnAVirtualBoardRunsTwoRoutesAndEstopStopsThePulses) {
   const Csv mirror = ReadCsv(dir + "/out/trial/mirror.csv");
   ASSERT_FALSE(mirror.rows.empty());
   EXPECT_EQ(static_cast<int>(mirror.Num(mirror.rows.size() - 1, "flags")) & 0x08, 0x08) << "MEARM_FLAG_ESTOP";
+}
+
+// The board unplugged mid-trial (its process killed once route 1 has ended):
+// the window shows sort's line with the fix, the routes so far are kept, no crash.
+TEST(Panel, ABoardLostMidTrialIsShownWithTheFix) {
+  REQUIRE_PANEL();
+  const CommandResult probe = RunCommand(kMearm + " board --seconds 0.01");
+  if (probe.exit_code == 2 && probe.err.find("not in this build") != std::string::npos) GTEST_SKIP() << probe.err;
+  const std::string dir = Fresh("lost_board");
+  std::ofstream(dir + "/layout.json")
+      << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
+  ASSERT_EQ(RunCommand(kMearm + " sort --layout " + dir + "/layout.json --record-frames " + dir + "/frames --out " +
+                       dir + "/sim").exit_code, 0);
+  std::ofstream(dir + "/script.txt") << "start: click Connect\n"
+                                        "connected: click Start\n"
+                                        "after route 1: screenshot r1\n"
+                                        "end: screenshot lost\n";
+  // The panel in the background; the board killed as route 1's screenshot appears.
+  const std::string panel = "ASAN_OPTIONS=detect_leaks=0 timeout 300 xvfb-run -a -s '-screen 0 1600x1000x24' " + kPanel +
+                            " --max-frames 10000 --script " + dir + "/script.txt --out " + dir + "/out --backend serial --port " +
+                            dir + "/uno --camera " + dir + "/frames";
+  const CommandResult r = RunBash(dir, StartBoard(kMearm, dir, dir + "/uno") + panel + " & P=$!\n" +
+                                           "for i in $(seq 3000); do [ -e " + dir + "/out/r1.json ] && break; sleep 0.1; done\n"
+                                           "kill $B; wait $B; wait $P; exit 0\n");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json shot = ReadJson(dir + "/out/lost.json");
+  EXPECT_EQ(shot["phase"], "ended: failed") << shot;
+  const Json t = ReadJson(dir + "/out/trial/trial.json");
+  EXPECT_EQ(t["end"], "failed");
+  ASSERT_TRUE(t["error"].is_string()) << t;
+  EXPECT_FALSE(t["error"].get<std::string>().empty());
+  EXPECT_GE(ReadCsv(dir + "/out/trial/routes.csv").rows.size(), 1u);
+  EXPECT_TRUE(shot.contains("trial_end_error")) << shot;
+  EXPECT_EQ(shot["trial_end_error"], t["error"]);
 }
 
 }  // namespace
