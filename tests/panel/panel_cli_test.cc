@@ -325,18 +325,33 @@ TEST(Panel, HilSortsPaper12AndShowsTheLink) {
   EXPECT_EQ(ReadJson(dir + "/out/final.json")["phase"], "ended: done");
 }
 
+// The virtual board needs the firmware and simavr (an optional feature).
+#define REQUIRE_BOARD()                                                                                   \
+  do {                                                                                                    \
+    REQUIRE_PANEL();                                                                                      \
+    const CommandResult probe = RunCommand(kMearm + " board --seconds 0.01");                             \
+    if (probe.exit_code == 2 && probe.err.find("not in this build") != std::string::npos) {             \
+      GTEST_SKIP() << probe.err;                                                                          \
+    }                                                                                                     \
+  } while (false)
+
+// A fresh folder DIR with DIR/frames: the frames the twin's controller saw
+// sorting a red and a blue object (they stand in for the real camera).
+std::string WithRecordedFrames(const std::string& name) {
+  const std::string dir = Fresh(name);
+  std::ofstream(dir + "/layout.json")
+      << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
+  EXPECT_EQ(RunCommand(kMearm + " sort --layout " + dir + "/layout.json --record-frames " + dir + "/frames --out " +
+                       dir + "/sim").exit_code, 0);
+  return dir;
+}
+
 // The real-arm path on a virtual board: the panel connects, two routes run
 // (frames the twin recorded stand in for the camera), and ESTOP stops the
 // pulses: the board's last STATE says so.
 TEST(Panel, SerialOnAVirtualBoardRunsTwoRoutesAndEstopStopsThePulses) {
-  REQUIRE_PANEL();
-  const CommandResult probe = RunCommand(kMearm + " board --seconds 0.01");
-  if (probe.exit_code == 2 && probe.err.find("not in this build") != std::string::npos) GTEST_SKIP() << probe.err;
-  const std::string dir = Fresh("serial");
-  std::ofstream(dir + "/layout.json")
-      << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
-  ASSERT_EQ(RunCommand(kMearm + " sort --layout " + dir + "/layout.json --record-frames " + dir + "/frames --out " +
-                       dir + "/sim").exit_code, 0);
+  REQUIRE_BOARD();
+  const std::string dir = WithRecordedFrames("serial");
   std::ofstream(dir + "/script.txt") << "start: click Connect\n"
                                         "connected: click Start\n"
                                         "after route 2: screenshot armed; click ESTOP\n"
@@ -365,14 +380,8 @@ TEST(Panel, SerialOnAVirtualBoardRunsTwoRoutesAndEstopStopsThePulses) {
 // The board unplugged mid-trial (its process killed once route 1 has ended):
 // the window shows sort's line with the fix, the routes so far are kept, no crash.
 TEST(Panel, ABoardLostMidTrialIsShownWithTheFix) {
-  REQUIRE_PANEL();
-  const CommandResult probe = RunCommand(kMearm + " board --seconds 0.01");
-  if (probe.exit_code == 2 && probe.err.find("not in this build") != std::string::npos) GTEST_SKIP() << probe.err;
-  const std::string dir = Fresh("lost_board");
-  std::ofstream(dir + "/layout.json")
-      << R"({"objects": [{"color": "red", "x_cm": -4, "y_cm": 45}, {"color": "blue", "x_cm": 5, "y_cm": 50}]})";
-  ASSERT_EQ(RunCommand(kMearm + " sort --layout " + dir + "/layout.json --record-frames " + dir + "/frames --out " +
-                       dir + "/sim").exit_code, 0);
+  REQUIRE_BOARD();
+  const std::string dir = WithRecordedFrames("lost_board");
   std::ofstream(dir + "/script.txt") << "start: click Connect\n"
                                         "connected: click Start\n"
                                         "after route 1: screenshot r1\n"
