@@ -563,8 +563,8 @@ void Panel::PlayAction(const panel::Action& a) {
       return;
     case K::kKeySpace: input_.Space(); return;
     case K::kSet:
-      if (a.text == "jog_deg") jog_deg_ = std::stof(a.value);
-      if (a.text == "jog_cm") jog_cm_ = std::stof(a.value);
+      if (a.text == "jog_deg") jog_deg_ = static_cast<float>(std::strtod(a.value.c_str(), nullptr));
+      if (a.text == "jog_cm") jog_cm_ = static_cast<float>(std::strtod(a.value.c_str(), nullptr));
       for (int i = 0; i < 5 && a.text == "servo"; ++i) jog_servo_ = a.value == kServoNames[i] ? i : jog_servo_;
       return;
     case K::kScreenshot: pending_shots_.push_back(a.text); return;

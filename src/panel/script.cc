@@ -112,9 +112,10 @@ Action ParseAction(const std::string& text, const Where& at) {
   if (w.size() == 3 && w[0] == "set") {
     static const char* const kServos[] = {"base", "shoulder", "elbow", "gripper_pitch", "gripper"};
     const bool servo = w[1] == "servo" && std::find(std::begin(kServos), std::end(kServos), w[2]) != std::end(kServos);
-    const bool number = (w[1] == "jog_deg" || w[1] == "jog_cm") && Number(w[2]);
+    const std::optional<double> v = Number(w[2]);  // a float the jog field can hold: within ±1000
+    const bool number = (w[1] == "jog_deg" || w[1] == "jog_cm") && v && std::abs(*v) <= 1000.0;
     if (!servo && !number) {
-      at.Fail("set '" + w[1] + " " + w[2] + "': jog_deg DEG, jog_cm CM (numbers) or servo base|shoulder|elbow|"
+      at.Fail("set '" + w[1] + " " + w[2] + "': jog_deg DEG, jog_cm CM (numbers within +-1000) or servo base|shoulder|elbow|"
               "gripper_pitch|gripper");
     }
     a.kind = K::kSet, a.text = w[1], a.value = w[2];

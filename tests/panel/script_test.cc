@@ -67,8 +67,9 @@ TEST(Script, EveryMistakeIsNamedByFileAndLine) {
   EXPECT_EQ(ErrorOf("start:"), "script s.txt:1: no action after ':' " + actions);
   EXPECT_EQ(ErrorOf("start: dance"), "script s.txt:1: 'dance' is not an action " + actions);
   EXPECT_EQ(ErrorOf("start: set jog_deg lots"),
-            "script s.txt:1: set 'jog_deg lots': jog_deg DEG, jog_cm CM (numbers) or servo base|shoulder|elbow|"
+            "script s.txt:1: set 'jog_deg lots': jog_deg DEG, jog_cm CM (numbers within +-1000) or servo base|shoulder|elbow|"
             "gripper_pitch|gripper");
+  EXPECT_EQ(ErrorOf("start: set jog_deg 1e40").rfind("script s.txt:1: set 'jog_deg 1e40'", 0), 0u);  // past a float
   EXPECT_EQ(ErrorOf("start: set servo wrist").rfind("script s.txt:1: set 'servo wrist'", 0), 0u);
   EXPECT_EQ(ErrorOf("start: screenshot ../../etc/x"),
             "script s.txt:1: screenshot '../../etc/x': a name of letters, digits, _ and - (the file NAME.png)");
