@@ -16,7 +16,7 @@ mearm_add_library(cli
     cmd_pickmap.cc
     cmd_panel.cc
     progress.cc
-  DEPS mearm::io mearm::trial mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::control mearm::stats
+  DEPS mearm::io mearm::trial mearm::cluster mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::control mearm::stats
        CLI11::CLI11
        nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
 

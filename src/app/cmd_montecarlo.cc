@@ -8,6 +8,7 @@
 
 #include "app/cli_common.h"
 #include "app/progress.h"
+#include "cluster/job_place.h"
 #include "trial/campaign.h"
 #include "trial/report.h"
 #include "trial/run_trial.h"
@@ -28,21 +29,50 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
+// This process's place in an MPI job (rank 0 of 1 without mpirun).
+cluster::JobPlace PlaceInJob() {
+  cluster::JobPlace place;
+  try {
+    place = cluster::PlaceFromEnvironment();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError("montecarlo: " + std::string(e.what()));
+  }
+  if (place.ranks > 1 && !cluster::HaveMpi()) {
+    throw UsageError("montecarlo: started by mpirun with " + std::to_string(place.ranks) +
+                     " ranks, but this mearm was built without MPI: install libopenmpi-dev and openmpi-bin and build "
+                     "again (README: Optional features), or run it without mpirun (--jobs for the cores)");
+  }
+  return place;
+}
+
+std::string Workers(const trial::CampaignConfig& c) {
+  if (c.ranks > 1) return std::to_string(c.ranks) + " MPI ranks";
+  return std::to_string(c.jobs) + (c.jobs == 1 ? " job" : " jobs");
+}
+
 ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   trial::CampaignConfig& c = a.campaign;
   c.arm_config = global.config_path;
+  const cluster::JobPlace place = PlaceInJob();
+  c.rank = place.rank;
+  c.ranks = place.ranks;
   CampaignProgressBar bar(isatty(2));
   bool opened = false;
-  const trial::CampaignOutcome o = trial::RunCampaign(c, [&](int done, int total, int resumed_from, double elapsed_s) {
-    if (!opened) {
-      opened = true;
-      std::cerr << "mearm montecarlo: " << total << " trials, seed " << c.seed << ", profile " << c.profile << ", area " << c.area << ", "
-                << c.jobs << (c.jobs == 1 ? " job" : " jobs")
-                << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
-      return;
-    }
-    bar.Update(done, total, resumed_from, elapsed_s);
-  });
+  const trial::CampaignOutcome o = trial::RunCampaign(
+      c,
+      [&](int done, int total, int resumed_from, double elapsed_s) {
+        if (!opened) {
+          opened = true;
+          std::cerr << "mearm montecarlo: " << total << " trials, seed " << c.seed << ", profile " << c.profile
+                    << ", area " << c.area << ", " << Workers(c)
+                    << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
+          return;
+        }
+        bar.Update(done, total, resumed_from, elapsed_s);
+      },
+      [place] { return cluster::JoinMpiJob(place); });
+  if (o.stopped_by_rank0) return ExitCode::kUsage;  // rank 0 said why
+  if (o.rank_share_only) return ExitCode::kOk;       // rank 0 writes and prints
   for (const std::string& note : o.notes) std::cerr << "mearm montecarlo: resumed: " << note << "\n";
   if (a.json) std::cout << ReadText(c.out + "/summary.json");
   std::cerr << "results: " << c.out << "/routes.csv, " << c.out << "/trials.csv, " << c.out << "/summary.json, "
@@ -61,7 +91,9 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
                                                   "(the paper's Tables 8 and 9, the Weibull fit)");
   mc->add_option("--trials", c.trials, "Number of trials (default 100)");
   mc->add_option("--seed", c.seed, "Campaign seed: trial i draws from its own stream of it (recorded)");
-  mc->add_option("--jobs", c.jobs, "Worker processes (default 1); the results do not depend on it");
+  mc->add_option("--jobs", c.jobs,
+                 "Worker processes (default 1); the results do not depend on it. Over machines: mpirun -n R mearm "
+                 "montecarlo ..., one rank a core, no --jobs (README: Campaigns over many machines)");
   mc->add_option("--profile", c.profile,
                  "Error-model profile: paper (default, fitted to the paper's hardware), sourced, or nominal (no errors)");
   mc->add_option("--area", c.area,

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -93,21 +94,26 @@ std::string RunOneTrial(const TrialInputs& base, std::uint64_t campaign_seed, in
   return text;
 }
 
-// Worker j of J runs trials i ≡ j (mod J) from `first`, each into its own
-// file (written whole, then renamed: a killed worker leaves none). It dies
-// with the campaign's process.
-[[noreturn]] void Worker(const TrialInputs& base, const CampaignConfig& c, const Files& files, int first, int j) {
+// Which trials a worker runs: i = first + offset, first + offset + stride, ...
+struct Share {
+  int first = 0, stride = 1, offset = 0;
+};
+
+// A worker runs its share of the trials, each into its own file (written
+// whole, then renamed: a killed worker leaves none). It dies with the
+// campaign's process.
+[[noreturn]] void Worker(const TrialInputs& base, const CampaignConfig& c, const Files& files, Share share) {
   // One rendering thread per worker (llvmpipe would start one per core in
-  // each), so that J workers do not oversubscribe the cores. A user's own
+  // each), so that the workers do not oversubscribe the cores. A user's own
   // setting wins.
-  if (c.jobs > 1) setenv("LP_NUM_THREADS", "1", 0);
+  if (share.stride > 1) setenv("LP_NUM_THREADS", "1", 0);
   try {
-    for (int i = first; i < c.trials; ++i) {
-      if ((i - first) % c.jobs != j || fs::exists(files.WorkerFile(i))) continue;
+    for (int i = share.first + share.offset; i < c.trials; i += share.stride) {
+      if (fs::exists(files.WorkerFile(i))) continue;
       io::WriteFileAtomically(files.WorkerFile(i), RunOneTrial(base, c.seed, i));
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "mearm montecarlo: worker %d: %s\n", j, e.what());
+    std::fprintf(stderr, "mearm montecarlo: worker %d: %s\n", share.offset, e.what());
     std::fflush(stderr);
     _exit(dynamic_cast<const io::WriteError*>(&e) ? kWorkerFailed : kWorkerBadInput);
   }
@@ -115,7 +121,7 @@ std::string RunOneTrial(const TrialInputs& base, std::uint64_t campaign_seed, in
   _exit(kWorkerOk);
 }
 
-pid_t StartWorker(const TrialInputs& base, const CampaignConfig& c, const Files& files, int first, int j, int lock_fd) {
+pid_t StartWorker(const TrialInputs& base, const CampaignConfig& c, const Files& files, Share share, int lock_fd) {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw TrialError("montecarlo: cannot start a worker process");
@@ -123,7 +129,7 @@ pid_t StartWorker(const TrialInputs& base, const CampaignConfig& c, const Files&
     prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (getppid() != parent) _exit(kWorkerBadInput);  // the campaign died before the line above
     close(lock_fd);
-    Worker(base, c, files, first, j);
+    Worker(base, c, files, share);
   }
   return pid;
 }
@@ -228,12 +234,26 @@ void MergeTrial(const std::string& worker_file, Journals* j) {
   fs::remove(worker_file);
 }
 
+// Puts a trial another rank sent beside the workers' files, so that it is
+// on disk at once (and merged in its turn, or kept for --resume).
+void KeepRankTrial(const RankTrial& t, const CampaignConfig& c, const Files& f, int done, CampaignRanks* ranks) {
+  if (t.trial < done || t.trial >= c.trials) {
+    ranks->Abort("mearm montecarlo: rank 0 received trial " + std::to_string(t.trial) + ", which is not among trials " +
+                     std::to_string(done) + ".." + std::to_string(c.trials - 1) + " still to merge: stopped",
+                 1);
+  }
+  io::WriteFileAtomically(f.WorkerFile(t.trial), t.rows);
+}
+
 // Merges the finished trials in order, so the files are the same whatever
-// the jobs; returns the first failed worker's exit code (0: none).
+// the jobs and ranks; returns the first failed worker's exit code (0: none).
 int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_from, Journals* j,
-                 const CampaignProgress& progress) {
+                 const CampaignProgress& progress, CampaignRanks* ranks) {
   const auto t0 = std::chrono::steady_clock::now();
   while (done < c.trials) {
+    if (ranks) {
+      while (const std::optional<RankTrial> t = ranks->TryReceive()) KeepRankTrial(*t, c, f, done, ranks);
+    }
     const std::string file = f.WorkerFile(done);
     if (fs::exists(file)) {
       MergeTrial(file, j);
@@ -249,10 +269,36 @@ int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_
     if (exited > 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
     }
-    if (exited < 0 && !fs::exists(file)) return 1;  // every worker is gone and the trial never came
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Every worker is gone and the trial never came (nor can it, from a rank).
+    if (exited < 0 && !ranks && !fs::exists(file)) return 1;
+    std::this_thread::sleep_for(std::chrono::milliseconds(ranks ? 5 : 20));
   }
   return 0;
+}
+
+// A rank other than 0: its share of the trials, each sent to rank 0.
+CampaignOutcome RunRankShare(const CampaignConfig& c, const JoinRanks& join) {
+  const TrialInputs base = CampaignInputs(c);
+  setenv("LP_NUM_THREADS", "1", 0);  // one rank a core (see Worker)
+  const std::unique_ptr<CampaignRanks> ranks = join();
+  CampaignOutcome outcome;
+  outcome.rank_share_only = true;
+  const long long first = ranks->Broadcast(0);
+  if (first < 0) {
+    outcome.stopped_by_rank0 = true;
+    return outcome;
+  }
+  for (long long i = first + c.rank; i < c.trials; i += c.ranks) {
+    RankTrial t{.trial = static_cast<int>(i), .rows = {}};
+    try {
+      t.rows = RunOneTrial(base, c.seed, t.trial);
+    } catch (const std::exception& e) {
+      ranks->Abort("mearm montecarlo: rank " + std::to_string(c.rank) + ", trial " + std::to_string(i) + ": " + e.what(),
+                   kWorkerBadInput);
+    }
+    ranks->SendTrial(t);
+  }
+  return outcome;
 }
 
 // Every trial is in: the journals become the campaign's files.
@@ -271,46 +317,87 @@ void CampaignConfig::Validate() const {
     throw std::invalid_argument("--trials " + std::to_string(trials) + " must be in 1.." + std::to_string(kMaxTrials));
   }
   if (jobs < 1 || jobs > 64) throw std::invalid_argument("--jobs " + std::to_string(jobs) + " must be in 1..64");
+  if (ranks < 1 || ranks > kMaxRanks || rank < 0 || rank >= ranks) {
+    throw std::invalid_argument("rank " + std::to_string(rank) + " of " + std::to_string(ranks) +
+                                ": the MPI job's place must be a rank in 0.." + std::to_string(kMaxRanks - 1));
+  }
+  if (ranks > 1 && jobs > 1) {
+    throw std::invalid_argument("--jobs " + std::to_string(jobs) + " under mpirun with " + std::to_string(ranks) +
+                                " ranks: give one rank a core (mpirun -n) and no --jobs");
+  }
   if (area != "admitted" && area != "paper") throw std::invalid_argument("--area '" + area + "' must be admitted or paper");
 }
 
-CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress) {
+CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress, const JoinRanks& join) {
   try {
     c.Validate();
   } catch (const std::invalid_argument& e) {
     throw TrialError("montecarlo: " + std::string(e.what()));
   }
+  if (c.ranks > 1 && !join) throw TrialError("montecarlo: " + std::to_string(c.ranks) + " ranks, but no MPI to join them");
+  if (c.rank > 0) return RunRankShare(c, join);
+  // Rank 0 of several: a refusal before the trials start stops the other ranks too.
+  std::unique_ptr<CampaignRanks> ranks;
+  auto stop_ranks = [&] {
+    if (c.ranks > 1 && !ranks) join()->Broadcast(-1);
+  };
   const TrialInputs base = CampaignInputs(c);
   const Json campaign = CampaignJson(c);
-  io::CheckOutputDir(c.out, {.option = "montecarlo: --out", .own_names = CampaignOutputNames(), .force = c.force});
+  try {
+    io::CheckOutputDir(c.out, {.option = "montecarlo: --out", .own_names = CampaignOutputNames(), .force = c.force});
+  } catch (...) {
+    stop_ranks();
+    throw;
+  }
   fs::create_directories(c.out);
   const Files files(c.out);
-  const FolderLock lock(c.out, "montecarlo: --out " + c.out);
-  if (!c.resume && fs::exists(io::PartialPath(files.trials)) && !c.force) {
-    throw TrialError("montecarlo: --out " + c.out + " holds a stopped campaign: add --resume to finish it, or --force "
-                     "to start again there");
-  }
+  std::unique_ptr<FolderLock> lock;
   CampaignOutcome outcome;
   Journals journals;
-  int done = outcome.resumed_from =
-      c.resume ? ResumeCampaign(files, campaign, &journals, &outcome.notes) : StartCampaign(files, campaign, &journals);
-  fs::create_directories(files.workers);
+  int done = 0;
+  try {
+    lock = std::make_unique<FolderLock>(c.out, "montecarlo: --out " + c.out);
+    if (!c.resume && fs::exists(io::PartialPath(files.trials)) && !c.force) {
+      throw TrialError("montecarlo: --out " + c.out + " holds a stopped campaign: add --resume to finish it, or --force "
+                       "to start again there");
+    }
+    done = outcome.resumed_from =
+        c.resume ? ResumeCampaign(files, campaign, &journals, &outcome.notes) : StartCampaign(files, campaign, &journals);
+    fs::create_directories(files.workers);
+    // The workers start before this process touches MuJoCo, GL or MPI.
+    CheckCanForkWorkers("montecarlo");
+  } catch (...) {
+    stop_ranks();
+    throw;
+  }
   if (progress) progress(done, c.trials, done, 0.0);
-  // The workers start before this process touches MuJoCo or GL.
-  CheckCanForkWorkers("montecarlo");
   std::fflush(stdout);
   std::vector<pid_t> workers;
-  for (int j = 0; j < c.jobs && done < c.trials; ++j) workers.push_back(StartWorker(base, c, files, done, j, lock.fd()));
-  const int failed = MergeInOrder(c, files, done, outcome.resumed_from, &journals, progress);
+  const int local_workers = c.ranks > 1 ? 1 : c.jobs;
+  const int stride = c.ranks > 1 ? c.ranks : c.jobs;
+  for (int j = 0; j < local_workers && done + j < c.trials; ++j) {
+    workers.push_back(StartWorker(base, c, files, {.first = done, .stride = stride, .offset = j}, lock->fd()));
+  }
+  if (c.ranks > 1) {
+    ranks = join();
+    ranks->Broadcast(done);
+  }
+  int failed = 0;
+  try {
+    failed = MergeInOrder(c, files, done, outcome.resumed_from, &journals, progress, ranks.get());
+  } catch (const std::exception& e) {  // a full disk, a torn worker file: the other ranks end too
+    if (!ranks) throw;
+    ranks->Abort("mearm " + std::string(e.what()), dynamic_cast<const io::WriteError*>(&e) ? kWorkerFailed : kWorkerBadInput);
+  }
   for (pid_t pid : workers) {
     if (failed) kill(pid, SIGTERM);
     waitpid(pid, nullptr, 0);
   }
-  if (failed) {
-    throw CampaignStopped("montecarlo: stopped; the finished trials are kept in " + io::PartialPath(files.trials) +
-                              ": run again with --resume",
-                          failed);
-  }
+  const std::string stopped = "montecarlo: stopped; the finished trials are kept in " + io::PartialPath(files.trials) +
+                              ": run again with --resume";
+  if (failed && ranks) ranks->Abort("mearm " + stopped, failed);
+  if (failed) throw CampaignStopped(stopped, failed);
+  ranks.reset();  // every trial is in: the job ends here (MPI_Finalize), before the report's gnuplot
   CommitCampaign(files, &journals);
   outcome.report_incomplete = WriteReport(c.out, base.arm);
   return outcome;

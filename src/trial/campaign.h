@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "trial/ranks.h"
 #include "trial/trial_config.h"
 
 namespace mearm::trial {
@@ -39,7 +40,11 @@ struct CampaignConfig {
   std::string out = "montecarlo_out";
   bool resume = false;      ///< finish a campaign in `out` that was stopped
   bool force = false;       ///< write into an `out` holding other files, or start a stopped one again
+  /// This process's place in an MPI job (trial/ranks.h), known before the
+  /// job is joined; 0 of 1 without MPI.
+  int rank = 0, ranks = 1;
   static constexpr int kMaxTrials = 1000000;
+  static constexpr int kMaxRanks = 65536;
   /// Refuses values out of range (std::invalid_argument naming the option).
   void Validate() const;
 };
@@ -55,12 +60,20 @@ struct CampaignOutcome {
   std::string report_incomplete;
   /// What resuming dropped and ran again, in words.
   std::vector<std::string> notes;
+  /// A rank other than 0: it ran its share and wrote nothing (nothing to print).
+  bool rank_share_only = false;
+  /// Rank 0 stopped the job before any trial (it says why): exit 2, silently.
+  bool stopped_by_rank0 = false;
 };
 
 /// Runs (or resumes) the campaign and writes its summary and report. Throws
 /// TrialError for bad input or a campaign `out` that cannot take this run;
 /// CampaignStopped when a worker fails (the finished trials are kept).
-CampaignOutcome RunCampaign(const CampaignConfig& config, const CampaignProgress& progress = {});
+/// With `ranks` > 1, `join` joins the MPI job (after rank 0 has forked its
+/// worker); a failure on any rank then ends the whole job (MPI_Abort) once
+/// rank 0's journals hold every trial it received.
+CampaignOutcome RunCampaign(const CampaignConfig& config, const CampaignProgress& progress = {},
+                            const JoinRanks& join = {});
 
 class CampaignStopped : public std::runtime_error {
  public:

@@ -155,17 +155,24 @@ void DrawWithGnuplot(const std::string& dir, const std::string& script, const st
                      const std::string& who, const std::function<std::string(std::map<std::string, std::string>)>& text) {
   // Each plot is drawn into a temporary file beside it and renamed over it
   // once whole: a full disk or a kill leaves the old plot or the new one.
+  // The script kept in `dir` names the plots themselves (the same bytes for
+  // the same data: run it again to redraw); gnuplot runs a copy naming the
+  // temporary files.
   std::vector<std::unique_ptr<io::TempBeside>> pngs;
-  std::map<std::string, std::string> out;  // plot → "set output" its temporary file in dir
+  std::map<std::string, std::string> out, kept;  // plot → "set output" its temporary file / its file in dir
   for (const std::string& p : plots) {
     pngs.push_back(std::make_unique<io::TempBeside>(dir + "/" + p + ".png"));
     out[p] = "set output '" + fs::path(pngs.back()->temp_path()).filename().string() + "'\n";
+    kept[p] = "set output '" + p + ".png'\n";
   }
-  io::WriteFileAtomically(dir + "/" + script, text(out));
+  io::WriteFileAtomically(dir + "/" + script, text(kept));
+  const io::TempBeside run_script(dir + "/" + script);
+  io::WriteFileAtomically(run_script.temp_path(), text(out));
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
     throw TrialError(who + ": gnuplot is not installed: apt-get install gnuplot-nox (tools/setup.sh does)");
   }
-  const std::string cmd = "cd " + ShellQuoted(dir) + " && gnuplot " + ShellQuoted(script) + " > gnuplot.log 2>&1";
+  const std::string cmd = "cd " + ShellQuoted(dir) + " && gnuplot " +
+                          ShellQuoted(fs::path(run_script.temp_path()).filename().string()) + " > gnuplot.log 2>&1";
   const int status = std::system(cmd.c_str());
   for (std::size_t i = 0; i < pngs.size(); ++i) {
     if (!IsWholePng(pngs[i]->temp_path())) {

@@ -1,0 +1,118 @@
+// Campaigns over MPI ranks, as a user starts them: Open MPI's mpirun, the
+// real mearm binary on every rank. The reference is the 6-trial seed-3
+// campaign of tests/support/golden/montecarlo_seed3, which
+// Golden.MonteCarloSixTrialsSeed3 holds for `--jobs 2` without MPI: the same
+// bytes from 3 ranks, from 1, and from a job whose rank was killed and that
+// --resume finished.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
+const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/montecarlo_seed3";
+const std::string kCampaign = " montecarlo --trials 6 --seed 3";
+
+#ifdef MEARM_TEST_MPIEXEC
+// As root in a container: the flags VERIFIED.md names.
+const std::string kMpirun = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + MEARM_TEST_MPIEXEC +
+                            " --oversubscribe --allow-run-as-root";
+#define MEARM_NEEDS_MPI()
+#else
+const std::string kMpirun;
+#define MEARM_NEEDS_MPI() GTEST_SKIP() << "this build has no MPI (README: Optional features)"
+#endif
+
+std::string Fresh(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/mpi_" + name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+// The campaign's files, the wall-time log aside, against the reference.
+void ExpectTheReferenceCampaign(const std::string& dir) {
+  for (const char* file : {"routes.csv", "trials.csv", "summary.json"}) {
+    EXPECT_EQ(ReadFile(dir + "/" + file), ReadFile(kGolden + "/" + file)) << file;
+  }
+  EXPECT_TRUE(fs::exists(dir + "/report.html"));
+  EXPECT_FALSE(fs::exists(dir + "/trials.csv.partial"));
+  EXPECT_FALSE(fs::exists(dir + "/.workers"));
+}
+
+int Lines(const std::string& text) {
+  int n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
+  MEARM_NEEDS_MPI();
+  const std::string three = Fresh("three"), one = Fresh("one");
+  const CommandResult r3 = RunCommand(kMpirun + " -n 3 " + kMearm + kCampaign + " --out " + three);
+  ASSERT_EQ(r3.exit_code, 0) << r3.err;
+  EXPECT_NE(r3.err.find("6 trials, seed 3, profile paper, area admitted, 3 MPI ranks"), std::string::npos) << r3.err;
+  EXPECT_EQ(Lines(r3.out), 0) << r3.out;  // the other ranks print nothing
+  ExpectTheReferenceCampaign(three);
+  EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
+  const CommandResult r1 = RunCommand(kMpirun + " -n 1 " + kMearm + kCampaign + " --out " + one);
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  ExpectTheReferenceCampaign(one);
+  // The plot script names the plots, not a process's temporary files: the same bytes too.
+  EXPECT_EQ(ReadFile(one + "/plots/plots.gp"), ReadFile(three + "/plots/plots.gp"));
+  EXPECT_NE(ReadFile(one + "/plots/plots.gp").find("set output 'error_pdf.png'"), std::string::npos);
+}
+
+// Rank 2 killed once rank 0 has merged two trials: Open MPI ends the job,
+// rank 0's journals keep what it received, and --resume on 2 ranks finishes
+// it with no trial lost or run twice.
+TEST(MpiCampaign, AKilledRankLosesNoTrialOnceResumed) {
+  MEARM_NEEDS_MPI();
+  const std::string dir = Fresh("killed");
+  const std::string script =
+      kMpirun + " -n 3 " + kMearm + kCampaign + " --out " + dir + " > " + dir + ".log 2>&1 & job=$!\n" +
+      "for i in $(seq 1200); do [ \"$(cat " + dir + "/trials.csv.partial 2>/dev/null | wc -l)\" -ge 3 ] && break; "
+      "sleep 0.1; done\n"
+      "for p in $(pgrep -f -- '--out " + dir + "$'); do\n"
+      "  tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=2 && kill -9 $p && echo killed\n"
+      "done\nwait $job; echo \"mpirun $?\"\n";
+  std::ofstream(dir + ".sh") << script;
+  const CommandResult killed = RunCommand("bash " + dir + ".sh");
+  ASSERT_NE(killed.out.find("killed"), std::string::npos) << killed.out << ReadFile(dir + ".log");
+  EXPECT_EQ(killed.out.find("mpirun 0"), std::string::npos) << killed.out;
+  const int kept = Lines(ReadFile(dir + "/trials.csv.partial")) - 1;
+  EXPECT_GE(kept, 2);
+  EXPECT_LT(kept, 6);
+  const CommandResult resumed = RunCommand(kMpirun + " -n 2 " + kMearm + kCampaign + " --resume --out " + dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("2 MPI ranks, resuming at trial "), std::string::npos) << resumed.err;
+  ExpectTheReferenceCampaign(dir);
+  EXPECT_EQ(Lines(ReadFile(dir + "/timing.csv")), 7);
+}
+
+// What a rank is given is checked before any trial: one line, exit 2.
+TEST(MpiCampaign, JobsUnderSeveralRanksAndABrokenEnvironmentAreRefused) {
+  MEARM_NEEDS_MPI();
+  const std::string dir = Fresh("refused");
+  const CommandResult jobs = RunCommand(kMpirun + " -n 2 " + kMearm + kCampaign + " --jobs 2 --out " + dir);
+  EXPECT_EQ(jobs.exit_code, 2) << jobs.err;
+  EXPECT_NE(jobs.err.find("montecarlo: --jobs 2 under mpirun with 2 ranks: give one rank a core"), std::string::npos)
+      << jobs.err;
+  EXPECT_FALSE(fs::exists(dir));
+  const CommandResult env = RunCommand("OMPI_COMM_WORLD_RANK=0 OMPI_COMM_WORLD_SIZE=many " + kMearm + kCampaign +
+                                       " --out " + dir);
+  EXPECT_EQ(env.exit_code, 2);
+  EXPECT_EQ(env.err, "mearm: montecarlo: OMPI_COMM_WORLD_SIZE='many' must be an integer in 1..65536: start ranks with "
+                     "mpirun, which sets it\n");
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+}  // namespace
+}  // namespace mearm::testing
