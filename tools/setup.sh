@@ -27,6 +27,7 @@ packages=(
   libyaml-cpp-dev                                  # config
   libcli11-dev nlohmann-json3-dev                  # app
   gnuplot-nox                                      # app: montecarlo report plots
+  libopenmpi-dev openmpi-bin                       # cluster: campaigns over MPI ranks (mpirun)
   python3                                          # tools/twin_vs_paper.py: the README's campaign table
   libgtest-dev libgmock-dev                        # tests
   libbenchmark-dev liborocos-kdl-dev               # bench (KDL is the IK peer)

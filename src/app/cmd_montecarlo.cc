@@ -10,6 +10,7 @@
 #include "app/progress.h"
 #include "cluster/job_place.h"
 #include "trial/campaign.h"
+#include "trial/merge.h"
 #include "trial/report.h"
 #include "trial/run_trial.h"
 
@@ -19,8 +20,28 @@ namespace {
 
 struct McArgs {
   trial::CampaignConfig campaign;
+  std::string trials_range;  ///< "A:B", or "" for the whole campaign
   bool json = false;
 };
+
+// "A:B" into the campaign's slice (checked against --trials by Validate).
+void SetTrialsRange(const std::string& text, trial::CampaignConfig* c) {
+  if (text.empty()) return;
+  const std::size_t colon = text.find(':');
+  auto number = [&](const std::string& part) {
+    if (part.empty() || part.size() > 7 || part.find_first_not_of("0123456789") != std::string::npos) {
+      throw UsageError("montecarlo: --trials-range '" + text + "' must be A:B, two trial numbers (trials A..B-1 of --trials)");
+    }
+    return std::stoi(part);
+  };
+  if (colon == std::string::npos) number("");
+  c->range_first = number(text.substr(0, colon));
+  c->range_end = number(text.substr(colon + 1));
+  if (c->range_end == 0) {  // 0 would read as the whole campaign
+    throw UsageError("montecarlo: --trials-range " + text + " must be A:B with 0 <= A < B <= --trials " +
+                     std::to_string(c->trials));
+  }
+}
 
 std::string ReadText(const std::string& path) {
   std::ifstream in(path);
@@ -53,6 +74,7 @@ std::string Workers(const trial::CampaignConfig& c) {
 ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   trial::CampaignConfig& c = a.campaign;
   c.arm_config = global.config_path;
+  SetTrialsRange(a.trials_range, &c);
   const cluster::JobPlace place = PlaceInJob();
   c.rank = place.rank;
   c.ranks = place.ranks;
@@ -63,7 +85,11 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
       [&](int done, int total, int resumed_from, double elapsed_s) {
         if (!opened) {
           opened = true;
-          std::cerr << "mearm montecarlo: " << total << " trials, seed " << c.seed << ", profile " << c.profile
+          std::cerr << "mearm montecarlo: " << total << " trials"
+                    << (c.IsSlice() ? " (" + std::to_string(c.First()) + ".." + std::to_string(c.End() - 1) + " of " +
+                                          std::to_string(c.trials) + ")"
+                                    : std::string())
+                    << ", seed " << c.seed << ", profile " << c.profile
                     << ", area " << c.area << ", " << Workers(c)
                     << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
           return;
@@ -101,11 +127,31 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
                  "or paper (the box [-11, 17] x [32, 57] cm of earlier campaigns, for comparison)");
   mc->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
   mc->add_option("--out", c.out, "Folder for routes.csv, trials.csv, summary.json (default montecarlo_out)");
+  mc->add_option("--trials-range", a->trials_range,
+                 "A:B: run trials A..B-1 of the --trials campaign into --out, a slice for `mearm merge` (a cluster's "
+                 "job array; README: Campaigns over many machines)");
   mc->add_flag("--resume", c.resume, "Finish a campaign in --out that was stopped");
   mc->add_flag("--force", c.force,
                "Write into an --out holding other files, or start a stopped campaign there again (its trials are lost)");
   mc->add_flag("--json", a->json, "Print summary.json on stdout");
   mc->callback([a, &global, selected] { *selected = [a, &global] { return RunMonteCarlo(global, *a); }; });
+
+  auto m = std::make_shared<trial::MergeConfig>();
+  CLI::App* merge = app.add_subcommand("merge", "Join the slices of one campaign (montecarlo --trials-range) into the "
+                                                "campaign a run in one piece writes");
+  merge->add_option("slices", m->slices, "The slices' --out folders")->required();
+  merge->add_option("--out", m->out, "The campaign's folder")->required();
+  merge->add_flag("--force", m->force, "Write into an --out holding other files");
+  merge->callback([m, &global, selected] {
+    *selected = [m, &global] {
+      const trial::MergeOutcome o = trial::MergeCampaigns(*m, global.LoadConfig());
+      std::cerr << "merge: " << m->slices.size() << " slices, " << o.trials << " trials: " << m->out << "/routes.csv, "
+                << m->out << "/trials.csv, " << m->out << "/summary.json, " << m->out << "/report.html\n";
+      if (o.report_incomplete.empty()) return ExitCode::kOk;
+      std::cerr << "mearm merge: " << o.report_incomplete << "\n";
+      return ExitCode::kFailed;
+    };
+  });
 
   auto dir = std::make_shared<std::string>();
   CLI::App* report = app.add_subcommand("report", "Rebuild a campaign's summary.json, plots and report.html from its CSVs");

@@ -22,6 +22,7 @@ mearm_add_library(trial
     report.cc
     campaign.cc
     campaign_files.cc
+    merge.cc
     pickmap.cc
     workers.cc
     event_stream.cc

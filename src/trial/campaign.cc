@@ -58,11 +58,6 @@ struct Journals {
   std::unique_ptr<io::Journal> trials, routes, timing;
 };
 
-std::vector<std::string> CampaignOutputNames() {
-  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", ".workers",
-          "summary.json", "plots", "report.html"};
-}
-
 // Trial i's inputs: the campaign's, with the trial's seed and number.
 TrialInputs TrialOf(const TrialInputs& base, std::uint64_t campaign_seed, int trial) {
   TrialInputs in = base;
@@ -108,7 +103,7 @@ struct Share {
   // setting wins.
   if (share.stride > 1) setenv("LP_NUM_THREADS", "1", 0);
   try {
-    for (int i = share.first + share.offset; i < c.trials; i += share.stride) {
+    for (int i = share.first + share.offset; i < c.End(); i += share.stride) {
       if (fs::exists(files.WorkerFile(i))) continue;
       io::WriteFileAtomically(files.WorkerFile(i), RunOneTrial(base, c.seed, i));
     }
@@ -154,15 +149,28 @@ Json CampaignJson(const CampaignConfig& c) {
       {"errors", Fingerprint(ReadFileBytes(errors, "montecarlo: --errors-file"))},
       {"arm", c.arm_config.empty() ? std::string("built-in") : Fingerprint(ReadFileBytes(c.arm_config, "--config"))},
       {"servos", Fingerprint(ReadFileBytes(servos, "montecarlo: servo model"))}};
-  return {{"seed", c.seed}, {"profile", c.profile}, {"area", c.area}, {"errors_file", errors},
-          {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files}};
+  Json j = {{"seed", c.seed}, {"profile", c.profile}, {"area", c.area}, {"errors_file", errors},
+            {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files}};
+  if (c.IsSlice()) j["slice"] = {{"trials", c.trials}, {"first", c.First()}, {"end", c.End()}};
+  return j;
+}
+
+// "A:B of N", or "none" (the whole campaign).
+std::string SliceText(const Json& campaign) {
+  const Json s = campaign.value("slice", Json());
+  if (!s.is_object()) return "none";
+  return s.value("first", Json()).dump() + ":" + s.value("end", Json()).dump() + " of " + s.value("trials", Json()).dump();
 }
 
 // Refuses a resume whose configuration differs from the one the campaign began with.
 void CheckSameCampaign(const Json& before, const Json& now, const std::string& path) {
-  for (const char* key : {"seed", "profile", "area"}) {
+  for (const char* key : {"seed", "profile", "area", "slice"}) {
     // A campaign from before the admitted area drew from the paper's box.
     const Json began = before.value(key, key == std::string("area") ? Json("paper") : Json());
+    if (key == std::string("slice") && began != now.value(key, Json())) {
+      throw TrialError("montecarlo: --resume with --trials-range " + SliceText(now) + ", but " + path + " began with " +
+                       SliceText(before) + ": give the same --trials and --trials-range");
+    }
     if (began != now[key]) {
       throw TrialError("montecarlo: --resume with " + std::string(key) + " " + now[key].dump() + ", but " + path +
                        " began with " + began.dump() + ": give the same --" + key);
@@ -201,18 +209,19 @@ int StartCampaign(const Files& f, const Json& campaign, Journals* j) {
 }
 
 // The journals of a stopped campaign, holding the trials it keeps.
-int ResumeCampaign(const Files& f, const Json& campaign, Journals* j, std::vector<std::string>* notes) {
+int ResumeCampaign(const CampaignConfig& c, const Files& f, const Json& campaign, Journals* j,
+                   std::vector<std::string>* notes) {
   const std::string json_path = Journalled(f.campaign);
   if (!fs::exists(json_path) && fs::exists(Journalled(f.trials))) {
     throw TrialError("montecarlo: --resume: " + f.campaign + " is missing, so the configuration of the trials in " +
                      Journalled(f.trials) + " cannot be checked: restore it, or start again in another --out");
   }
   if (!fs::exists(json_path) || !fs::exists(Journalled(f.trials))) {  // killed before it wrote anything
-    notes->push_back("nothing was there to resume: the campaign starts at trial 0");
+    notes->push_back("nothing was there to resume: the campaign starts at trial " + std::to_string(c.First()));
     return StartCampaign(f, campaign, j);
   }
   CheckSameCampaign(ReadCampaignJson(json_path), campaign, json_path);
-  const KeptRows kept = KeepAgreeingRows(Journalled(f.trials), Journalled(f.routes), Journalled(f.timing));
+  const KeptRows kept = KeepAgreeingRows(Journalled(f.trials), Journalled(f.routes), Journalled(f.timing), c.First());
   *notes = kept.notes;
   j->routes = std::make_unique<io::Journal>(f.routes, RoutesCsvHeader(Backend::kSim) + kept.routes_rows);
   j->timing = std::make_unique<io::Journal>(f.timing, "trial,wall_s\n" + kept.timing_rows);
@@ -237,9 +246,9 @@ void MergeTrial(const std::string& worker_file, Journals* j) {
 // Puts a trial another rank sent beside the workers' files, so that it is
 // on disk at once (and merged in its turn, or kept for --resume).
 void KeepRankTrial(const RankTrial& t, const CampaignConfig& c, const Files& f, int done, CampaignRanks* ranks) {
-  if (t.trial < done || t.trial >= c.trials) {
+  if (t.trial < done || t.trial >= c.End()) {
     ranks->Abort("mearm montecarlo: rank 0 received trial " + std::to_string(t.trial) + ", which is not among trials " +
-                     std::to_string(done) + ".." + std::to_string(c.trials - 1) + " still to merge: stopped",
+                     std::to_string(done) + ".." + std::to_string(c.End() - 1) + " still to merge: stopped",
                  1);
   }
   io::WriteFileAtomically(f.WorkerFile(t.trial), t.rows);
@@ -250,7 +259,7 @@ void KeepRankTrial(const RankTrial& t, const CampaignConfig& c, const Files& f, 
 int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_from, Journals* j,
                  const CampaignProgress& progress, CampaignRanks* ranks) {
   const auto t0 = std::chrono::steady_clock::now();
-  while (done < c.trials) {
+  while (done < c.End()) {
     if (ranks) {
       while (const std::optional<RankTrial> t = ranks->TryReceive()) KeepRankTrial(*t, c, f, done, ranks);
     }
@@ -259,7 +268,7 @@ int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_
       MergeTrial(file, j);
       ++done;
       if (progress) {
-        progress(done, c.trials, resumed_from,
+        progress(done - c.First(), c.End() - c.First(), resumed_from,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
       continue;
@@ -288,7 +297,7 @@ CampaignOutcome RunRankShare(const CampaignConfig& c, const JoinRanks& join) {
     outcome.stopped_by_rank0 = true;
     return outcome;
   }
-  for (long long i = first + c.rank; i < c.trials; i += c.ranks) {
+  for (long long i = first + c.rank; i < c.End(); i += c.ranks) {
     RankTrial t{.trial = static_cast<int>(i), .rows = {}};
     try {
       t.rows = RunOneTrial(base, c.seed, t.trial);
@@ -312,6 +321,11 @@ void CommitCampaign(const Files& f, Journals* j) {
 
 }  // namespace
 
+std::vector<std::string> CampaignOutputNames() {
+  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", ".workers",
+          "summary.json", "plots", "report.html"};
+}
+
 void CampaignConfig::Validate() const {
   if (trials < 1 || trials > kMaxTrials) {
     throw std::invalid_argument("--trials " + std::to_string(trials) + " must be in 1.." + std::to_string(kMaxTrials));
@@ -320,6 +334,10 @@ void CampaignConfig::Validate() const {
   if (ranks < 1 || ranks > kMaxRanks || rank < 0 || rank >= ranks) {
     throw std::invalid_argument("rank " + std::to_string(rank) + " of " + std::to_string(ranks) +
                                 ": the MPI job's place must be a rank in 0.." + std::to_string(kMaxRanks - 1));
+  }
+  if (range_end != 0 && (range_first < 0 || range_first >= range_end || range_end > trials)) {
+    throw std::invalid_argument("--trials-range " + std::to_string(range_first) + ":" + std::to_string(range_end) +
+                                " must be A:B with 0 <= A < B <= --trials " + std::to_string(trials));
   }
   if (ranks > 1 && jobs > 1) {
     throw std::invalid_argument("--jobs " + std::to_string(jobs) + " under mpirun with " + std::to_string(ranks) +
@@ -361,8 +379,9 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
       throw TrialError("montecarlo: --out " + c.out + " holds a stopped campaign: add --resume to finish it, or --force "
                        "to start again there");
     }
-    done = outcome.resumed_from =
-        c.resume ? ResumeCampaign(files, campaign, &journals, &outcome.notes) : StartCampaign(files, campaign, &journals);
+    done = c.First() +
+           (c.resume ? ResumeCampaign(c, files, campaign, &journals, &outcome.notes) : StartCampaign(files, campaign, &journals));
+    outcome.resumed_from = done - c.First();
     fs::create_directories(files.workers);
     // The workers start before this process touches MuJoCo, GL or MPI.
     CheckCanForkWorkers("montecarlo");
@@ -370,12 +389,12 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
     stop_ranks();
     throw;
   }
-  if (progress) progress(done, c.trials, done, 0.0);
+  if (progress) progress(done - c.First(), c.End() - c.First(), outcome.resumed_from, 0.0);
   std::fflush(stdout);
   std::vector<pid_t> workers;
   const int local_workers = c.ranks > 1 ? 1 : c.jobs;
   const int stride = c.ranks > 1 ? c.ranks : c.jobs;
-  for (int j = 0; j < local_workers && done + j < c.trials; ++j) {
+  for (int j = 0; j < local_workers && done + j < c.End(); ++j) {
     workers.push_back(StartWorker(base, c, files, {.first = done, .stride = stride, .offset = j}, lock->fd()));
   }
   if (c.ranks > 1) {

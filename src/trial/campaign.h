@@ -40,6 +40,10 @@ struct CampaignConfig {
   std::string out = "montecarlo_out";
   bool resume = false;      ///< finish a campaign in `out` that was stopped
   bool force = false;       ///< write into an `out` holding other files, or start a stopped one again
+  /// A slice of the campaign (cluster job arrays): trials range_first up to
+  /// range_end (not included) of `trials`, into their own `out`, joined by
+  /// MergeCampaigns. 0, 0: the whole campaign.
+  int range_first = 0, range_end = 0;
   /// This process's place in an MPI job (trial/ranks.h), known before the
   /// job is joined; 0 of 1 without MPI.
   int rank = 0, ranks = 1;
@@ -47,6 +51,9 @@ struct CampaignConfig {
   static constexpr int kMaxRanks = 65536;
   /// Refuses values out of range (std::invalid_argument naming the option).
   void Validate() const;
+  bool IsSlice() const { return range_end != 0 && (range_first != 0 || range_end != trials); }
+  int First() const { return range_end != 0 ? range_first : 0; }
+  int End() const { return range_end != 0 ? range_end : trials; }
 };
 
 /// Progress: once when the campaign is open (done = resumed_from, 0 s), then
@@ -74,6 +81,9 @@ struct CampaignOutcome {
 /// rank 0's journals hold every trial it received.
 CampaignOutcome RunCampaign(const CampaignConfig& config, const CampaignProgress& progress = {},
                             const JoinRanks& join = {});
+
+/// The names a campaign folder holds (its files, journals and plots).
+std::vector<std::string> CampaignOutputNames();
 
 class CampaignStopped : public std::runtime_error {
  public:

@@ -178,8 +178,9 @@ std::string ReadFileBytes(const std::string& path, const std::string& what) {
 }
 
 KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& routes_path,
-                          const std::string& timing_path) {
+                          const std::string& timing_path, int first_trial) {
   KeptRows kept;
+  const long first = first_trial;
   const io::WholeLines trials = LinesWithHeader(trials_path, CampaignCsv::kTrials, &kept.notes);
   const io::WholeLines routes = LinesWithHeader(routes_path, CampaignCsv::kRoutes, &kept.notes);
   // Rows are journalled a trial at a time, its routes before its trials.csv
@@ -196,13 +197,13 @@ KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& rou
   for (std::size_t i = 1; i < trials.lines.size(); ++i) {
     const std::vector<std::string> cells = SplitCsvLine(trials.lines[i]);
     CheckCampaignRow(CampaignCsv::kTrials, trials_path, i + 1, cells);
-    if (LeadingInt(cells[0]) != kept.trials) {
+    if (LeadingInt(cells[0]) != first + kept.trials) {
       throw TrialError(trials_path + ":" + std::to_string(i + 1) + ": trial " + cells[0] + " where trial " +
-                       std::to_string(kept.trials) + " comes next: not a stopped campaign's file (was it edited?)");
+                       std::to_string(first + kept.trials) + " comes next: not a stopped campaign's file (was it edited?)");
     }
     const long want = LeadingInt(cells[routes_col]);
     std::size_t j = r;
-    while (j < routes.lines.size() && trial_of_route(j) == kept.trials) ++j;
+    while (j < routes.lines.size() && trial_of_route(j) == first + kept.trials) ++j;
     if (static_cast<long>(j - r) != want) {
       throw TrialError(trials_path + ":" + std::to_string(i + 1) + ": trial " + cells[0] + " has " + std::to_string(want) +
                        " routes, " + routes_path + " holds " + std::to_string(j - r) +
@@ -214,21 +215,21 @@ KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& rou
   }
   const std::size_t unfinished = routes.lines.size() - r;
   for (std::size_t j = r; j < routes.lines.size(); ++j) {  // the unfinished trial's: dropped whatever they hold
-    if (LeadingInt(SplitCsvLine(routes.lines[j])[0]) != kept.trials) {
+    if (LeadingInt(SplitCsvLine(routes.lines[j])[0]) != first + kept.trials) {
       throw TrialError(routes_path + ":" + std::to_string(j + 1) + ": a route of trial " + SplitCsvLine(routes.lines[j])[0] +
-                       " after trial " + std::to_string(kept.trials - 1) +
+                       " after trial " + std::to_string(first + kept.trials - 1) +
                        ", the last trials.csv lists: not a stopped campaign's file (was it edited?)");
     }
   }
   if (unfinished > 0) {
-    kept.notes.push_back("trial " + std::to_string(kept.trials) + " had not finished: it runs again (" +
+    kept.notes.push_back("trial " + std::to_string(first + kept.trials) + " had not finished: it runs again (" +
                          std::to_string(unfinished) + " of its routes.csv rows dropped)");
   }
   std::error_code ec;
   if (std::filesystem::exists(timing_path, ec)) {
     for (const std::string& line : io::ReadWholeLines(timing_path).lines) {
       const long t = LeadingInt(SplitCsvLine(line)[0]);
-      if (t >= 0 && t < kept.trials) kept.timing_rows += line + "\n";
+      if (t >= first && t < first + kept.trials) kept.timing_rows += line + "\n";
     }
   }
   return kept;

@@ -39,7 +39,7 @@ std::string ReadFileBytes(const std::string& path, const std::string& what);
 
 /// What a stopped campaign keeps: its first `trials` trials, whose rows in
 /// trials.csv and routes.csv agree (a trial's `routes` count is the number
-/// of its rows in routes.csv, trials numbered 0, 1, 2... in order), and
+/// of its rows in routes.csv, trials numbered first, first + 1... in order), and
 /// what was dropped, in words.
 struct KeptRows {
   int trials = 0;
@@ -48,10 +48,11 @@ struct KeptRows {
 };
 
 /// `*_path`: the files to keep rows from (a journal or a complete file;
-/// `timing_path` may be missing). Throws TrialError for a file of another
+/// `timing_path` may be missing); their trials are numbered from
+/// `first_trial` (a slice's). Throws TrialError for a file of another
 /// kind (its header is not this version's).
 KeptRows KeepAgreeingRows(const std::string& trials_path, const std::string& routes_path,
-                          const std::string& timing_path);
+                          const std::string& timing_path, int first_trial = 0);
 
 /// An exclusive lock on the folder `folder` (flock on its descriptor; no
 /// file is made), held while this lives; throws TrialError naming

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "trial/campaign.h"
 #include "trial/summary.h"
 #include "trial/run_trial.h"
 #include "kinematics/forward_kinematics.h"
@@ -247,6 +248,18 @@ const std::vector<std::string>& ReportPlots() {
   return plots;
 }
 
+// The first trial of a slice's campaign.json (0 for a whole campaign).
+int SliceFirst(const Json& campaign, const std::string& path) {
+  const Json slice = campaign.value("slice", Json());
+  if (slice.is_null()) return 0;
+  const Json first = slice.is_object() ? slice.value("first", Json()) : Json();
+  if (!first.is_number_integer() || first.get<long long>() < 0 || first.get<long long>() > CampaignConfig::kMaxTrials) {
+    throw TrialError("report: " + path + ": slice.first " + first.dump() + " must be a trial number in 0.." +
+                     std::to_string(CampaignConfig::kMaxTrials) + ": give a folder montecarlo wrote");
+  }
+  return first.get<int>();
+}
+
 std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
   const std::string campaign_path = dir + "/campaign.json";
   std::ifstream in(campaign_path);
@@ -257,7 +270,8 @@ std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
   } catch (const std::exception& e) {
     throw TrialError("report: " + campaign_path + ": not JSON: " + e.what());
   }
-  const Json summary = SummariseCampaign(dir, campaign.value("seed", std::uint64_t{0}), campaign.value("profile", ""));
+  const Json summary =
+      SummariseCampaign(dir, campaign.value("seed", std::uint64_t{0}), campaign.value("profile", ""), SliceFirst(campaign, campaign_path));
   io::WriteFileAtomically(dir + "/summary.json", summary.dump(2) + "\n");
   const std::string plots = dir + "/plots";
   fs::create_directories(plots);

@@ -197,10 +197,10 @@ Json SuccessAgainstError(const RouteCounts& c) {
 
 }  // namespace
 
-// trials.csv and routes.csv of one campaign: trials 0, 1, 2... each with as
-// many routes.csv rows as its `routes` cell says.
+// trials.csv and routes.csv of one campaign: trials first, first + 1...
+// each with as many routes.csv rows as its `routes` cell says.
 void CheckTheyBelongTogether(const Table& trials, const Table& routes, const std::string& trials_path,
-                             const std::string& routes_path) {
+                             const std::string& routes_path, int first) {
   const int t_trial = trials.Column(trials_path, "trial"), t_routes = trials.Column(trials_path, "routes");
   const int r_trial = routes.Column(routes_path, "trial");
   std::map<long, long> rows_of;
@@ -209,7 +209,7 @@ void CheckTheyBelongTogether(const Table& trials, const Table& routes, const std
   for (std::size_t i = 0; i < trials.rows.size(); ++i) {
     const long trial = std::lround(Number(trials_path, trials.rows[i][t_trial]));
     const long want = std::lround(Number(trials_path, trials.rows[i][t_routes]));
-    if (trial != static_cast<long>(i) || rows_of[trial] != want) {
+    if (trial != first + static_cast<long>(i) || rows_of[trial] != want) {
       throw TrialError(trials_path + " and " + routes_path + " are not one campaign's: trial " + std::to_string(trial) +
                        " (line " + std::to_string(i + 2) + ") has " + std::to_string(want) + " routes in trials.csv, " +
                        std::to_string(rows_of[trial]) + " in routes.csv: give a folder montecarlo wrote");
@@ -221,11 +221,11 @@ void CheckTheyBelongTogether(const Table& trials, const Table& routes, const std
   }
 }
 
-Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile) {
+Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile, int first_trial) {
   const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
   const Table routes = ReadCsv(routes_path, CampaignCsv::kRoutes);
   const Table trials = ReadCsv(trials_path, CampaignCsv::kTrials);
-  CheckTheyBelongTogether(trials, routes, trials_path, routes_path);
+  CheckTheyBelongTogether(trials, routes, trials_path, routes_path, first_trial);
   RouteCounts c = CountRoutes(routes, routes_path);
   if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");
   const std::vector<double>& e = c.err["err_xyz_cm"];

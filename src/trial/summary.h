@@ -24,6 +24,8 @@ std::vector<std::string> SummaryColors();
 
 /// Reads DIR/routes.csv and DIR/trials.csv and computes the summary.
 /// Throws TrialError naming the file and line of anything unreadable.
-nlohmann::ordered_json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile);
+/// `first_trial`: the number of its first trial (a slice's; 0 for a whole campaign).
+nlohmann::ordered_json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile,
+                                         int first_trial = 0);
 
 }  // namespace mearm::trial
