@@ -2,7 +2,8 @@
 # The layering of the README's Layout section, in the sources: nothing below
 # the app includes the app's headers; kinematics, stats and protocol include
 # neither MuJoCo nor OpenCV; vision includes no MuJoCo; config no MuJoCo and
-# no serial code; stream and panel no GL, MuJoCo or trial code. Prints each offending line; exit 1 if there is one.
+# no serial code; stream and panel no GL, MuJoCo or trial code; only cluster
+# includes MPI, and trial never includes cluster. Prints each offending line; exit 1 if there is one.
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bad=0
@@ -21,4 +22,6 @@ check "src/kinematics src/stats src/protocol" '#include [<"](mujoco|opencv2)/' "
 check "src/vision" '#include [<"](mujoco/|sim/)' "vision uses no MuJoCo"
 check "src/config" '#include [<"](mujoco/|sim/|serial/|hil/)' "config uses no MuJoCo and no serial code"
 check "src/stream src/panel" '#include [<"](mujoco/|GL/|GLFW/|opencv2/|sim/|trial/|control/)' "stream and panel use no GL, MuJoCo or trial code (the panel's window loads no OSMesa)"
+check "$(ls -d src/*/ | grep -v '^src/cluster/$')" '#include [<"]mpi\.h[>"]' "only cluster uses MPI"
+check "src/trial" '#include "cluster/' "the trial library knows ranks through trial/ranks.h, never MPI"
 exit $bad
