@@ -4,6 +4,7 @@
 // (`mearm sort`), run in the same iteration. Counters: the panel's frames a
 // second while the trial ran, each trial's own wall time (its RunTrial, from
 // its files), and the slowdown the panel costs the trial.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -56,7 +57,8 @@ void BM_Panel_Paper12_VsSortAlone(benchmark::State& state) {
   state.counters["trial_with_panel_s"] = panel_s / n;
   state.counters["slowdown_pct"] = 100.0 * (panel_s / alone_s - 1.0);
 }
-BENCHMARK(BM_Panel_Paper12_VsSortAlone)->Iterations(3)->Unit(benchmark::kSecond)->UseRealTime();
+// Three paired runs; one as a smoke test (MEARM_BENCH_SMOKE, set by CTest).
+BENCHMARK(BM_Panel_Paper12_VsSortAlone)->Iterations(std::getenv("MEARM_BENCH_SMOKE") ? 1 : 3)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace
 

@@ -167,9 +167,12 @@ void CheckSameCampaign(const Json& before, const Json& now, const std::string& p
   for (const char* key : {"seed", "profile", "area", "slice"}) {
     // A campaign from before the admitted area drew from the paper's box.
     const Json began = before.value(key, key == std::string("area") ? Json("paper") : Json());
-    if (key == std::string("slice") && began != now.value(key, Json())) {
-      throw TrialError("montecarlo: --resume with --trials-range " + SliceText(now) + ", but " + path + " began with " +
-                       SliceText(before) + ": give the same --trials and --trials-range");
+    if (key == std::string("slice")) {
+      if (began != now.value(key, Json())) {
+        throw TrialError("montecarlo: --resume with --trials-range " + SliceText(now) + ", but " + path +
+                         " began with " + SliceText(before) + ": give the same --trials and --trials-range");
+      }
+      continue;
     }
     if (began != now[key]) {
       throw TrialError("montecarlo: --resume with " + std::string(key) + " " + now[key].dump() + ", but " + path +

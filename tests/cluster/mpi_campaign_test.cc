@@ -22,12 +22,17 @@ const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/gold
 const std::string kCampaign = " montecarlo --trials 6 --seed 3";
 
 #ifdef MEARM_TEST_MPIEXEC
-// As root in a container: the flags VERIFIED.md names.
-const std::string kMpirun = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + MEARM_TEST_MPIEXEC +
-                            " --oversubscribe --allow-run-as-root";
+// As root in a container: the flags VERIFIED.md names. A process that joins
+// an MPI job is not leak-checked: Open MPI keeps its plugins' allocations to
+// the end and unloads the plugins, so LeakSanitizer reports them from an
+// unknown module that no suppression can name (Open MPI ships a valgrind
+// suppression file for the same reason). `-n 1` never starts MPI: checked.
+const std::string kMpirunOne = std::string("OMPI_MCA_btl_vader_single_copy_mechanism=none ") + MEARM_TEST_MPIEXEC +
+                               " --oversubscribe --allow-run-as-root";
+const std::string kMpirun = "LSAN_OPTIONS=detect_leaks=0 " + kMpirunOne;
 #define MEARM_NEEDS_MPI()
 #else
-const std::string kMpirun;
+const std::string kMpirun, kMpirunOne;
 #define MEARM_NEEDS_MPI() GTEST_SKIP() << "this build has no MPI (README: Optional features)"
 #endif
 
@@ -62,7 +67,7 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   EXPECT_EQ(Lines(r3.out), 0) << r3.out;  // the other ranks print nothing
   ExpectTheReferenceCampaign(three);
   EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
-  const CommandResult r1 = RunCommand(kMpirun + " -n 1 " + kMearm + kCampaign + " --out " + one);
+  const CommandResult r1 = RunCommand(kMpirunOne + " -n 1 " + kMearm + kCampaign + " --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   ExpectTheReferenceCampaign(one);
   // The plot script names the plots, not a process's temporary files: the same bytes too.
