@@ -1412,6 +1412,33 @@ for label, argv in (("events-stdout", ["--events-fd", "1"]), ("events-closed", [
     add("sort-serve-" + label, "cli-number", ["mearm", "sort", "--out", "o"] + argv, "error",
         any=["--events-fd", "--commands-fd", "--pace"])
 
+# ======================================================================= slices and merge
+for v, label in [("5:3", "reversed"), ("3", "one-number"), (":", "colon"), ("a:b", "words"), ("0:0", "empty"),
+                 ("-1:2", "neg"), ("0:4", "past-end"), ("1e9:2e9", "float"), ("", "blank"), ("0:1:2", "three"),
+                 ("99999999:100000000", "huge"), ("nan:inf", "nan")]:
+    add("mc-range-" + label, "cli-number", MC + ["--trials", "3", "--trials-range", v, "--out", "mcdir"], "error",
+        token="--trials-range", checks=[("absent", "mcdir")])
+add("merge-no-slices", "cli-parse", ["mearm", "merge", "--out", "m"], "error", any=["slices", "required"],
+    checks=[("absent", "m")])
+add("merge-whole-campaign", "merge", ["mearm", "merge", "mcdir", "--out", "m"], "error", any=["mcdir", "not a slice"],
+    setup=[("copy", "{fx:mc3}/mc", "mcdir")], preserve=["mcdir"], checks=[("absent", "m")])
+add("merge-missing-folder", "merge", ["mearm", "merge", "nothere", "--out", "m"], "error", token="nothere",
+    checks=[("absent", "m")])
+add("merge-a-file", "merge", ["mearm", "merge", "afile", "--out", "m"], "error", token="afile", setup=[w("afile", "x\n")],
+    checks=[("absent", "m")])
+add("merge-garbage-campaign-json", "merge", ["mearm", "merge", "s0", "--out", "m"], "error", token="campaign.json",
+    setup=[("copy", "{fx:sl0}/s", "s0"), w("s0/campaign.json", GARBAGE[:300])], checks=[("absent", "m")])
+add("merge-slice-json-wrong-kind", "merge", ["mearm", "merge", "s0", "--out", "m"], "error", token="slice",
+    setup=[("copy", "{fx:sl0}/s", "s0"), w("s0/campaign.json", '{"seed": 1, "slice": {"trials": "3", "first": 0, "end": 1.5}}')],
+    checks=[("absent", "m")])
+add("merge-slice-twice", "merge", ["mearm", "merge", "s0", "s0", "--out", "m"], "error", token="in both",
+    setup=[("copy", "{fx:sl0}/s", "s0")], checks=[("absent", "m")])
+add("merge-short", "merge", ["mearm", "merge", "s0", "--out", "m"], "error", any=["1..2", "no slice"],
+    setup=[("copy", "{fx:sl0}/s", "s0")], checks=[("absent", "m")])
+add("merge-out-user-files", "out-policy", ["mearm", "merge", "s0", "--out", "userdir"], "error", any=["--out", "userdir"],
+    setup=[("copy", "{fx:sl0}/s", "s0"), ("rm", "s0/campaign.json"), w("s0/campaign.json", '{"slice": {"trials": 1, "first": 0, "end": 1}}')]
+    + user_files("userdir"), preserve=["userdir"])
+
 # ======================================================================= fixtures
 # Built once per run by the binary under test, in their own folders; cases copy from them.
 FIXTURES = {
@@ -1420,4 +1447,5 @@ FIXTURES = {
     "rec": [("write", "one.json", ONE_JSON), ["mearm", "sort", "--layout", "one.json", "--record-frames", "rec", "--out", "o"]],
     "mc3": [["mearm", "montecarlo", "--trials", "3", "--jobs", "2", "--seed", "1", "--profile", "nominal", "--out", "mc"]],
     "mc3b": [["mearm", "montecarlo", "--trials", "3", "--jobs", "2", "--seed", "2", "--profile", "nominal", "--out", "mc"]],
+    "sl0": [["mearm", "montecarlo", "--trials", "3", "--trials-range", "0:1", "--seed", "1", "--profile", "nominal", "--out", "s"]],
 }
