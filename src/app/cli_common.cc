@@ -28,6 +28,7 @@ void RegisterCommands(CLI::App& app, const GlobalOptions& global, CommandBody* s
   RegisterVisionCommands(app, global, selected);
   RegisterSortCommands(app, global, selected);
   RegisterMonteCarloCommands(app, global, selected);
+  RegisterSweepCommands(app, global, selected);
   RegisterPickmapCommands(app, global, selected);
   RegisterCalibrateCommands(app, global, selected);
   RegisterCameraCalibrationCommands(app, global, selected);

@@ -64,6 +64,8 @@ void RegisterPickmapCommands(CLI::App& app, const GlobalOptions& global, Command
 
 /// Registers `montecarlo` and `report`.
 void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+/// sweep.
+void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
 /// Parses argv and runs the chosen subcommand; returns the exit code.
 int RunCli(int argc, const char* const* argv);

@@ -4,6 +4,6 @@
 # the trial library reads the sim's and the board's files with the same archive.
 find_package(yaml-cpp REQUIRED)
 mearm_add_library(config
-  SOURCES archive.cc paths.cc arm_config.cc vision_config.cc
+  SOURCES archive.cc paths.cc arm_config.cc vision_config.cc yaml_edit.cc
   DEPS mearm::io mearm::kinematics mearm::vision yaml-cpp)
 target_compile_definitions(mearm_config PRIVATE MEARM_DATA_DIR="${MEARM_DATA_DIR}")

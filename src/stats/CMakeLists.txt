@@ -1,4 +1,5 @@
 mearm_add_library(stats
   SOURCES
     descriptive.cc
-    weibull.cc)
+    weibull.cc
+    bootstrap.cc)

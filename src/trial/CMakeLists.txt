@@ -23,6 +23,7 @@ mearm_add_library(trial
     campaign.cc
     campaign_files.cc
     merge.cc
+    sweep.cc
     pickmap.cc
     workers.cc
     event_stream.cc

@@ -136,6 +136,7 @@ TrialInputs CampaignInputs(const CampaignConfig& c) {
   t.errors = c.profile;
   t.errors_file = c.errors_file;
   t.arm_config = c.arm_config;
+  t.servo_file = c.servo_file;
   return LoadTrialInputs(t);
 }
 
@@ -144,7 +145,7 @@ std::string OrShipped(const std::string& path, const std::string& shipped) { ret
 // What the campaign is, with every file it reads fingerprinted by content.
 Json CampaignJson(const CampaignConfig& c) {
   const std::string errors = OrShipped(c.errors_file, config::ShippedErrorConfigPath());
-  const std::string servos = config::ShippedServoConfigPath();
+  const std::string servos = OrShipped(c.servo_file, config::ShippedServoConfigPath());
   const Json files = {
       {"errors", Fingerprint(ReadFileBytes(errors, "montecarlo: --errors-file"))},
       {"arm", c.arm_config.empty() ? std::string("built-in") : Fingerprint(ReadFileBytes(c.arm_config, "--config"))},
@@ -325,7 +326,7 @@ void CommitCampaign(const Files& f, Journals* j) {
 }  // namespace
 
 std::vector<std::string> CampaignOutputNames() {
-  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", ".workers",
+  return {"trials.csv", "routes.csv", "timing.csv", "campaign.json", ".workers", "inputs",
           "summary.json", "plots", "report.html"};
 }
 

@@ -37,6 +37,7 @@ struct CampaignConfig {
   std::string area = "admitted";
   std::string errors_file;  ///< "": models/mearm/errors.yaml
   std::string arm_config;   ///< "": the built-in arm
+  std::string servo_file;   ///< "": models/mearm/servos.yaml
   std::string out = "montecarlo_out";
   bool resume = false;      ///< finish a campaign in `out` that was stopped
   bool force = false;       ///< write into an `out` holding other files, or start a stopped one again

@@ -245,4 +245,36 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
           {"error_pdf", ErrorPdf(e)}};
 }
 
+std::vector<TrialFigures> FiguresByTrial(const std::string& dir, int first_trial) {
+  const std::string routes_path = dir + "/routes.csv", trials_path = dir + "/trials.csv";
+  const Table routes = ReadCsv(routes_path, CampaignCsv::kRoutes);
+  const Table trials = ReadCsv(trials_path, CampaignCsv::kTrials);
+  CheckTheyBelongTogether(trials, routes, trials_path, routes_path, first_trial);
+  std::vector<TrialFigures> out(trials.rows.size());
+  const int t_objects = trials.Column(trials_path, "objects"), t_placed = trials.Column(trials_path, "placed");
+  for (std::size_t i = 0; i < trials.rows.size(); ++i) {
+    out[i].sorted_all = Number(trials_path, trials.rows[i][t_placed]) == Number(trials_path, trials.rows[i][t_objects]);
+  }
+  const int c_trial = routes.Column(routes_path, "trial"), c_body = routes.Column(routes_path, "body");
+  const int c_step = routes.Column(routes_path, "step"), c_success = routes.Column(routes_path, "success");
+  const int c_xyz = routes.Column(routes_path, "err_xyz_cm");
+  std::set<std::pair<int, std::string>> seen_pick;
+  for (const auto& r : routes.rows) {
+    const int trial = static_cast<int>(Number(routes_path, r[c_trial]));
+    TrialFigures& f = out[static_cast<std::size_t>(trial - first_trial)];
+    f.err_xyz_cm.push_back(Number(routes_path, r[c_xyz]));
+    const bool ok = r[c_success] == "1";
+    if (r[c_step] == "pick") {
+      if (seen_pick.insert({trial, r[c_body]}).second) {
+        ++f.first_picks;
+        f.first_lifted += ok;
+      }
+    } else if (!r[c_body].empty()) {
+      ++f.places;
+      f.places_ok += ok;
+    }
+  }
+  return out;
+}
+
 }  // namespace mearm::trial

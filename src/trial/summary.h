@@ -28,4 +28,16 @@ std::vector<std::string> SummaryColors();
 nlohmann::ordered_json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::string& profile,
                                          int first_trial = 0);
 
+/// One trial's share of the summary's figures, for intervals with the trial
+/// as the unit (its routes share a layout and a draw of the errors).
+struct TrialFigures {
+  int first_picks = 0, first_lifted = 0;  ///< each object's first pick, as the summary counts them
+  int places = 0, places_ok = 0;          ///< places that carried an object
+  bool sorted_all = false;                ///< every object placed
+  std::vector<double> err_xyz_cm;         ///< every route's
+};
+
+/// DIR's trials in order (checked as SummariseCampaign checks them).
+std::vector<TrialFigures> FiguresByTrial(const std::string& dir, int first_trial = 0);
+
 }  // namespace mearm::trial

@@ -1,1 +1,1 @@
-mearm_add_test(config_test SOURCES arm_config_test.cc archive_test.cc DEPS mearm::config)
+mearm_add_test(config_test SOURCES arm_config_test.cc archive_test.cc yaml_edit_test.cc DEPS mearm::config)

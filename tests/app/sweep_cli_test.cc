@@ -1,0 +1,106 @@
+// `mearm sweep` as a user runs it: a 2×2 grid of one-trial points over the
+// shoulder's deadband and a value that cannot matter (the nominal profile's,
+// under the paper profile). Common random numbers: points of the same
+// deadband are the same campaign, byte for byte (two points of the same
+// values), and every point draws the same layouts and errors.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "../support/csv.h"
+#include "../support/run_command.h"
+
+namespace mearm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
+
+std::string Fresh(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/sweep_" + name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string Point(const std::string& dir, int k) { return dir + "/point_00" + std::to_string(k); }
+
+// trials.csv without the columns the deadband moves (what the trial did):
+// its number, seed and every error draw.
+std::vector<std::string> Draws(const std::string& dir) {
+  const Csv t = ReadCsv(dir + "/trials.csv");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    std::string row;
+    for (const char* c : {"trial", "seed", "error_seed", "lux", "offset_base_deg", "offset_shoulder_deg", "offset_elbow_deg"}) {
+      row += t.Str(i, c) + ",";
+    }
+    out.push_back(row);
+  }
+  return out;
+}
+
+TEST(CliSweep, PointsOfOneValueAreOneCampaignAndAValueThatCannotMatterChangesNothing) {
+  const std::string out = Fresh("grid");
+  const CommandResult r = RunCommand(kMearm + " sweep --param servos.profiles.paper.shoulder.deadband_deg=0.5,3 "
+                                     "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 2 --jobs 2 --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (int k : {1, 3}) {  // the lux of the nominal profile moves nothing
+    for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) {
+      EXPECT_EQ(ReadFile(Point(out, k) + "/" + f), ReadFile(Point(out, k - 1) + "/" + f)) << k << " " << f;
+    }
+  }
+  EXPECT_NE(ReadFile(Point(out, 2) + "/routes.csv"), ReadFile(Point(out, 0) + "/routes.csv"));  // 3° does move it
+  EXPECT_EQ(Draws(Point(out, 2)), Draws(Point(out, 0)));  // the same layout and draws
+  EXPECT_NE(ReadFile(Point(out, 2) + "/inputs/servos.yaml").find("deadband_deg: 3"), std::string::npos);
+
+  const Csv points = ReadCsv(out + "/points.csv");
+  ASSERT_EQ(points.rows.size(), 4u);
+  EXPECT_EQ(points.Str(2, "servos.profiles.paper.shoulder.deadband_deg"), "3");
+  EXPECT_EQ(points.Str(1, "errors.profiles.nominal.lux[0]"), "900");
+  for (const char* f : {"first_pick_pct", "place_pct", "sorted_all_pct", "err_xyz_mean_cm", "err_xyz_p95_cm"}) {
+    EXPECT_EQ(points.Str(1, f), points.Str(0, f)) << f;
+    const double v = points.Num(0, f);
+    EXPECT_LE(points.Num(0, std::string(f) + "_lo"), v) << f;
+    EXPECT_GE(points.Num(0, std::string(f) + "_hi"), v) << f;
+  }
+  EXPECT_GT(points.Num(0, "err_xyz_mean_cm"), 0.1);
+  EXPECT_LT(points.Num(0, "err_xyz_mean_cm"), 2.0);
+  EXPECT_LE(points.Num(0, "err_xyz_mean_cm"), points.Num(0, "err_xyz_p95_cm"));
+  EXPECT_TRUE(fs::exists(out + "/plots/param_0.png"));
+  EXPECT_TRUE(fs::exists(out + "/plots/param_1.png"));
+  EXPECT_NE(ReadFile(out + "/report.html").find("plots/param_1.png"), std::string::npos);
+  EXPECT_NE(ReadFile(out + "/sweep.json").find("\"seed\": 2"), std::string::npos);
+}
+
+TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {
+  const std::string out = Fresh("refused");
+  const CommandResult name = RunCommand(kMearm + " sweep --param errors.profiles.paper.camera.position_std=1 --out " + out);
+  EXPECT_EQ(name.exit_code, 2);
+  EXPECT_EQ(name.err, "mearm: sweep: --param 'errors.profiles.paper.camera.position_std' is not a value of the model "
+                      "files; valid names under 'errors.profiles.paper.camera': errors.profiles.paper.camera.position_std_cm, "
+                      "errors.profiles.paper.camera.rotation_std_deg, errors.profiles.paper.camera.focal_std_pct, "
+                      "errors.profiles.paper.camera.principal_point_std_px (every name: mearm sweep --list-params)\n");
+  const CommandResult value = RunCommand(kMearm + " sweep --param arm.ik.kp=0.1,nan --out " + out);
+  EXPECT_EQ(value.exit_code, 2);
+  EXPECT_EQ(value.err, "mearm: sweep: --param arm.ik.kp: 'nan' is not a finite number: give NAME=V1,V2,...\n");
+  // A value the file's own loader refuses, named with the point, the file and the field.
+  const CommandResult range = RunCommand(kMearm + " sweep --param arm.ik.max_iterations=300,-5 --out " + out);
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_EQ(range.ErrLines(), 1) << range.err;
+  EXPECT_NE(range.err.find("sweep: point 1 (arm.ik.max_iterations=-5): "), std::string::npos) << range.err;
+  EXPECT_NE(range.err.find("inputs/arm.yaml"), std::string::npos) << range.err;
+  EXPECT_FALSE(fs::exists(out));  // nothing left behind
+  const CommandResult list = RunCommand(kMearm + " sweep --list-params");
+  EXPECT_EQ(list.exit_code, 0);
+  for (const char* n : {"errors.profiles.paper.camera.position_std_cm\n", "servos.profiles.paper.shoulder.deadband_deg\n",
+                        "arm.ik.kp\n", "arm.dh[1].a_cm\n"}) {
+    EXPECT_NE(list.out.find(n), std::string::npos) << n;
+  }
+  EXPECT_EQ(list.out.find("arm.ik.solver"), std::string::npos);  // a solver's name is not a number
+}
+
+}  // namespace
+}  // namespace mearm::testing
