@@ -1439,6 +1439,33 @@ add("merge-out-user-files", "out-policy", ["mearm", "merge", "s0", "--out", "use
     setup=[("copy", "{fx:sl0}/s", "s0"), ("rm", "s0/campaign.json"), w("s0/campaign.json", '{"slice": {"trials": 1, "first": 0, "end": 1}}')]
     + user_files("userdir"), preserve=["userdir"])
 
+# ======================================================================= sweep
+SW = ["mearm", "sweep", "--trials", "1", "--out", "swdir"]
+for v, label, tok in [("nothing.x=1", "unknown-file", "nothing.x"), ("errors.profiles=1", "a-group", "errors.profiles"),
+                      ("arm.ik.solver=1", "a-name", "arm.ik.solver"), ("arm.ik.kp", "no-values", "arm.ik.kp"),
+                      ("arm.ik.kp=", "empty-value", "arm.ik.kp"), ("arm.ik.kp=1,,2", "empty-between", "arm.ik.kp"),
+                      ("arm.ik.kp=nan", "nan", "nan"), ("arm.ik.kp=1e309", "1e309", "1e309"),
+                      ("arm.ik.kp=0x10", "hex", "arm.ik.kp"), ("arm.dh[9].a_cm=1", "index-past", "arm.dh[9]"),
+                      ("arm.dh[-1].a_cm=1", "index-neg", "arm.dh[-1]"), ("=1", "no-name", "--param"),
+                      ("arm.ik.max_iterations=-5", "loader-refuses", "max_iterations"),
+                      ("errors.profiles.paper.lux[0]=2000", "lux-above-hi", "lux"),
+                      ("arm.dh[1].a_cm=-3", "dh-negative", "a_cm")]:
+    add("sweep-param-" + label, "cli-string", SW + ["--param", v], "error", token=tok, checks=[("absent", "swdir")])
+add("sweep-param-twice", "cli-string", SW + ["--param", "arm.ik.kp=0.1", "--param", "arm.ik.kp=0.2"], "error",
+    token="twice", checks=[("absent", "swdir")])
+add("sweep-no-param", "cli-string", SW, "error", token="--param", checks=[("absent", "swdir")])
+add("sweep-grid-huge", "cli-number", SW + ["--param", "arm.ik.kp=" + ",".join(["0.1"] * 101),
+                                           "--param", "arm.ik.kd=" + ",".join(["0.01"] * 101)], "error", token="points",
+    checks=[("absent", "swdir")])
+for v, label in [("arm.ik.kp=1", "not-a-range"), ("arm.ik.kp=2:1", "reversed"), ("arm.ik.kp=nan:1", "nan")]:
+    add("sweep-random-" + label, "cli-string", SW + ["--random", "3", "--param", v], "error", token="LO:HI",
+        checks=[("absent", "swdir")])
+for v, label in [("-1", "neg"), ("100000", "huge"), ("nan", "nan")]:
+    add("sweep-random-k-" + label, "cli-number", SW + ["--random", v, "--param", "arm.ik.kp=0:1"], "error", token="--random",
+        checks=[("absent", "swdir")])
+add("sweep-out-user-files", "out-policy", SW + ["--param", "arm.ik.kp=0.1"], "error", any=["--out", "swdir"],
+    setup=user_files("swdir"), preserve=["swdir"])
+
 # ======================================================================= fixtures
 # Built once per run by the binary under test, in their own folders; cases copy from them.
 FIXTURES = {

@@ -84,5 +84,32 @@ TEST(ReadmeFigures, ThePickMapFractionsAreTheKeptMaps) {
   }
 }
 
+// The README's deadband table, row by row, is the kept sweep's points.csv
+// (bench/sweeps/deadband/, from the command the README gives).
+TEST(ReadmeFigures, TheDeadbandSweepTableIsTheKeptPoints) {
+  const std::string readme = ReadFile(kSource + "/README.md"), dir = kSource + "/bench/sweeps/deadband";
+  const Json sweep = Json::parse(ReadFile(dir + "/sweep.json"));
+  EXPECT_EQ(sweep["trials"], 40);
+  EXPECT_EQ(sweep["seed"], 1);
+  EXPECT_EQ(sweep["params"][0]["name"], "servos.profiles.paper.shoulder.deadband_deg");
+  const Csv points = ReadCsv(dir + "/points.csv");
+  ASSERT_EQ(points.rows.size(), 5u);
+  for (std::size_t k = 0; k < points.rows.size(); ++k) {
+    auto cell = [&](const char* figure, const char* format) {
+      char text[96];
+      std::snprintf(text, sizeof text, format, points.Num(k, figure), points.Num(k, std::string(figure) + "_lo"),
+                    points.Num(k, std::string(figure) + "_hi"));
+      return std::string(text);
+    };
+    const std::string row = "| " + points.Str(k, "servos.profiles.paper.shoulder.deadband_deg") + " | " +
+                            cell("first_pick_pct", "%.1f%% [%.1f, %.1f]") + " | " + cell("place_pct", "%.1f%% [%.1f, %.1f]") +
+                            " | " + cell("sorted_all_pct", "%.1f%% [%.1f, %.1f]") + " | " +
+                            cell("err_xyz_mean_cm", "%.3f [%.3f, %.3f]") + " | " + cell("err_xyz_p95_cm", "%.2f [%.2f, %.2f]") +
+                            " |";
+    EXPECT_NE(readme.find(row), std::string::npos) << row;
+    EXPECT_EQ(points.Num(k, "trials"), 40);
+  }
+}
+
 }  // namespace
 }  // namespace mearm::testing
