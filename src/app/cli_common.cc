@@ -210,4 +210,19 @@ int RunCli(int argc, const char* const* argv) {
   return RunSelected(selected);
 }
 
+cluster::JobPlace PlaceInJob(const std::string& who) {
+  cluster::JobPlace place;
+  try {
+    place = cluster::PlaceFromEnvironment();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(who + ": " + e.what());
+  }
+  if (place.ranks > 1 && !cluster::HaveMpi()) {
+    throw UsageError(who + ": started by mpirun with " + std::to_string(place.ranks) +
+                     " ranks, but this mearm was built without MPI: install libopenmpi-dev and openmpi-bin and build "
+                     "again (README: Optional features), or run it without mpirun (--jobs for the cores)");
+  }
+  return place;
+}
+
 }  // namespace mearm::app

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cluster/job_place.h"
 #include "config/arm_config.h"
 #include "vision/projection.h"
 
@@ -64,6 +65,11 @@ void RegisterPickmapCommands(CLI::App& app, const GlobalOptions& global, Command
 
 /// Registers `montecarlo` and `report`.
 void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+/// This process's place in an MPI job (rank 0 of 1 without mpirun); throws
+/// UsageError ("WHO: ...") for a broken launcher environment or ranks in a
+/// build without MPI.
+cluster::JobPlace PlaceInJob(const std::string& who);
+
 /// sweep.
 void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 

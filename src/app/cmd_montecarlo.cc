@@ -50,22 +50,6 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
-// This process's place in an MPI job (rank 0 of 1 without mpirun).
-cluster::JobPlace PlaceInJob() {
-  cluster::JobPlace place;
-  try {
-    place = cluster::PlaceFromEnvironment();
-  } catch (const std::invalid_argument& e) {
-    throw UsageError("montecarlo: " + std::string(e.what()));
-  }
-  if (place.ranks > 1 && !cluster::HaveMpi()) {
-    throw UsageError("montecarlo: started by mpirun with " + std::to_string(place.ranks) +
-                     " ranks, but this mearm was built without MPI: install libopenmpi-dev and openmpi-bin and build "
-                     "again (README: Optional features), or run it without mpirun (--jobs for the cores)");
-  }
-  return place;
-}
-
 std::string Workers(const trial::CampaignConfig& c) {
   if (c.ranks > 1) return std::to_string(c.ranks) + " MPI ranks";
   return std::to_string(c.jobs) + (c.jobs == 1 ? " job" : " jobs");
@@ -75,7 +59,7 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   trial::CampaignConfig& c = a.campaign;
   c.arm_config = global.config_path;
   SetTrialsRange(a.trials_range, &c);
-  const cluster::JobPlace place = PlaceInJob();
+  const cluster::JobPlace place = PlaceInJob("montecarlo");
   c.rank = place.rank;
   c.ranks = place.ranks;
   CampaignProgressBar bar(isatty(2));

@@ -26,12 +26,7 @@ ExitCode RunSweepCommand(const GlobalOptions& global, SweepArgs a) {
     for (const std::string& name : trial::SweepParamNames(s.campaign)) std::cout << name << "\n";
     return ExitCode::kOk;
   }
-  cluster::JobPlace place;
-  try {
-    place = cluster::PlaceFromEnvironment();
-  } catch (const std::invalid_argument& e) {
-    throw UsageError("sweep: " + std::string(e.what()));
-  }
+  const cluster::JobPlace place = PlaceInJob("sweep");
   s.campaign.rank = place.rank;
   s.campaign.ranks = place.ranks;
   CampaignProgressBar bar(isatty(2));
@@ -40,12 +35,15 @@ ExitCode RunSweepCommand(const GlobalOptions& global, SweepArgs a) {
     if (point != shown) {
       shown = point;
       bar = CampaignProgressBar(isatty(2));
-      std::cerr << "mearm sweep: point " << point + 1 << " of " << points << ", " << total << " trials, seed "
-                << s.campaign.seed << "\n";
+      std::cerr << "mearm sweep: point " << point + 1 << " of " << points << ", " << total
+                << (total == 1 ? " trial" : " trials") << ", seed " << s.campaign.seed
+                << (s.campaign.ranks > 1 ? ", " + std::to_string(s.campaign.ranks) + " MPI ranks" : std::string()) << "\n";
       return;
     }
     bar.Update(done, total, 0, elapsed_s);
-  });
+  }, [place] { return cluster::JoinMpiJob(place); });
+  if (o.stopped_by_rank0) return ExitCode::kUsage;  // rank 0 said why
+  if (o.rank_share_only) return ExitCode::kOk;       // rank 0 writes and prints
   const std::string& out = s.campaign.out;
   std::cerr << "results: " << out << "/points.csv, " << out << "/report.html, " << out << "/point_000 ... point_"
             << (o.points - 1 < 100 ? (o.points - 1 < 10 ? "00" : "0") : "") << o.points - 1 << "\n";

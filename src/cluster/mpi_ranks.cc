@@ -4,6 +4,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <deque>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -33,19 +34,31 @@ class MpiRanks final : public trial::CampaignRanks {
             2);
     }
   }
-  ~MpiRanks() override { MPI_Finalize(); }
+  ~MpiRanks() override {
+    for (Pending& p : pending_) MPI_Wait(&p.request, MPI_STATUS_IGNORE);
+    MPI_Finalize();
+  }
 
   long long Broadcast(long long value) override {
     MPI_Bcast(&value, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
     return value;
   }
 
+  // Sent without waiting (rank 0 may be running a trial of its own): the
+  // message is kept until MPI has delivered it.
   void SendTrial(const trial::RankTrial& t) override {
-    std::vector<char> message(sizeof(std::int32_t) + t.rows.size());
+    pending_.push_back({std::vector<char>(sizeof(std::int32_t) + t.rows.size()), MPI_REQUEST_NULL});
+    Pending& p = pending_.back();
     const std::int32_t trial = t.trial;
-    std::memcpy(message.data(), &trial, sizeof trial);
-    std::memcpy(message.data() + sizeof trial, t.rows.data(), t.rows.size());
-    MPI_Send(message.data(), static_cast<int>(message.size()), MPI_CHAR, 0, kTrialTag, MPI_COMM_WORLD);
+    std::memcpy(p.message.data(), &trial, sizeof trial);
+    std::memcpy(p.message.data() + sizeof trial, t.rows.data(), t.rows.size());
+    MPI_Isend(p.message.data(), static_cast<int>(p.message.size()), MPI_CHAR, 0, kTrialTag, MPI_COMM_WORLD, &p.request);
+    while (!pending_.empty()) {  // forget those delivered
+      int delivered = 0;
+      MPI_Test(&pending_.front().request, &delivered, MPI_STATUS_IGNORE);
+      if (!delivered) break;
+      pending_.pop_front();
+    }
   }
 
   std::optional<trial::RankTrial> TryReceive() override {
@@ -66,6 +79,12 @@ class MpiRanks final : public trial::CampaignRanks {
     std::memcpy(&trial, message.data(), sizeof trial);
     return trial::RankTrial{.trial = trial, .rows = std::string(message.begin() + sizeof trial, message.end())};
   }
+
+  struct Pending {
+    std::vector<char> message;
+    MPI_Request request;
+  };
+  std::deque<Pending> pending_;
 
   [[noreturn]] void Abort(const std::string& line, int exit_code) override {
     std::fprintf(stderr, "%s\n", line.c_str());

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -261,7 +262,7 @@ void KeepRankTrial(const RankTrial& t, const CampaignConfig& c, const Files& f, 
 // Merges the finished trials in order, so the files are the same whatever
 // the jobs and ranks; returns the first failed worker's exit code (0: none).
 int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_from, Journals* j,
-                 const CampaignProgress& progress, CampaignRanks* ranks) {
+                 const CampaignProgress& progress, CampaignRanks* ranks, const std::function<bool()>& run_own_next) {
   const auto t0 = std::chrono::steady_clock::now();
   while (done < c.End()) {
     if (ranks) {
@@ -277,6 +278,7 @@ int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_
       }
       continue;
     }
+    if (run_own_next && run_own_next()) continue;  // rank 0's own next trial, while the others' come in
     int status = 0;
     const pid_t exited = waitpid(-1, &status, WNOHANG);
     if (exited > 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
@@ -290,10 +292,12 @@ int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_
 }
 
 // A rank other than 0: its share of the trials, each sent to rank 0.
-CampaignOutcome RunRankShare(const CampaignConfig& c, const JoinRanks& join) {
+CampaignOutcome RunRankShare(const CampaignConfig& c, const JoinRanks& join, CampaignRanks* joined) {
   const TrialInputs base = CampaignInputs(c);
   setenv("LP_NUM_THREADS", "1", 0);  // one rank a core (see Worker)
-  const std::unique_ptr<CampaignRanks> ranks = join();
+  std::unique_ptr<CampaignRanks> owned;
+  CampaignRanks* ranks = joined;
+  if (!ranks) ranks = (owned = join()).get();
   CampaignOutcome outcome;
   outcome.rank_share_only = true;
   const long long first = ranks->Broadcast(0);
@@ -350,18 +354,24 @@ void CampaignConfig::Validate() const {
   if (area != "admitted" && area != "paper") throw std::invalid_argument("--area '" + area + "' must be admitted or paper");
 }
 
-CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress, const JoinRanks& join) {
+CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress, const JoinRanks& join,
+                            CampaignRanks* joined) {
   try {
     c.Validate();
   } catch (const std::invalid_argument& e) {
     throw TrialError("montecarlo: " + std::string(e.what()));
   }
-  if (c.ranks > 1 && !join) throw TrialError("montecarlo: " + std::to_string(c.ranks) + " ranks, but no MPI to join them");
-  if (c.rank > 0) return RunRankShare(c, join);
+  if (c.ranks > 1 && !join && !joined) {
+    throw TrialError("montecarlo: " + std::to_string(c.ranks) + " ranks, but no MPI to join them");
+  }
+  if (c.rank > 0) return RunRankShare(c, join, joined);
   // Rank 0 of several: a refusal before the trials start stops the other ranks too.
-  std::unique_ptr<CampaignRanks> ranks;
+  std::unique_ptr<CampaignRanks> owned;
+  CampaignRanks* ranks = nullptr;  // once the job has this campaign's first trial
   auto stop_ranks = [&] {
-    if (c.ranks > 1 && !ranks) join()->Broadcast(-1);
+    if (c.ranks <= 1 || ranks) return;
+    if (joined) joined->Broadcast(-1);
+    else join()->Broadcast(-1);
   };
   const TrialInputs base = CampaignInputs(c);
   const Json campaign = CampaignJson(c);
@@ -387,8 +397,8 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
            (c.resume ? ResumeCampaign(c, files, campaign, &journals, &outcome.notes) : StartCampaign(files, campaign, &journals));
     outcome.resumed_from = done - c.First();
     fs::create_directories(files.workers);
-    // The workers start before this process touches MuJoCo, GL or MPI.
-    CheckCanForkWorkers("montecarlo");
+    // The workers start before this process touches MuJoCo, GL or MPI (none in a joined job).
+    if (!(joined && c.ranks > 1)) CheckCanForkWorkers("montecarlo");
   } catch (...) {
     stop_ranks();
     throw;
@@ -396,18 +406,31 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
   if (progress) progress(done - c.First(), c.End() - c.First(), outcome.resumed_from, 0.0);
   std::fflush(stdout);
   std::vector<pid_t> workers;
-  const int local_workers = c.ranks > 1 ? 1 : c.jobs;
+  // Rank 0's share: one worker forked before the job starts, or (a job
+  // joined before, as a sweep's) this process itself, between merges.
+  const int local_workers = c.ranks > 1 ? (joined ? 0 : 1) : c.jobs;
   const int stride = c.ranks > 1 ? c.ranks : c.jobs;
   for (int j = 0; j < local_workers && done + j < c.End(); ++j) {
     workers.push_back(StartWorker(base, c, files, {.first = done, .stride = stride, .offset = j}, lock->fd()));
   }
   if (c.ranks > 1) {
-    ranks = join();
+    ranks = joined ? joined : (owned = join()).get();
     ranks->Broadcast(done);
+  }
+  int own = done;
+  std::function<bool()> run_own_next;
+  if (joined && c.ranks > 1) {
+    run_own_next = [&] {
+      while (own < c.End() && fs::exists(files.WorkerFile(own))) own += c.ranks;  // kept from a stopped run
+      if (own >= c.End()) return false;
+      io::WriteFileAtomically(files.WorkerFile(own), RunOneTrial(base, c.seed, own));
+      own += c.ranks;
+      return true;
+    };
   }
   int failed = 0;
   try {
-    failed = MergeInOrder(c, files, done, outcome.resumed_from, &journals, progress, ranks.get());
+    failed = MergeInOrder(c, files, done, outcome.resumed_from, &journals, progress, ranks, run_own_next);
   } catch (const std::exception& e) {  // a full disk, a torn worker file: the other ranks end too
     if (!ranks) throw;
     ranks->Abort("mearm " + std::string(e.what()), dynamic_cast<const io::WriteError*>(&e) ? kWorkerFailed : kWorkerBadInput);
@@ -420,7 +443,7 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
                               ": run again with --resume";
   if (failed && ranks) ranks->Abort("mearm " + stopped, failed);
   if (failed) throw CampaignStopped(stopped, failed);
-  ranks.reset();  // every trial is in: the job ends here (MPI_Finalize), before the report's gnuplot
+  owned.reset();  // every trial is in: a job of its own ends here (MPI_Finalize), before the report's gnuplot
   CommitCampaign(files, &journals);
   outcome.report_incomplete = WriteReport(c.out, base.arm);
   return outcome;

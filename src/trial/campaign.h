@@ -80,8 +80,10 @@ struct CampaignOutcome {
 /// With `ranks` > 1, `join` joins the MPI job (after rank 0 has forked its
 /// worker); a failure on any rank then ends the whole job (MPI_Abort) once
 /// rank 0's journals hold every trial it received.
+/// `joined`: a job joined before (a sweep's campaigns, one after another):
+/// used instead of `join`, left open, and rank 0 runs its own share itself.
 CampaignOutcome RunCampaign(const CampaignConfig& config, const CampaignProgress& progress = {},
-                            const JoinRanks& join = {});
+                            const JoinRanks& join = {}, CampaignRanks* joined = nullptr);
 
 /// The names a campaign folder holds (its files, journals and plots).
 std::vector<std::string> CampaignOutputNames();

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -372,6 +373,85 @@ void WriteSweepHtml(const SweepConfig& s, const std::vector<Param>& params, cons
   io::WriteFileAtomically(s.campaign.out + "/report.html", h.str());
 }
 
+// Point k's inputs checked by the files' own loaders (nothing runs).
+void CheckPointInputs(const CampaignConfig& c) {
+  TrialConfig t;
+  t.scene = "random";
+  t.errors = c.profile;
+  t.errors_file = c.errors_file;
+  t.servo_file = c.servo_file;
+  t.arm_config = c.arm_config;
+  (void)LoadTrialInputs(t);
+}
+
+// Rank 0: the folder claimed, sweep.json, and every point's inputs written
+// and checked before any trial runs.
+std::vector<CampaignConfig> PrepareSweep(const SweepConfig& s, const std::vector<ModelFile>& files,
+                                         const std::vector<Param>& params,
+                                         const std::vector<std::vector<std::string>>& points, const Json& sweep) {
+  io::CheckOutputDir(s.campaign.out, {.option = "sweep: --out",
+                                      .own_names = {"sweep.json", "points.csv", "point_*", "plots", "report.html"},
+                                      .force = s.campaign.force});
+  const std::string sweep_path = s.campaign.out + "/sweep.json";
+  if (s.campaign.resume && fs::exists(sweep_path)) {
+    const Json before = Json::parse(ReadFileBytes(sweep_path, "sweep:"), nullptr, false);
+    if (before != sweep) {
+      throw TrialError("sweep: --resume with other parameters, values, seed, trials or profile than " + sweep_path +
+                       " holds: give the same, or start a new sweep in another --out");
+    }
+  }
+  const bool made = !fs::exists(s.campaign.out);
+  fs::create_directories(s.campaign.out);
+  std::vector<CampaignConfig> campaigns;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    campaigns.push_back(PointCampaign(s, files, params, points[k], static_cast<int>(k)));
+    try {
+      CheckPointInputs(campaigns.back());
+    } catch (const TrialError& e) {
+      fs::remove_all(made ? s.campaign.out : campaigns.back().out);  // a refused sweep leaves what was there
+      throw TrialError("sweep: point " + std::to_string(k) + " (" + PointName(params, points[k]) + "): " + e.what());
+    }
+  }
+  io::WriteFileAtomically(sweep_path, sweep.dump(2) + "\n");
+  return campaigns;
+}
+
+// A rank other than 0: its share of every point's campaign, the inputs in a
+// folder of its own (rank 0 alone writes the sweep's folder).
+SweepOutcome RunRankShares(const SweepConfig& s, const std::vector<ModelFile>& files, const std::vector<Param>& params,
+                           const std::vector<std::vector<std::string>>& points, const JoinRanks& join) {
+  char dir_template[] = "/tmp/mearm_sweep_rank_XXXXXX";
+  const char* tmp = mkdtemp(dir_template);
+  if (!tmp) throw TrialError("sweep: rank " + std::to_string(s.campaign.rank) + ": cannot make a folder in /tmp");
+  const std::string dir = tmp;
+  SweepConfig local = s;
+  local.campaign.out = dir;
+  std::vector<CampaignConfig> campaigns;
+  try {
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      campaigns.push_back(PointCampaign(local, files, params, points[k], static_cast<int>(k)));
+      CheckPointInputs(campaigns.back());  // before the job starts: a refusal here ends it
+    }
+  } catch (...) {
+    fs::remove_all(dir);
+    throw;
+  }
+  SweepOutcome outcome;
+  outcome.points = static_cast<int>(points.size());
+  outcome.rank_share_only = true;
+  {
+    const std::unique_ptr<CampaignRanks> ranks = join();
+    for (const CampaignConfig& c : campaigns) {
+      if (RunCampaign(c, {}, {}, ranks.get()).stopped_by_rank0) {
+        outcome.stopped_by_rank0 = true;
+        break;
+      }
+    }
+  }
+  fs::remove_all(dir);
+  return outcome;
+}
+
 }  // namespace
 
 std::vector<std::string> SweepParamNames(const CampaignConfig& campaign) {
@@ -382,10 +462,9 @@ std::vector<std::string> SweepParamNames(const CampaignConfig& campaign) {
   return names;
 }
 
-SweepOutcome RunSweep(const SweepConfig& s, const SweepProgress& progress) {
-  if (s.campaign.ranks > 1) {
-    throw TrialError("sweep: over MPI ranks is not built yet: run each point's campaign with mpirun (montecarlo "
-                     "--errors-file ...), or the sweep with --jobs on one machine");
+SweepOutcome RunSweep(const SweepConfig& s, const SweepProgress& progress, const JoinRanks& join) {
+  if (s.campaign.ranks > 1 && !join) {
+    throw TrialError("sweep: " + std::to_string(s.campaign.ranks) + " ranks, but no MPI to join them");
   }
   if (s.random_points < 0 || s.random_points > SweepConfig::kMaxPoints) {
     throw TrialError("sweep: --random " + std::to_string(s.random_points) + " must be in 1.." +
@@ -400,47 +479,28 @@ SweepOutcome RunSweep(const SweepConfig& s, const SweepProgress& progress) {
   const std::vector<Param> params = ParseParams(s, files);
   const std::vector<std::vector<std::string>> points = Points(s, params);
   const Json sweep = SweepJson(s, params);
-  io::CheckOutputDir(s.campaign.out, {.option = "sweep: --out",
-                                      .own_names = {"sweep.json", "points.csv", "point_*", "plots", "report.html"},
-                                      .force = s.campaign.force});
-  const std::string sweep_path = s.campaign.out + "/sweep.json";
-  if (s.campaign.resume && fs::exists(sweep_path)) {
-    const Json before = Json::parse(ReadFileBytes(sweep_path, "sweep:"), nullptr, false);
-    if (before != sweep) {
-      throw TrialError("sweep: --resume with other parameters, values, seed, trials or profile than " + sweep_path +
-                       " holds: give the same, or start a new sweep in another --out");
-    }
-  }
-  const bool made = !fs::exists(s.campaign.out);
-  fs::create_directories(s.campaign.out);
-  // Every point's inputs are written and loaded (checked) before any trial runs.
+  if (s.campaign.rank > 0) return RunRankShares(s, files, params, points, join);
   std::vector<CampaignConfig> campaigns;
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    campaigns.push_back(PointCampaign(s, files, params, points[k], static_cast<int>(k)));
-    try {
-      (void)LoadTrialInputs([&] {
-        TrialConfig t;
-        t.scene = "random";
-        t.errors = s.campaign.profile;
-        t.errors_file = campaigns.back().errors_file;
-        t.servo_file = campaigns.back().servo_file;
-        t.arm_config = campaigns.back().arm_config;
-        return t;
-      }());
-    } catch (const TrialError& e) {
-      fs::remove_all(made ? s.campaign.out : campaigns.back().out);  // a refused sweep leaves what was there
-      throw TrialError("sweep: point " + std::to_string(k) + " (" + PointName(params, points[k]) + "): " + e.what());
-    }
+  try {
+    campaigns = PrepareSweep(s, files, params, points, sweep);
+  } catch (...) {  // the other ranks wait for the first point: they stop too
+    if (s.campaign.ranks > 1) join()->Broadcast(-1);
+    throw;
   }
-  io::WriteFileAtomically(sweep_path, sweep.dump(2) + "\n");
+  std::unique_ptr<CampaignRanks> ranks;
+  if (s.campaign.ranks > 1) ranks = join();
   SweepOutcome outcome;
   outcome.points = static_cast<int>(points.size());
   for (std::size_t k = 0; k < campaigns.size(); ++k) {
-    const CampaignOutcome o = RunCampaign(campaigns[k], [&](int done, int total, int, double elapsed_s) {
-      if (progress) progress(static_cast<int>(k), outcome.points, done, total, elapsed_s);
-    });
+    const CampaignOutcome o = RunCampaign(
+        campaigns[k],
+        [&](int done, int total, int, double elapsed_s) {
+          if (progress) progress(static_cast<int>(k), outcome.points, done, total, elapsed_s);
+        },
+        {}, ranks.get());
     if (!o.report_incomplete.empty()) outcome.incomplete.push_back("point " + std::to_string(k) + ": " + o.report_incomplete);
   }
+  ranks.reset();  // every point is in: the job ends (MPI_Finalize)
   const std::string csv = PointsCsv(s, params, points);
   io::WriteFileAtomically(s.campaign.out + "/points.csv", csv);
   DrawSweep(s, params);

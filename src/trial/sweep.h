@@ -43,13 +43,16 @@ std::vector<std::string> SweepParamNames(const CampaignConfig& campaign);
 struct SweepOutcome {
   int points = 0;
   std::vector<std::string> incomplete;  ///< points whose report is incomplete, in words
+  bool rank_share_only = false;         ///< as CampaignOutcome's
+  bool stopped_by_rank0 = false;
 };
 
 /// Progress: (point, points, its campaign's progress).
 using SweepProgress = std::function<void(int point, int points, int done, int total, double elapsed_s)>;
 
 /// Throws TrialError for a bad name or value (one line naming it and the
-/// valid names) before any trial runs.
-SweepOutcome RunSweep(const SweepConfig& config, const SweepProgress& progress = {});
+/// valid names) before any trial runs. With ranks (campaign.ranks > 1) every
+/// point's trials spread over the job, joined once by `join`; rank 0 writes.
+SweepOutcome RunSweep(const SweepConfig& config, const SweepProgress& progress = {}, const JoinRanks& join = {});
 
 }  // namespace mearm::trial

@@ -73,6 +73,15 @@ TEST(CliSweep, PointsOfOneValueAreOneCampaignAndAValueThatCannotMatterChangesNot
   EXPECT_TRUE(fs::exists(out + "/plots/param_1.png"));
   EXPECT_NE(ReadFile(out + "/report.html").find("plots/param_1.png"), std::string::npos);
   EXPECT_NE(ReadFile(out + "/sweep.json").find("\"seed\": 2"), std::string::npos);
+  // The reference that the MPI sweeps are held to (tests/cluster/).
+  const std::string golden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/sweep_2x2";
+  EXPECT_EQ(ReadFile(out + "/points.csv"), ReadFile(golden + "/points.csv"));
+  EXPECT_EQ(ReadFile(out + "/sweep.json"), ReadFile(golden + "/sweep.json"));
+  for (int k = 0; k < 4; ++k) {
+    for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) {
+      EXPECT_EQ(ReadFile(Point(out, k) + "/" + f), ReadFile(Point(golden, k) + "/" + f)) << k << " " << f;
+    }
+  }
 }
 
 TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {

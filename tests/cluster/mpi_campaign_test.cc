@@ -67,7 +67,8 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   EXPECT_EQ(Lines(r3.out), 0) << r3.out;  // the other ranks print nothing
   ExpectTheReferenceCampaign(three);
   EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
-  const CommandResult r1 = RunCommand(kMpirunOne + " -n 1 " + kMearm + kCampaign + " --out " + one);
+  // One rank never starts MPI, so it may fork its workers.
+  const CommandResult r1 = RunCommand(kMpirunOne + " -n 1 " + kMearm + kCampaign + " --jobs 2 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   ExpectTheReferenceCampaign(one);
   // The plot script names the plots, not a process's temporary files: the same bytes too.
@@ -100,6 +101,29 @@ TEST(MpiCampaign, AKilledRankLosesNoTrialOnceResumed) {
   EXPECT_NE(resumed.err.find("2 MPI ranks, resuming at trial "), std::string::npos) << resumed.err;
   ExpectTheReferenceCampaign(dir);
   EXPECT_EQ(Lines(ReadFile(dir + "/timing.csv")), 7);
+}
+
+// The 2×2 sweep of tests/support/golden/sweep_2x2 (CliSweep holds it for
+// --jobs 2 without MPI) on 3 ranks and on 1: the same files, every point.
+TEST(MpiSweep, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
+  MEARM_NEEDS_MPI();
+  const std::string golden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/sweep_2x2";
+  const std::string sweep = " sweep --param servos.profiles.paper.shoulder.deadband_deg=0.5,3 "
+                            "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 2";
+  for (const std::string& ranks : {std::string("3"), std::string("1")}) {
+    const std::string out = Fresh("sweep_" + ranks);
+    const CommandResult r = RunCommand((ranks == "1" ? kMpirunOne : kMpirun) + " -n " + ranks + " " + kMearm + sweep +
+                                       " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(ReadFile(out + "/points.csv"), ReadFile(golden + "/points.csv")) << ranks;
+    for (int k = 0; k < 4; ++k) {
+      for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) {
+        const std::string point = "/point_00" + std::to_string(k) + "/";
+        EXPECT_EQ(ReadFile(out + point + f), ReadFile(golden + point + f)) << ranks << " ranks, point " << k << " " << f;
+      }
+    }
+    if (ranks == "3") EXPECT_NE(r.err.find("point 4 of 4, 1 trial, seed 2, 3 MPI ranks"), std::string::npos) << r.err;
+  }
 }
 
 // What a rank is given is checked before any trial: one line, exit 2.
