@@ -68,12 +68,18 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   ExpectTheReferenceCampaign(three);
   EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
   // One rank never starts MPI, so it may fork its workers.
-  const CommandResult r1 = RunCommand(kMpirunOne + " -n 1 " + kMearm + kCampaign + " --jobs 2 --out " + one);
+  // One rank never starts MPI (the job's place is read before MPI_Init), so
+  // it may fork workers: `-n 1 --jobs 2`, the campaign's last two trials as
+  // a slice, are the reference's rows. (The whole campaign with --jobs 2 and
+  // no MPI, the same code, is Golden.MonteCarloSixTrialsSeed3.)
+  const CommandResult r1 = RunCommand(kMpirunOne + " -n 1 " + kMearm + kCampaign + " --trials-range 4:6 --jobs 2 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
-  ExpectTheReferenceCampaign(one);
-  // The plot script names the plots, not a process's temporary files: the same bytes too.
-  EXPECT_EQ(ReadFile(one + "/plots/plots.gp"), ReadFile(three + "/plots/plots.gp"));
-  EXPECT_NE(ReadFile(one + "/plots/plots.gp").find("set output 'error_pdf.png'"), std::string::npos);
+  const std::string trials = ReadFile(kGolden + "/trials.csv"), routes = ReadFile(kGolden + "/routes.csv");
+  EXPECT_EQ(ReadFile(one + "/trials.csv"), trials.substr(0, trials.find('\n') + 1) + trials.substr(trials.find("\n4,") + 1));
+  EXPECT_EQ(ReadFile(one + "/routes.csv"), routes.substr(0, routes.find('\n') + 1) + routes.substr(routes.find("\n4,") + 1));
+  // The plot script names the plots, not a process's temporary files.
+  EXPECT_NE(ReadFile(three + "/plots/plots.gp").find("set output 'error_pdf.png'"), std::string::npos);
+  EXPECT_EQ(ReadFile(three + "/plots/plots.gp").find(".tmp-"), std::string::npos);
 }
 
 // Rank 2 killed once rank 0 has merged two trials: Open MPI ends the job,
@@ -104,13 +110,14 @@ TEST(MpiCampaign, AKilledRankLosesNoTrialOnceResumed) {
 }
 
 // The 2×2 sweep of tests/support/golden/sweep_2x2 (CliSweep holds it for
-// --jobs 2 without MPI) on 3 ranks and on 1: the same files, every point.
-TEST(MpiSweep, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
+// --jobs 2 without MPI, which is also what `mpirun -n 1` runs: one rank
+// never starts MPI) on 3 ranks: the same files, every point.
+TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
   MEARM_NEEDS_MPI();
   const std::string golden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/sweep_2x2";
   const std::string sweep = " sweep --param servos.profiles.paper.shoulder.deadband_deg=0.5,3 "
                             "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 2";
-  for (const std::string& ranks : {std::string("3"), std::string("1")}) {
+  for (const std::string& ranks : {std::string("3")}) {
     const std::string out = Fresh("sweep_" + ranks);
     const CommandResult r = RunCommand((ranks == "1" ? kMpirunOne : kMpirun) + " -n " + ranks + " " + kMearm + sweep +
                                        " --out " + out);
