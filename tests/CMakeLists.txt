@@ -4,7 +4,10 @@ include(GoogleTest)
 
 # mearm_add_test(NAME SOURCES... DEPS ...): one GoogleTest binary, its cases
 # registered with CTest one by one. A case that calls GTEST_SKIP is reported
-# by CTest as skipped, not passed (tools/setup.sh test fails on any skip).
+# by CTest as skipped, not passed (gtest_discover_tests matches "[  SKIPPED ]"
+# itself; tools/setup.sh test fails on any skip). A regex of our own here,
+# "SKIPPED ]", was a trap: its unbalanced ']' swallowed every property after
+# it into the regex list (TIMEOUT never applied, and "900" made a skip).
 function(mearm_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -12,7 +15,7 @@ function(mearm_add_test name)
   target_compile_definitions(${name} PRIVATE MEARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              MEARM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" SKIP_REGULAR_EXPRESSION "SKIPPED ]" TIMEOUT 900
+                       PROPERTIES ENVIRONMENT "${MEARM_TEST_ENV}" TIMEOUT 900
                                   ${ARG_PROPERTIES})
 endfunction()
 
