@@ -130,7 +130,9 @@ pid_t StartWorker(const TrialInputs& base, const CampaignConfig& c, const Files&
   return pid;
 }
 
-TrialInputs CampaignInputs(const CampaignConfig& c) {
+}  // namespace
+
+TrialInputs LoadCampaignInputs(const CampaignConfig& c) {
   TrialConfig t;
   t.scene = "random";
   t.area = c.area;
@@ -140,6 +142,8 @@ TrialInputs CampaignInputs(const CampaignConfig& c) {
   t.servo_file = c.servo_file;
   return LoadTrialInputs(t);
 }
+
+namespace {
 
 std::string OrShipped(const std::string& path, const std::string& shipped) { return path.empty() ? shipped : path; }
 
@@ -293,7 +297,7 @@ int MergeInOrder(const CampaignConfig& c, const Files& f, int done, int resumed_
 
 // A rank other than 0: its share of the trials, each sent to rank 0.
 CampaignOutcome RunRankShare(const CampaignConfig& c, const JoinRanks& join, CampaignRanks* joined) {
-  const TrialInputs base = CampaignInputs(c);
+  const TrialInputs base = LoadCampaignInputs(c);
   setenv("LP_NUM_THREADS", "1", 0);  // one rank a core (see Worker)
   std::unique_ptr<CampaignRanks> owned;
   CampaignRanks* ranks = joined;
@@ -373,7 +377,7 @@ CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& pro
     if (joined) joined->Broadcast(-1);
     else join()->Broadcast(-1);
   };
-  const TrialInputs base = CampaignInputs(c);
+  const TrialInputs base = LoadCampaignInputs(c);
   const Json campaign = CampaignJson(c);
   try {
     io::CheckOutputDir(c.out, {.option = "montecarlo: --out", .own_names = CampaignOutputNames(), .force = c.force});

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "trial/ranks.h"
+#include "trial/run_trial.h"
 #include "trial/trial_config.h"
 
 namespace mearm::trial {
@@ -84,6 +85,10 @@ struct CampaignOutcome {
 /// used instead of `join`, left open, and rank 0 runs its own share itself.
 CampaignOutcome RunCampaign(const CampaignConfig& config, const CampaignProgress& progress = {},
                             const JoinRanks& join = {}, CampaignRanks* joined = nullptr);
+
+/// Every trial's inputs but its seed and number: the files the campaign
+/// names, read and checked (TrialError, one line). Nothing runs.
+TrialInputs LoadCampaignInputs(const CampaignConfig& config);
 
 /// The names a campaign folder holds (its files, journals and plots).
 std::vector<std::string> CampaignOutputNames();

@@ -374,15 +374,7 @@ void WriteSweepHtml(const SweepConfig& s, const std::vector<Param>& params, cons
 }
 
 // Point k's inputs checked by the files' own loaders (nothing runs).
-void CheckPointInputs(const CampaignConfig& c) {
-  TrialConfig t;
-  t.scene = "random";
-  t.errors = c.profile;
-  t.errors_file = c.errors_file;
-  t.servo_file = c.servo_file;
-  t.arm_config = c.arm_config;
-  (void)LoadTrialInputs(t);
-}
+void CheckPointInputs(const CampaignConfig& c) { (void)LoadCampaignInputs(c); }
 
 // Rank 0: the folder claimed, sweep.json, and every point's inputs written
 // and checked before any trial runs.
