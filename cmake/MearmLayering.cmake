@@ -40,7 +40,8 @@ function(mearm_forbid_links)
 endfunction()
 
 # kinematics, stats, protocol: neither MuJoCo nor OpenCV; vision: no MuJoCo;
-# config: no MuJoCo, no serial code; stream, panel and mearm-panel: no OSMesa.
+# config: no MuJoCo, no serial code; stream, panel and mearm-panel: no OSMesa;
+# the executables: no image or video codecs (media/).
 function(mearm_check_layering)
   set(mujoco "mujoco" "mearm_sim$" "mearm::sim$" "sim_render")
   set(opencv "opencv" "mearm_vision" "mearm::vision")
@@ -60,4 +61,11 @@ function(mearm_check_layering)
   if(TARGET mearm-panel)
     mearm_forbid_links(TARGET mearm-panel FORBIDDEN "OSMesa" "sim_render" "mearm_trial" "mearm::trial")
   endif()
+  # Image and video codecs only in the module media/ loads on first use:
+  # linked, their ~220 libraries load before main() in every command.
+  foreach(exe mearm mearm-view mearm-panel)
+    if(TARGET ${exe})
+      mearm_forbid_links(TARGET ${exe} FORBIDDEN "opencv_imgcodecs" "opencv_videoio")
+    endif()
+  endforeach()
 endfunction()

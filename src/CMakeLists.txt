@@ -9,6 +9,7 @@
 #   protocol (one C99 header, shared with firmware/)   hil (simavr: the firmware ELF)
 #   stream (a trial's events on a pipe) <- trial (serves it) and panel (reads it; no OSMesa)
 #   cluster (MPI, optional) -> trial: a campaign's ranks
+#   media (image and video files: a module loaded on first use) <- capture, trial, app
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(backend)
@@ -19,6 +20,7 @@ add_subdirectory(vision)
 add_subdirectory(sim)
 add_subdirectory(control)
 add_subdirectory(serial)
+add_subdirectory(media)
 add_subdirectory(capture)
 add_subdirectory(config)
 add_subdirectory(hil)

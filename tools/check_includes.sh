@@ -3,7 +3,8 @@
 # the app includes the app's headers; kinematics, stats and protocol include
 # neither MuJoCo nor OpenCV; vision includes no MuJoCo; config no MuJoCo and
 # no serial code; stream and panel no GL, MuJoCo or trial code; only cluster
-# includes MPI, and trial never includes cluster. Prints each offending line; exit 1 if there is one.
+# includes MPI, and trial never includes cluster; only media/codecs_module.cc
+# includes OpenCV's image and video codecs (loaded on first use). Prints each offending line; exit 1 if there is one.
 set -u
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bad=0
@@ -24,4 +25,10 @@ check "src/config" '#include [<"](mujoco/|sim/|serial/|hil/)' "config uses no Mu
 check "src/stream src/panel" '#include [<"](mujoco/|GL/|GLFW/|opencv2/|sim/|trial/|control/)' "stream and panel use no GL, MuJoCo or trial code (the panel's window loads no OSMesa)"
 check "$(ls -d src/*/ | grep -v '^src/cluster/$')" '#include [<"]mpi\.h[>"]' "only cluster uses MPI"
 check "src/trial" '#include "cluster/' "the trial library knows ranks through trial/ranks.h, never MPI"
+codecs=$(grep -rlE --include='*.cc' --include='*.h' '#include <opencv2/(imgcodecs|videoio)' src | grep -v '^src/media/codecs_module.cc$')
+if [ -n "$codecs" ]; then
+  echo "layering: only src/media/codecs_module.cc includes OpenCV's image and video codecs (media/codecs.h):"
+  echo "$codecs"
+  bad=1
+fi
 exit $bad

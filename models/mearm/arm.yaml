@@ -36,3 +36,20 @@ ik:
   max_step_cm: .inf      # clamp of |ds| per iteration; .inf = the paper's step
   max_joint_step_deg: 10  # longest joint motion per iteration; the paper's targets never reach it
   stall_iterations: 25   # stop as blocked after this many iterations without 0.1% progress
+
+# The sorting controller (mearm::control::SortingOptions): its timing, the
+# gripper's angles and waits, the descent, and how often it tries an object.
+controller:
+  control_period_s: 0.072   # one PD-PIJ iteration a period (paper: 72 ms)
+  pick_height_cm: 12.73     # z of s when gripping (the grip point 1.5 cm up)
+  pitch_travel_deg: 30      # servo 4 while carrying
+  pitch_grip_deg: -60       # servo 4 at the pick and the place
+  gripper_open_deg: 60      # the paper's open (1.6 cm half gap)
+  gripper_closed_deg: 30    # 0.8 cm half gap: 2 mm inside the 2 cm object
+  pitch_move_s: 0.5         # wait for the gripper arm to swing
+  grip_move_s: 0.4          # wait for the fingers
+  descent_settle_s: 0.2     # wait at the end of the descent beside a bin
+  descent_step_cm: 1.0      # the descent's and the rise's steps along z
+  approach_cm: 5.0          # beside a bin: swing this high above the pick, then descend
+  max_attempts: 3           # picks of one object before it is skipped
+  max_routes: 200           # a guard against a scene that never empties

@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 # The CLI's commands as a library, so tests can drive them in-process too.
 mearm_add_library(cli
@@ -19,7 +19,7 @@ mearm_add_library(cli
     progress.cc
   DEPS mearm::io mearm::trial mearm::cluster mearm::kinematics mearm::config mearm::capture mearm::serial mearm::vision mearm::sim mearm::sim_render mearm::control mearm::stats
        CLI11::CLI11
-       nlohmann_json::nlohmann_json opencv_imgcodecs opencv_videoio)
+       nlohmann_json::nlohmann_json mearm::media)
 
 # `--backend hil`: when the firmware and simavr are there.
 if(TARGET mearm_hil AND TARGET firmware)
@@ -37,7 +37,7 @@ find_package(glfw3 3.3 QUIET)
 find_package(OpenGL QUIET)
 if(glfw3_FOUND AND OpenGL_FOUND)
   add_executable(mearm-view view_main.cc)
-  target_link_libraries(mearm-view PRIVATE mearm::sim CLI11::CLI11 glfw OpenGL::GL opencv_imgcodecs opencv_imgproc
+  target_link_libraries(mearm-view PRIVATE mearm::sim CLI11::CLI11 glfw OpenGL::GL mearm::media mearm::io opencv_imgproc
                         mearm::warnings)
   set_target_properties(mearm-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
@@ -52,7 +52,7 @@ endif()
 if(glfw3_FOUND AND OpenGL_FOUND AND IMGUI_FOUND)
   add_executable(mearm-panel panel_main.cc panel_views.cc)
   target_link_libraries(mearm-panel PRIVATE mearm::panel mearm::mujoco PkgConfig::IMGUI glfw OpenGL::GL CLI11::CLI11
-                        nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs mearm::warnings)
+                        nlohmann_json::nlohmann_json opencv_core opencv_imgproc mearm::media mearm::warnings)
   set_target_properties(mearm-panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   add_dependencies(mearm-panel mearm)  # the trial it starts
 endif()

@@ -210,6 +210,27 @@ int RunCli(int argc, const char* const* argv) {
   return RunSelected(selected);
 }
 
+void CampaignBackendArgs::Register(CLI::App* command) {
+  command->add_option("--backend", backend,
+                      "sim (default: the servo model) or hil (every trial through the firmware ELF in simavr, each "
+                      "worker or rank with its own board)");
+  command->add_option("--firmware", firmware, "--backend hil: the firmware ELF (default: the build's firmware/mearm_fw.elf)");
+}
+
+void CampaignBackendArgs::Apply(const std::string& who, trial::CampaignConfig* c) const {
+  if (backend == "sim") {
+    c->backend = trial::Backend::kSim;
+  } else if (backend == "hil") {
+    c->backend = trial::Backend::kHil;
+  } else if (backend == "serial") {
+    throw UsageError(who + ": --backend serial: a campaign runs on the twin: sim (the servo model) or hil (the firmware "
+                     "in simavr); the real arm runs `mearm sort --backend serial`");
+  } else {
+    throw UsageError(who + ": --backend '" + backend + "': sim or hil");
+  }
+  c->firmware = firmware;
+}
+
 cluster::JobPlace PlaceInJob(const std::string& who) {
   cluster::JobPlace place;
   try {

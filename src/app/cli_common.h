@@ -10,6 +10,7 @@
 
 #include "cluster/job_place.h"
 #include "config/arm_config.h"
+#include "trial/campaign.h"
 #include "vision/projection.h"
 
 namespace mearm::app {
@@ -69,6 +70,16 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
 /// UsageError ("WHO: ...") for a broken launcher environment or ranks in a
 /// build without MPI.
 cluster::JobPlace PlaceInJob(const std::string& who);
+
+/// The options a campaign and a sweep share beyond the campaign's own:
+/// `--backend sim|hil` and `--firmware` (CampaignBackendArgs::Apply checks them).
+struct CampaignBackendArgs {
+  std::string backend = "sim";
+  std::string firmware;
+  void Register(CLI::App* command);
+  /// Throws UsageError ("WHO: --backend ...") for a name that is not sim or hil.
+  void Apply(const std::string& who, trial::CampaignConfig* campaign) const;
+};
 
 /// sweep.
 void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);

@@ -21,6 +21,7 @@ namespace {
 struct McArgs {
   trial::CampaignConfig campaign;
   std::string trials_range;  ///< "A:B", or "" for the whole campaign
+  CampaignBackendArgs backend;
   bool json = false;
 };
 
@@ -59,6 +60,7 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
   trial::CampaignConfig& c = a.campaign;
   c.arm_config = global.config_path;
   SetTrialsRange(a.trials_range, &c);
+  a.backend.Apply("montecarlo", &c);
   const cluster::JobPlace place = PlaceInJob("montecarlo");
   c.rank = place.rank;
   c.ranks = place.ranks;
@@ -74,7 +76,8 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
                                           std::to_string(c.trials) + ")"
                                     : std::string())
                     << ", seed " << c.seed << ", profile " << c.profile
-                    << ", area " << c.area << ", " << Workers(c)
+                    << ", area " << c.area
+                    << (c.backend == trial::Backend::kHil ? ", backend hil" : "") << ", " << Workers(c)
                     << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
           return;
         }
@@ -114,6 +117,7 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   mc->add_option("--trials-range", a->trials_range,
                  "A:B: run trials A..B-1 of the --trials campaign into --out, a slice for `mearm merge` (a cluster's "
                  "job array; README: Campaigns over many machines)");
+  a->backend.Register(mc);
   mc->add_flag("--resume", c.resume, "Finish a campaign in --out that was stopped");
   mc->add_flag("--force", c.force,
                "Write into an --out holding other files, or start a stopped campaign there again (its trials are lost)");

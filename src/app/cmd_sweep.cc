@@ -16,12 +16,14 @@ namespace {
 
 struct SweepArgs {
   trial::SweepConfig sweep;
+  CampaignBackendArgs backend;
   bool list = false;
 };
 
 ExitCode RunSweepCommand(const GlobalOptions& global, SweepArgs a) {
   trial::SweepConfig& s = a.sweep;
   s.campaign.arm_config = global.config_path;
+  a.backend.Apply("sweep", &s.campaign);
   if (a.list) {
     for (const std::string& name : trial::SweepParamNames(s.campaign)) std::cout << name << "\n";
     return ExitCode::kOk;
@@ -73,6 +75,7 @@ void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBo
   sw->add_option("--area", c.area, "Where the random layouts draw: admitted (default) or paper");
   sw->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
   sw->add_option("--out", c.out, "Folder for points.csv, report.html and the points' campaigns (default sweep_out)");
+  a->backend.Register(sw);
   sw->add_flag("--resume", c.resume, "Finish a sweep in --out that was stopped (each point's campaign resumes)");
   sw->add_flag("--force", c.force, "Write into an --out holding other files");
   sw->add_flag("--list-params", a->list, "Print every name --param takes, and exit");

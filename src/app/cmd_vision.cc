@@ -9,13 +9,13 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "app/cli_common.h"
 #include "core/json_text.h"
 #include "io/atomic_file.h"
 #include "io/captured_stderr.h"
 #include "io/output_dir.h"
+#include "media/codecs.h"
 #include "config/vision_config.h"
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
@@ -64,7 +64,7 @@ void WriteImage(const std::string& path, const cv::Mat& image, const char* what)
   std::vector<uchar> bytes;
   bool ok = false;
   try {
-    ok = cv::imencode(std::filesystem::path(path).extension().string(), image, bytes);
+    ok = media::EncodeImage(std::filesystem::path(path).extension().string(), image, &bytes);
   } catch (const cv::Exception&) {
     ok = false;
   }
@@ -206,7 +206,7 @@ ExitCode RunDetect(const DetectArgs& a) {
   {
     const io::CapturedStderr library_lines;  // libpng's complaints go into the one line below
     try {
-      frame = cv::imread(a.image, cv::IMREAD_COLOR);
+      frame = media::ReadColorImage(a.image);
     } catch (const cv::Exception&) {
     }
     library_says = library_lines.InParentheses();

@@ -20,12 +20,12 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "app/panel_views.h"
 #include "io/atomic_file.h"
 #include "io/output_dir.h"
+#include "media/codecs.h"
 #include "panel/panel_model.h"
 #include "panel/script.h"
 #include "panel/trial_process.h"
@@ -623,7 +623,7 @@ bool Panel::Screenshot(const std::string& name, int fb_w, int fb_h) {
   cv::flip(img, bgr, 0);
   cv::cvtColor(bgr, bgr, cv::COLOR_RGB2BGR);
   std::vector<uchar> png;
-  if (!cv::imencode(".png", bgr, png)) return false;
+  if (!media::EncodeImage(".png", bgr, &png)) return false;
   nlohmann::ordered_json j;
   j["window_px"] = {fb_w, fb_h};
   j["twin_px"] = {0, 0, kTwinW, kTopH};

@@ -10,12 +10,12 @@
 #include <CLI/CLI.hpp>
 #include <GLFW/glfw3.h>
 #include <mujoco/mujoco.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "kinematics/arm_model.h"
 #include "io/atomic_file.h"
 #include "io/output_dir.h"
+#include "media/codecs.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "sim/workspace.h"
@@ -145,7 +145,7 @@ int Run(int argc, char** argv) {
       cv::flip(img, out, 0);
       cv::cvtColor(out, out, cv::COLOR_RGB2BGR);
       std::vector<uchar> png;
-      if (!cv::imencode(".png", out, png)) {
+      if (!media::EncodeImage(".png", out, &png)) {
         std::fprintf(stderr, "mearm-view: --screenshot %s: cannot encode the frame\n", screenshot.c_str());
         return 1;
       }

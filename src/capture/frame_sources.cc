@@ -8,11 +8,9 @@
 #include <system_error>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
-
 #include "io/atomic_file.h"
 #include "io/captured_stderr.h"
+#include "media/codecs.h"
 
 namespace mearm::capture {
 
@@ -45,7 +43,7 @@ cv::Mat Checked(cv::Mat frame, const std::string& what, const CameraOptions& o) 
 
 cv::Mat ReadImage(const std::string& path, const CameraOptions& o) {
   const io::CapturedStderr library_lines;  // libpng's and libjpeg's complaints go into our one line
-  cv::Mat m = cv::imread(path, cv::IMREAD_COLOR);
+  cv::Mat m = media::ReadColorImage(path);
   if (m.empty()) throw CameraError("camera " + path + ": not an image OpenCV can read" + library_lines.InParentheses());
   return Checked(m, path, o);
 }
@@ -107,12 +105,13 @@ class VideoFile : public ReplaySource {
  public:
   VideoFile(std::string path, const CameraOptions& o) : path_(std::move(path)), options_(o) {
     const io::CapturedStderr library_lines;  // FFmpeg's complaints go into our one line
-    if (!video_.open(path_, cv::CAP_FFMPEG) || !video_.isOpened()) {
+    video_ = media::VideoReader::OpenFile(path_);
+    if (!video_) {
       throw CameraError("camera " + path_ + ": OpenCV cannot open it as a video" + library_lines.InParentheses() +
                         ": give a video file, an image, a folder of frames, or a camera index like 0");
     }
     cv::Mat first;
-    if (!video_.read(first) || first.empty()) throw CameraError("camera " + path_ + ": the video has no frames");
+    if (!video_->Read(&first) || first.empty()) throw CameraError("camera " + path_ + ": the video has no frames");
     first_ = Checked(first, path_, options_);
   }
   std::string name() const override { return "video:" + path_; }
@@ -124,7 +123,7 @@ class VideoFile : public ReplaySource {
       ++frames_;
       return last_.clone();
     }
-    if (!ended_ && video_.read(frame) && !frame.empty()) {
+    if (!ended_ && video_->Read(&frame) && !frame.empty()) {
       last_ = Checked(frame, path_, options_);
       ++frames_;
       return last_.clone();
@@ -140,7 +139,7 @@ class VideoFile : public ReplaySource {
  private:
   std::string path_;
   CameraOptions options_;
-  cv::VideoCapture video_;
+  std::unique_ptr<media::VideoReader> video_;
   cv::Mat first_, last_;
   bool ended_ = false;
   int frames_ = 0, repeats_ = 0;
@@ -153,19 +152,20 @@ class UsbCamera : public backend::FrameSource {
     if (!fs::exists(device_, ec)) {
       throw CameraError("camera " + device_ + ": no such device: is the camera plugged in? (ls /dev/video*)");
     }
-    if (!camera_.open(device_, cv::CAP_V4L2) || !camera_.isOpened()) {
+    camera_ = media::VideoReader::OpenCamera(device_);
+    if (!camera_) {
       throw CameraError("camera " + device_ + ": V4L2 cannot open it (busy in another program, or no permission: "
                         "add yourself to the video group)");
     }
-    if (o.width_px > 0) camera_.set(cv::CAP_PROP_FRAME_WIDTH, o.width_px);
-    if (o.height_px > 0) camera_.set(cv::CAP_PROP_FRAME_HEIGHT, o.height_px);
-    camera_.set(cv::CAP_PROP_BUFFERSIZE, 1);
-    for (int i = 0; i < o.warmup_frames; ++i) camera_.grab();
+    if (o.width_px > 0) camera_->Set(media::VideoProperty::kFrameWidth, o.width_px);
+    if (o.height_px > 0) camera_->Set(media::VideoProperty::kFrameHeight, o.height_px);
+    camera_->Set(media::VideoProperty::kBufferSize, 1);
+    for (int i = 0; i < o.warmup_frames; ++i) camera_->Grab();
     Checked(Read(), device_, o);  // the size it really gives, checked now rather than at the first pick
   }
   std::string name() const override { return "v4l2:" + device_; }
   cv::Mat Capture() override {
-    for (int i = 0; i < options_.flush_frames; ++i) camera_.grab();
+    for (int i = 0; i < options_.flush_frames; ++i) camera_->Grab();
     return Checked(Read(), device_, options_);
   }
 
@@ -173,13 +173,13 @@ class UsbCamera : public backend::FrameSource {
   cv::Mat Read() {
     cv::Mat frame;
     for (int attempt = 0; attempt < 3; ++attempt) {
-      if (camera_.read(frame) && !frame.empty()) return frame;
+      if (camera_->Read(&frame) && !frame.empty()) return frame;
     }
     throw CameraError("camera " + device_ + ": no frame in 3 tries: was it unplugged?");
   }
   std::string device_;
   CameraOptions options_;
-  cv::VideoCapture camera_;
+  std::unique_ptr<media::VideoReader> camera_;
 };
 
 bool AllDigits(const std::string& s) {
@@ -226,7 +226,7 @@ cv::Mat RecordingSource::Capture() {
   cv::Mat frame = inner_->Capture();
   const std::string path = FramePath(saved_);
   std::vector<uchar> png;
-  if (!cv::imencode(".png", frame, png)) throw CameraError("--record-frames: cannot encode " + path);
+  if (!media::EncodeImage(".png", frame, &png)) throw CameraError("--record-frames: cannot encode " + path);
   // Whole or not at all, every write checked: a full disk is io::WriteError naming the frame.
   io::WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   ++saved_;

@@ -5,5 +5,5 @@
 find_package(yaml-cpp REQUIRED)
 mearm_add_library(config
   SOURCES archive.cc paths.cc arm_config.cc vision_config.cc yaml_edit.cc
-  DEPS mearm::io mearm::kinematics mearm::vision yaml-cpp)
+  DEPS mearm::io mearm::kinematics mearm::vision mearm::control yaml-cpp)
 target_compile_definitions(mearm_config PRIVATE MEARM_DATA_DIR="${MEARM_DATA_DIR}")

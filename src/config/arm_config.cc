@@ -1,6 +1,8 @@
 #include "config/arm_config.h"
 
 #include <optional>
+#include <sstream>
+#include <stdexcept>
 
 #include "config/archive.h"
 #include "kinematics/ik_solver.h"
@@ -77,6 +79,29 @@ struct IkFile {
   }
 };
 
+// The sorting controller's numbers a user may change (control/sorting_controller.h).
+struct ControllerFile {
+  std::optional<double> control_period_s, pick_height_cm, pitch_travel_deg, pitch_grip_deg, gripper_open_deg,
+      gripper_closed_deg, pitch_move_s, grip_move_s, descent_settle_s, descent_step_cm, approach_cm;
+  std::optional<int> max_attempts, max_routes;
+  template <typename A>
+  void Serialize(A* a) {
+    a->Visit(MEARM_NVP(control_period_s));
+    a->Visit(MEARM_NVP(pick_height_cm));
+    a->Visit(MEARM_NVP(pitch_travel_deg));
+    a->Visit(MEARM_NVP(pitch_grip_deg));
+    a->Visit(MEARM_NVP(gripper_open_deg));
+    a->Visit(MEARM_NVP(gripper_closed_deg));
+    a->Visit(MEARM_NVP(pitch_move_s));
+    a->Visit(MEARM_NVP(grip_move_s));
+    a->Visit(MEARM_NVP(descent_settle_s));
+    a->Visit(MEARM_NVP(descent_step_cm));
+    a->Visit(MEARM_NVP(approach_cm));
+    a->Visit(MEARM_NVP(max_attempts));
+    a->Visit(MEARM_NVP(max_routes));
+  }
+};
+
 struct ArmFile {
   std::optional<std::vector<DhRowFile>> dh;
   CouplingFile coupling;
@@ -84,6 +109,7 @@ struct ArmFile {
   BoxFile workspace_box_cm;
   std::optional<std::array<double, 3>> initial_pose_deg;
   IkFile ik;
+  ControllerFile controller;
   template <typename A>
   void Serialize(A* a) {
     a->Visit(MEARM_NVP(dh));
@@ -92,6 +118,7 @@ struct ArmFile {
     a->Visit(MEARM_NVP(workspace_box_cm));
     a->Visit(MEARM_NVP(initial_pose_deg));
     a->Visit(MEARM_NVP(ik));
+    a->Visit(MEARM_NVP(controller));
   }
   void Validate() const {
     if (!dh) throw std::invalid_argument("dh: is required: the arm's 4 DH rows (see models/mearm/arm.yaml)");
@@ -149,6 +176,48 @@ void ApplyIk(const IkFile& f, kinematics::IkOptions* o) {
   Take(f.stall_iterations, &o->stall_iterations);
 }
 
+void ApplyController(const ControllerFile& f, control::SortingOptions* o) {
+  Take(f.control_period_s, &o->control_period_s);
+  Take(f.pick_height_cm, &o->pick_height_cm);
+  Take(f.pitch_travel_deg, &o->pitch_travel_deg);
+  Take(f.pitch_grip_deg, &o->pitch_grip_deg);
+  Take(f.gripper_open_deg, &o->gripper_open_deg);
+  Take(f.gripper_closed_deg, &o->gripper_closed_deg);
+  Take(f.pitch_move_s, &o->pitch_move_s);
+  Take(f.grip_move_s, &o->grip_move_s);
+  Take(f.descent_settle_s, &o->descent_settle_s);
+  Take(f.descent_step_cm, &o->descent_step_cm);
+  Take(f.approach_cm, &o->approach_cm);
+  Take(f.max_attempts, &o->max_attempts);
+  Take(f.max_routes, &o->max_routes);
+}
+
+// "controller.NAME VALUE must be in [lo, hi] UNIT".
+void InRange(const char* name, double v, double lo, double hi, const char* unit) {
+  if (!(v >= lo && v <= hi)) {
+    std::ostringstream m;
+    m << "controller." << name << " " << v << " must be in [" << lo << ", " << hi << "]" << unit;
+    throw std::invalid_argument(m.str());
+  }
+}
+
+void ValidateController(const control::SortingOptions& o) {
+  InRange("control_period_s", o.control_period_s, 0.002, 1.0, " s (the paper: 0.072)");
+  InRange("pick_height_cm", o.pick_height_cm, 10.0, 60.0, " cm (the workspace box's z)");
+  InRange("pitch_travel_deg", o.pitch_travel_deg, o.pitch_min_deg, o.pitch_max_deg, " degrees (servo 4's travel)");
+  InRange("pitch_grip_deg", o.pitch_grip_deg, o.pitch_min_deg, o.pitch_max_deg, " degrees (servo 4's travel)");
+  InRange("gripper_open_deg", o.gripper_open_deg, o.gripper_min_deg, o.gripper_max_deg, " degrees (servo 5's travel)");
+  InRange("gripper_closed_deg", o.gripper_closed_deg, o.gripper_min_deg, o.gripper_open_deg,
+          " degrees (servo 5's travel, below gripper_open_deg)");
+  InRange("pitch_move_s", o.pitch_move_s, 0.0, 10.0, " s");
+  InRange("grip_move_s", o.grip_move_s, 0.0, 10.0, " s");
+  InRange("descent_settle_s", o.descent_settle_s, 0.0, 10.0, " s");
+  InRange("descent_step_cm", o.descent_step_cm, 0.1, 10.0, " cm");
+  InRange("approach_cm", o.approach_cm, 0.0, 20.0, " cm");
+  InRange("max_attempts", o.max_attempts, 1, 20, "");
+  InRange("max_routes", o.max_routes, 1, 10000, "");
+}
+
 ArmConfig FromRoot(const YamlSource& src, const YAML::Node& root) {
   ArmConfig cfg;
   if (root.IsNull()) {
@@ -158,9 +227,11 @@ ArmConfig FromRoot(const YamlSource& src, const YAML::Node& root) {
   const ArmFile file = ReadYaml<ArmFile>(src, root, "");
   ApplyModel(file, &cfg.model);
   ApplyIk(file.ik, &cfg.ik);
+  ApplyController(file.controller, &cfg.sorting);
   try {
     cfg.model.Validate();
     cfg.ik.Validate();
+    ValidateController(cfg.sorting);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(src.name() + ": " + e.what());
   }

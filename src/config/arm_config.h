@@ -7,6 +7,7 @@
 
 #include "config/config_error.h"
 #include "config/paths.h"
+#include "control/sorting_controller.h"
 #include "kinematics/arm_model.h"
 #include "kinematics/ik_types.h"
 
@@ -16,6 +17,9 @@ namespace mearm::config {
 struct ArmConfig {
   kinematics::ArmModel model = kinematics::PaperArm();
   kinematics::IkOptions ik{};
+  /// The sorting controller's timings, angles and attempts (the file's
+  /// `controller:` section; the colours and bins keep their defaults).
+  control::SortingOptions sorting{};
 };
 
 /// Parses YAML text. The DH table is required, whole (4 rows of a_cm,

@@ -1,7 +1,7 @@
 # The trial as a library: one sorting trial on any backend (sim, hil,
 # serial), its observers and controls, its files, and campaigns of them.
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 mearm_add_library(trial
   SOURCES
     trial_config.cc
@@ -28,7 +28,7 @@ mearm_add_library(trial
     workers.cc
     event_stream.cc
   DEPS mearm::io mearm::config mearm::control mearm::sim mearm::sim_render mearm::vision mearm::capture mearm::serial
-       mearm::stats mearm::stream nlohmann_json::nlohmann_json opencv_videoio)
+       mearm::stats mearm::stream nlohmann_json::nlohmann_json mearm::media)
 
 # `backend: hil` when the firmware and simavr are there.
 if(TARGET mearm_hil AND TARGET firmware)

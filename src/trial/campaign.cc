@@ -140,6 +140,8 @@ TrialInputs LoadCampaignInputs(const CampaignConfig& c) {
   t.errors_file = c.errors_file;
   t.arm_config = c.arm_config;
   t.servo_file = c.servo_file;
+  t.backend = c.backend;
+  t.firmware = c.firmware;
   return LoadTrialInputs(t);
 }
 
@@ -155,8 +157,10 @@ Json CampaignJson(const CampaignConfig& c) {
       {"errors", Fingerprint(ReadFileBytes(errors, "montecarlo: --errors-file"))},
       {"arm", c.arm_config.empty() ? std::string("built-in") : Fingerprint(ReadFileBytes(c.arm_config, "--config"))},
       {"servos", Fingerprint(ReadFileBytes(servos, "montecarlo: servo model"))}};
-  Json j = {{"seed", c.seed}, {"profile", c.profile}, {"area", c.area}, {"errors_file", errors},
-            {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files}};
+  Json files_read = files;
+  if (c.backend == Backend::kHil) files_read["firmware"] = Fingerprint(ReadFileBytes(FirmwareElf(c.firmware), "montecarlo: --firmware"));
+  Json j = {{"seed", c.seed}, {"profile", c.profile}, {"area", c.area}, {"backend", ToString(c.backend)}, {"errors_file", errors},
+            {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files_read}};
   if (c.IsSlice()) j["slice"] = {{"trials", c.trials}, {"first", c.First()}, {"end", c.End()}};
   return j;
 }
@@ -170,9 +174,12 @@ std::string SliceText(const Json& campaign) {
 
 // Refuses a resume whose configuration differs from the one the campaign began with.
 void CheckSameCampaign(const Json& before, const Json& now, const std::string& path) {
-  for (const char* key : {"seed", "profile", "area", "slice"}) {
-    // A campaign from before the admitted area drew from the paper's box.
-    const Json began = before.value(key, key == std::string("area") ? Json("paper") : Json());
+  for (const char* key : {"seed", "profile", "area", "backend", "slice"}) {
+    // A campaign from before the admitted area drew from the paper's box;
+    // one from before backends ran on the twin's servo model.
+    const Json began = before.value(key, key == std::string("area")      ? Json("paper")
+                                         : key == std::string("backend") ? Json("sim")
+                                                                         : Json());
     if (key == std::string("slice")) {
       if (began != now.value(key, Json())) {
         throw TrialError("montecarlo: --resume with --trials-range " + SliceText(now) + ", but " + path +
@@ -356,6 +363,12 @@ void CampaignConfig::Validate() const {
                                 " ranks: give one rank a core (mpirun -n) and no --jobs");
   }
   if (area != "admitted" && area != "paper") throw std::invalid_argument("--area '" + area + "' must be admitted or paper");
+  if (backend == Backend::kSerial) {
+    throw std::invalid_argument("--backend serial: a campaign runs on the twin: sim (the servo model) or hil (the firmware in simavr)");
+  }
+  if (backend != Backend::kHil && !firmware.empty()) {
+    throw std::invalid_argument("--firmware " + firmware + " goes with --backend hil only");
+  }
 }
 
 CampaignOutcome RunCampaign(const CampaignConfig& c, const CampaignProgress& progress, const JoinRanks& join,

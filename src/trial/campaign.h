@@ -39,6 +39,11 @@ struct CampaignConfig {
   std::string errors_file;  ///< "": models/mearm/errors.yaml
   std::string arm_config;   ///< "": the built-in arm
   std::string servo_file;   ///< "": models/mearm/servos.yaml
+  /// Where every trial's servo commands go: kSim (the servo model) or kHil
+  /// (the firmware ELF in simavr, each worker or rank with its own board and
+  /// pty). The real arm (kSerial) runs no campaigns.
+  Backend backend = Backend::kSim;
+  std::string firmware;     ///< hil: the ELF ("": the build's)
   std::string out = "montecarlo_out";
   bool resume = false;      ///< finish a campaign in `out` that was stopped
   bool force = false;       ///< write into an `out` holding other files, or start a stopped one again

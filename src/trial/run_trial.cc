@@ -90,6 +90,18 @@ void CheckRecordFolder(const TrialConfig& c) {
   }
 }
 
+}  // namespace
+
+std::string FirmwareElf(const std::string& firmware) {
+#ifdef MEARM_HAVE_HIL
+  return firmware.empty() ? hil::DefaultFirmwareElf() : firmware;
+#else
+  return firmware;
+#endif
+}
+
+namespace {
+
 void CheckFirmware(const TrialConfig& c) {
 #ifdef MEARM_HAVE_HIL
   if (c.backend != Backend::kHil) return;
@@ -124,6 +136,7 @@ TrialInputs LoadChecked(const TrialConfig& c) {
   TrialInputs in;
   in.config = c;
   in.arm = c.arm_config.empty() ? config::ArmConfig{} : config::LoadArmConfig(c.arm_config);
+  in.sorting = in.arm.sorting;  // the arm file's controller: section
   if (c.backend != Backend::kSerial) {
     const std::string errors_path = OrShipped(c.errors_file, config::ShippedErrorConfigPath());
     in.errors = LoadErrorProfile(errors_path, c.errors);

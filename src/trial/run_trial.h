@@ -62,6 +62,9 @@ TrialInputs LoadTrialInputs(const TrialConfig& config);
 
 /// True when this build has the hil backend (the firmware and simavr).
 bool HaveHilBackend();
+/// The ELF a hil trial runs: `firmware`, or the build's when empty ("" in a
+/// build without hil).
+std::string FirmwareElf(const std::string& firmware);
 
 /// Requests to a running trial, from any thread: those of the controller
 /// (pause, resume, stop, emergency stop, pick next, jog) and the pace.

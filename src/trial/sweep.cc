@@ -246,7 +246,8 @@ Json SweepJson(const SweepConfig& s, const std::vector<Param>& params) {
           {"trials", s.campaign.trials},
           {"seed", s.campaign.seed},
           {"profile", s.campaign.profile},
-          {"area", s.campaign.area}};
+          {"area", s.campaign.area},
+          {"backend", ToString(s.campaign.backend)}};
 }
 
 // The figures of points.csv, each a function of some trials (a bootstrap resample).

@@ -2,8 +2,6 @@
 
 #include <filesystem>
 
-#include <opencv2/videoio.hpp>
-
 #include "io/captured_stderr.h"
 #include "sim/sim_backend.h"
 #include "trial/run_trial.h"
@@ -26,15 +24,15 @@ void VideoObserver::OnStart(const std::string&, sim::Twin& twin) {
   const std::filesystem::path folder = std::filesystem::path(path_).parent_path();
   std::error_code ec;
   if (!folder.empty()) std::filesystem::create_directories(folder, ec);
-  writer_.open(file_.temp_path(), cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 1.0 / period_s_, cv::Size(640, 480));
-  if (!writer_.isOpened()) {
+  writer_ = media::VideoWriter::Open(file_.temp_path(), "avc1", 1.0 / period_s_, cv::Size(640, 480));
+  if (!writer_) {
     throw TrialError("video " + path_ + ": OpenCV cannot write an H.264 MP4 there (check the folder, the .mp4 "
                      "extension and that OpenCV has its FFmpeg backend)");
   }
 }
 
 void VideoObserver::Write(const sim::Twin& twin) {
-  writer_.write(renderer_->RenderBgr(twin.model(), twin.data(), camera_));
+  writer_->Write(renderer_->RenderBgr(twin.model(), twin.data(), camera_));
   ++frames_;
 }
 
@@ -56,7 +54,7 @@ void VideoObserver::OnEnd(const TrialResult& result) {
       Write(*twin_);
     }
   }
-  writer_.release();
+  writer_->Close();
   CheckWhole();
   file_.Commit();
 }
@@ -66,8 +64,8 @@ void VideoObserver::OnEnd(const TrialResult& result) {
 void VideoObserver::CheckWhole() const {
   if (frames_ == 0) return;
   const io::CapturedStderr library_lines;  // FFmpeg's complaints about a cut file go into the line below
-  cv::VideoCapture back(file_.temp_path(), cv::CAP_FFMPEG);
-  const double held = back.isOpened() ? back.get(cv::CAP_PROP_FRAME_COUNT) : 0.0;
+  const std::unique_ptr<media::VideoReader> back = media::VideoReader::OpenFile(file_.temp_path());
+  const double held = back ? back->Get(media::VideoProperty::kFrameCount) : 0.0;
   if (held + 0.5 < frames_) {
     throw io::WriteError("video " + path_ + ": the file written holds " + std::to_string(static_cast<long>(held)) +
                          " of its " + std::to_string(frames_) + " frames (a full disk?)" + library_lines.InParentheses());

@@ -10,9 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/videoio.hpp>
-
 #include "io/atomic_file.h"
+#include "media/codecs.h"
 #include "sim/render/offscreen_renderer.h"
 #include "trial/observer.h"
 
@@ -42,7 +41,7 @@ class VideoObserver : public TrialObserver {
   double period_s_, next_s_ = 0.0;
   sim::Twin* twin_ = nullptr;
   std::unique_ptr<sim::OffscreenRenderer> renderer_;
-  cv::VideoWriter writer_;
+  std::unique_ptr<media::VideoWriter> writer_;
   std::vector<LinkState> states_;  // serial: the mirror's poses, rendered at the end
   int frames_ = 0;
 };

@@ -79,15 +79,62 @@ TEST(Golden, SortPaper12ThroughTheFirmware) {
   EXPECT_NEAR(t["sim_s"].get<double>(), 157.0, 0.5);  // the README's figure, on the MCU's clock
 }
 
-// The same files for --jobs 1 and 2 (the old build's were identical).
-TEST(Golden, MonteCarloSixTrialsSeed3) {
-  const std::string out = Fresh("montecarlo");
-  const CommandResult r = RunCommand(kMearm + " montecarlo --trials 6 --seed 3 --jobs 2 --out " + out);
+// The seed-3 campaign of golden/montecarlo_seed3 in one piece is held by
+// MpiCampaign (`mpirun -n 3`) and Slices (three slices merged, one of them
+// with --jobs 2); here its first two trials with the firmware in the loop,
+// golden/montecarlo_hil_seed3 (`--backend hil --jobs 2`, Release): trial 1
+// alone, in a slice, has the same files under AddressSanitizer, and the
+// seed and error draw of the sim campaign's trial 1 (the same seeding).
+TEST(Golden, HilCampaignTrialsAreTheFirmwaresAndSeededAsOnSim) {
+#ifndef MEARM_TEST_HAVE_HIL
+  GTEST_SKIP() << "this build has no hil backend (README: Optional features)";
+#endif
+  const std::string out = Fresh("montecarlo_hil");
+  const CommandResult r =
+      RunCommand(kMearm + " montecarlo --backend hil --trials 2 --seed 3 --trials-range 1:2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const std::string golden = kGolden + "/montecarlo_seed3";
-  EXPECT_EQ(ReadFile(out + "/routes.csv"), ReadFile(golden + "/routes.csv"));
-  EXPECT_EQ(ReadFile(out + "/summary.json"), ReadFile(golden + "/summary.json"));
-  EXPECT_EQ(ReadFile(out + "/trials.csv"), ReadFile(golden + "/trials.csv"));  // the wall times are in timing.csv
+  EXPECT_NE(r.err.find("1 trials (1..1 of 2), seed 3, profile paper, area admitted, backend hil, 1 job"),
+            std::string::npos)
+      << r.err;
+  const std::string golden = kGolden + "/montecarlo_hil_seed3", sim = kGolden + "/montecarlo_seed3";
+  const auto rows_of_trial_1 = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string line, kept;
+    std::getline(in, line);
+    kept = line + "\n";
+    while (std::getline(in, line)) {
+      if (line.rfind("1,", 0) == 0) kept += line + "\n";
+    }
+    return kept;
+  };
+  EXPECT_EQ(ReadFile(out + "/trials.csv"), rows_of_trial_1(ReadFile(golden + "/trials.csv")));
+  EXPECT_EQ(ReadFile(out + "/routes.csv"), rows_of_trial_1(ReadFile(golden + "/routes.csv")));
+  // Columns seed (1) and error_seed..offsets (11..15): the sim campaign's.
+  const auto draw = [&](const std::string& dir) {
+    const std::string rows = rows_of_trial_1(ReadFile(dir + "/trials.csv"));
+    std::istringstream row(rows.substr(rows.find('\n') + 1));
+    std::vector<std::string> cells;
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    return std::vector<std::string>{cells.at(1), cells.at(11), cells.at(12), cells.at(13), cells.at(14), cells.at(15)};
+  };
+  EXPECT_EQ(draw(out), draw(sim));
+  const std::string campaign = ReadFile(out + "/campaign.json");
+  EXPECT_NE(campaign.find("\"backend\": \"hil\""), std::string::npos) << campaign;
+  EXPECT_NE(campaign.find("\"firmware\": \""), std::string::npos) << campaign;
+
+  // The same folder resumed on the other backend, the real arm, a firmware
+  // without hil: one line each, before any trial.
+  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 2 --seed 3 --trials-range 1:2 --resume --out " + out);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_EQ(other.err, "mearm: montecarlo: --resume with backend \"sim\", but " + out +
+                           "/campaign.json began with \"hil\": give the same --backend\n");
+  const CommandResult serial = RunCommand(kMearm + " montecarlo --backend serial --trials 2 --out " + out + "_serial");
+  EXPECT_EQ(serial.exit_code, 2);
+  EXPECT_EQ(serial.err, "mearm: montecarlo: --backend serial: a campaign runs on the twin: sim (the servo model) or hil "
+                        "(the firmware in simavr); the real arm runs `mearm sort --backend serial`\n");
+  const CommandResult firmware = RunCommand(kMearm + " montecarlo --firmware x.elf --trials 2 --out " + out + "_fw");
+  EXPECT_EQ(firmware.exit_code, 2);
+  EXPECT_EQ(firmware.err, "mearm: montecarlo: --firmware x.elf goes with --backend hil only\n");
 }
 
 }  // namespace

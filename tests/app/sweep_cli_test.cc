@@ -105,7 +105,8 @@ TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {
   const CommandResult list = RunCommand(kMearm + " sweep --list-params");
   EXPECT_EQ(list.exit_code, 0);
   for (const char* n : {"errors.profiles.paper.camera.position_std_cm\n", "servos.profiles.paper.shoulder.deadband_deg\n",
-                        "arm.ik.kp\n", "arm.dh[1].a_cm\n"}) {
+                        "arm.ik.kp\n", "arm.dh[1].a_cm\n", "arm.controller.control_period_s\n",
+                        "arm.controller.gripper_closed_deg\n", "arm.controller.max_attempts\n"}) {
     EXPECT_NE(list.out.find(n), std::string::npos) << n;
   }
   EXPECT_EQ(list.out.find("arm.ik.solver"), std::string::npos);  // a solver's name is not a number

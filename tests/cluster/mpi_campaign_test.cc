@@ -1,8 +1,7 @@
 // Campaigns over MPI ranks, as a user starts them: Open MPI's mpirun, the
 // real mearm binary on every rank. The reference is the 6-trial seed-3
-// campaign of tests/support/golden/montecarlo_seed3, which
-// Golden.MonteCarloSixTrialsSeed3 holds for `--jobs 2` without MPI: the same
-// bytes from 3 ranks, from 1, and from a job whose rank was killed and that
+// campaign of tests/support/golden/montecarlo_seed3, written by `--jobs 2`
+// without MPI (Slices holds it for slices merged): the same bytes from 3 ranks, from 1, and from a job whose rank was killed and that
 // --resume finished.
 #include <filesystem>
 #include <fstream>
@@ -67,11 +66,9 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   EXPECT_EQ(Lines(r3.out), 0) << r3.out;  // the other ranks print nothing
   ExpectTheReferenceCampaign(three);
   EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
-  // One rank never starts MPI, so it may fork its workers.
   // One rank never starts MPI (the job's place is read before MPI_Init), so
   // it may fork workers: `-n 1 --jobs 2`, the campaign's last two trials as
-  // a slice, are the reference's rows. (The whole campaign with --jobs 2 and
-  // no MPI, the same code, is Golden.MonteCarloSixTrialsSeed3.)
+  // a slice, are the reference's rows.
   const CommandResult r1 = RunCommand(kMpirunOne + " -n 1 " + kMearm + kCampaign + " --trials-range 4:6 --jobs 2 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   const std::string trials = ReadFile(kGolden + "/trials.csv"), routes = ReadFile(kGolden + "/routes.csv");

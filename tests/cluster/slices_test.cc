@@ -1,6 +1,6 @@
 // A campaign in slices (`montecarlo --trials-range`, a cluster's job array)
 // joined by `mearm merge`: the files of the campaign in one piece (the
-// 6-trial seed-3 reference that Golden.MonteCarloSixTrialsSeed3 holds), and
+// 6-trial seed-3 reference of golden/montecarlo_seed3, `--jobs 2`), and
 // the slices of no one campaign refused with the trial numbers.
 #include <filesystem>
 #include <fstream>

@@ -50,6 +50,43 @@ TEST(ArmConfig, ShippedFileEqualsBuiltInDefaults) {
   EXPECT_EQ(shipped.ik.max_step_cm, o.max_step_cm);
   EXPECT_EQ(shipped.ik.stall_iterations, o.stall_iterations);
   EXPECT_DOUBLE_EQ(shipped.ik.max_joint_step_deg, o.max_joint_step_deg);
+  const control::SortingOptions s;
+  EXPECT_DOUBLE_EQ(shipped.sorting.control_period_s, s.control_period_s);
+  EXPECT_DOUBLE_EQ(shipped.sorting.pick_height_cm, s.pick_height_cm);
+  EXPECT_DOUBLE_EQ(shipped.sorting.pitch_travel_deg, s.pitch_travel_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.pitch_grip_deg, s.pitch_grip_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.gripper_open_deg, s.gripper_open_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.gripper_closed_deg, s.gripper_closed_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.pitch_move_s, s.pitch_move_s);
+  EXPECT_DOUBLE_EQ(shipped.sorting.grip_move_s, s.grip_move_s);
+  EXPECT_DOUBLE_EQ(shipped.sorting.descent_settle_s, s.descent_settle_s);
+  EXPECT_DOUBLE_EQ(shipped.sorting.descent_step_cm, s.descent_step_cm);
+  EXPECT_DOUBLE_EQ(shipped.sorting.approach_cm, s.approach_cm);
+  EXPECT_EQ(shipped.sorting.max_attempts, s.max_attempts);
+  EXPECT_EQ(shipped.sorting.max_routes, s.max_routes);
+}
+
+TEST(ArmConfig, TheControllerSectionIsReadAndEveryValueOutOfRangeIsNamed) {
+  const ArmConfig c = ParseArmConfig(std::string(kDh) + "controller: {control_period_s: 0.036, max_attempts: 1}\n", "x.yaml");
+  EXPECT_DOUBLE_EQ(c.sorting.control_period_s, 0.036);
+  EXPECT_EQ(c.sorting.max_attempts, 1);
+  EXPECT_DOUBLE_EQ(c.sorting.gripper_open_deg, 60.0);  // the rest keeps its defaults
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {control_period_s: .nan}\n")
+                .find("arm.yaml:6: controller.control_period_s: must be a finite number, got '.nan'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {control_period_s: 0}\n")
+                .find("arm.yaml: controller.control_period_s 0 must be in [0.002, 1] s (the paper: 0.072)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {gripper_closed_deg: 61}\n")
+                .find("controller.gripper_closed_deg 61 must be in [0, 60] degrees (servo 5's travel, below gripper_open_deg)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {pitch_grip_deg: -71}\n").find("controller.pitch_grip_deg -71 must be in [-70, 40]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {max_attempts: 0}\n").find("controller.max_attempts 0 must be in [1, 20]"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {grip_move_s: .inf}\n").find("controller.grip_move_s: must be a finite number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {period_s: 0.1}\n").find("period_s"), std::string::npos);
 }
 
 TEST(ArmConfig, TheDhTableIsRequiredAndTheRestKeepsItsDefaults) {

@@ -1,6 +1,9 @@
 // A trial's config: YAML both ways, and what cannot go together refused.
 #include "trial/trial_config.h"
 
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "trial/run_trial.h"
@@ -69,6 +72,31 @@ TEST(TrialConfig, ATrialFileWithATypoIsNamedByItsLine) {
     EXPECT_NE(std::string(e.what()).find("t.yaml:2: backend: 'uno' is not one of: sim, hil, serial"), std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace mearm::trial
+
+namespace mearm::trial {
+namespace {
+
+// The arm file's controller: section reaches the trial's controller (a sweep
+// over arm.controller.* changes what the trial runs).
+TEST(TrialConfig, TheArmFilesControllerSectionIsTheTrialsController) {
+  const std::string path = ::testing::TempDir() + "/arm_controller.yaml";
+  std::ifstream shipped(std::string(MEARM_SOURCE_DIR) + "/models/mearm/arm.yaml");
+  std::stringstream text;
+  text << shipped.rdbuf();
+  std::string yaml = text.str();
+  const std::string from = "control_period_s: 0.072", to = "control_period_s: 0.036";
+  ASSERT_NE(yaml.find(from), std::string::npos);
+  yaml.replace(yaml.find(from), from.size(), to);
+  std::ofstream(path) << yaml;
+  TrialConfig c;
+  c.arm_config = path;
+  const TrialInputs in = LoadTrialInputs(c);
+  EXPECT_DOUBLE_EQ(in.sorting.control_period_s, 0.036);
+  EXPECT_DOUBLE_EQ(LoadTrialInputs(TrialConfig{}).sorting.control_period_s, 0.072);
 }
 
 }  // namespace
