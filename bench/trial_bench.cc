@@ -4,8 +4,16 @@
 // asleep with every step the base one, and MuJoCo's own stepping (every
 // object in the solver all the time) —, with the paper's error model, and
 // with an observer that receives every event (its cost); and the physics
-// alone, as real-time factors, with and without sleeping.
+// alone, as real-time factors, with and without sleeping; the cell without
+// objects stepped through the trial's own commands (the yardstick of issue
+// 16's "twice as cheap"), and the cost per route over 4 to 72 objects.
+#include <algorithm>
+#include <chrono>
+#include <utility>
+#include <vector>
+
 #include <benchmark/benchmark.h>
+#include <mujoco/mujoco.h>
 
 #include "kinematics/arm_model.h"
 #include "sim/scene.h"
@@ -82,6 +90,83 @@ void BM_Physics_Paper12(benchmark::State& state) { RunPhysicsPaper12(state, {});
 void BM_Physics_Paper12_NoSleep(benchmark::State& state) { RunPhysicsPaper12(state, {.enabled = false}); }
 BENCHMARK(BM_Physics_Paper12)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Physics_Paper12_NoSleep)->Unit(benchmark::kMillisecond);
+
+// The yardstick of "a trial's cost": MuJoCo stepping the same cell with no
+// objects (the arm, the table, the bins) through the servo commands a
+// paper12 trial gave its actuators, at the times it gave them, for the
+// trial's simulated time, every step the base one. The commands are
+// recorded once, outside the timing, from BM_Trial_Paper12's own trial.
+struct CommandRecorder : trial::TrialObserver {
+  std::vector<std::pair<double, std::vector<double>>> commands;  // (time after the step, ctrl)
+  void OnStep(const sim::Twin& twin) override {
+    const mjData* d = twin.data();
+    commands.emplace_back(d->time, std::vector<double>(d->ctrl, d->ctrl + twin.model()->nu));
+  }
+};
+
+const CommandRecorder& Paper12Commands() {
+  static const CommandRecorder recorded = [] {
+    CommandRecorder r;
+    trial::RunTrial(Paper12Inputs(true), &r);
+    return r;
+  }();
+  return recorded;
+}
+
+void BM_ArmOnly_Paper12Commands(benchmark::State& state) {
+  const CommandRecorder& rec = Paper12Commands();
+  auto twin = sim::LoadLayoutScene(sim::Layout{}, "the cell without objects");
+  const mjModel* m = twin->model();
+  mjData* d = twin->data();
+  if (rec.commands.empty() || static_cast<int>(rec.commands.front().second.size()) != m->nu) {
+    state.SkipWithError("the recorded commands do not fit the arm's actuators");
+    return;
+  }
+  long steps = 0;
+  for (auto _ : state) {
+    mj_resetData(m, d);
+    twin->SetArmPose(sim::HomePose(kinematics::PaperArm()));
+    for (const auto& [t, ctrl] : rec.commands) {
+      std::copy(ctrl.begin(), ctrl.end(), d->ctrl);
+      while (d->time < t - 1e-9) {
+        mj_step(m, d);
+        ++steps;
+      }
+    }
+  }
+  state.counters["sim_s"] = rec.commands.back().first;
+  state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ArmOnly_Paper12Commands)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Cost per route against the table's size, as a new user would try it: one
+// layout of N objects 3.4 cm apart in the paper's area ([-11, 17] x
+// [32, 57] cm: 72 points), filled row by row, the colours in turn.
+sim::Layout GridLayout(int n) {
+  sim::Layout layout;
+  const char* colors[] = {"red", "green", "blue"};
+  for (int k = 0; k < n && k < 72; ++k) {
+    layout.objects.push_back({colors[k % 3], -11.0 + 3.4 * (k % 9), 32.0 + 3.4 * (k / 9)});
+  }
+  return layout;
+}
+
+void BM_Trial_Grid(benchmark::State& state) {
+  trial::TrialInputs in = Paper12Inputs(true);
+  in.layout = GridLayout(static_cast<int>(state.range(0)));
+  trial::TrialResult r;
+  double wall_s = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    r = trial::RunTrial(in);
+    wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+  state.counters["objects"] = static_cast<double>(in.layout->objects.size());
+  state.counters["routes"] = static_cast<double>(r.routes.size());
+  state.counters["placed"] = r.twin.placed;
+  state.counters["ms_per_route"] = r.routes.empty() ? 0.0 : 1000.0 * wall_s / static_cast<double>(r.routes.size());
+}
+BENCHMARK(BM_Trial_Grid)->Arg(4)->Arg(12)->Arg(24)->Arg(36)->Arg(72)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

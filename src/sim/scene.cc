@@ -162,10 +162,16 @@ std::string SceneXml(const Layout& layout) {
   std::ostringstream x;
   x.setf(std::ios::fixed);
   x.precision(5);
-  // Room for every object's contacts with the table, a neighbour and the jaws.
+  // Room for every object's contacts with the table, a neighbour and the
+  // jaws: 12 contacts an object (96 objects packed touching make 4.5 each),
+  // and 40 constraint rows an object (a contact of an object, condim 6 with
+  // elliptic cones, is 6 rows). MuJoCo 2.2.2 holds an njmax x njmax matrix
+  // (efc_AR) in every mjData: 80 rows an object made 535 MB at 96 objects,
+  // 40 make 150 MB (Layout.TooManyOverlappingOrOverflowingObjects... runs 96
+  // packed and awake without a full buffer).
   const std::size_t n = layout.objects.size();
   x << "<mujoco model=\"layout\">\n"
-    << "  <size nconmax=\"" << 100 + 12 * n << "\" njmax=\"" << 500 + 80 * n << "\"/>\n"
+    << "  <size nconmax=\"" << 100 + 12 * n << "\" njmax=\"" << 500 + 40 * n << "\"/>\n"
     << "  <include file=\"" << DataDir() << "/models/mearm/mearm.xml\"/>\n"
     << "  <include file=\"" << DataDir() << "/scenes/table.xml\"/>\n"
     << "  <worldbody>\n";

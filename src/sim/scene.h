@@ -29,9 +29,13 @@ struct Appearance {
   std::optional<double> ambient;                   ///< headlight ambient, 0..1
 };
 
-/// The most objects a layout may hold (the paper sorts 12), and an object's
-/// width (a cylinder 2 cm across): centres closer than that are refused.
-inline constexpr std::size_t kMaxLayoutObjects = 48;
+/// The most objects a layout may hold (the paper sorts 12; the camera's view
+/// holds about 90 at the paper's 3.4 cm spacing), and an object's width (a
+/// cylinder 2 cm across): centres closer than that are refused. The scene
+/// sizes MuJoCo's contact and constraint buffers for its objects
+/// (SceneXml), so every layout admitted here runs, packed as tight as this
+/// allows.
+inline constexpr std::size_t kMaxLayoutObjects = 96;
 inline constexpr double kObjectWidthCm = 2.0;
 
 struct Layout {

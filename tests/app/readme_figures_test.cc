@@ -3,8 +3,10 @@
 // `mearm montecarlo`) turned into the README's table by
 // tools/twin_vs_paper.py, and trials of those campaigns replayed by
 // `mearm sort` to the same outcome.
+#include <algorithm>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -108,6 +110,49 @@ TEST(ReadmeFigures, TheDeadbandSweepTableIsTheKeptPoints) {
                             " |";
     EXPECT_NE(readme.find(row), std::string::npos) << row;
     EXPECT_EQ(points.Num(k, "trials"), 40);
+  }
+}
+
+// The README's table of a 20-trial campaign on hil beside the same campaign
+// on sim: the kept campaigns' own files (bench/campaigns/{sim,hil}_seed11_20,
+// from the commands the README gives), to the precision printed.
+TEST(ReadmeFigures, TheHilBesideSimTableIsTheKeptCampaigns) {
+  const std::string readme = ReadFile(kSource + "/README.md");
+  std::string rows[5];
+  for (const char* backend : {"sim", "hil"}) {
+    const std::string dir = kCampaigns + "/" + backend + "_seed11_20";
+    const Json campaign = Json::parse(ReadFile(dir + "/campaign.json"));
+    EXPECT_EQ(campaign["backend"], backend);
+    EXPECT_EQ(campaign["seed"], 11);
+    const Json summary = Json::parse(ReadFile(dir + "/summary.json"));
+    const Csv trials = ReadCsv(dir + "/trials.csv"), timing = ReadCsv(dir + "/timing.csv");
+    ASSERT_EQ(trials.rows.size(), 20u);
+    double first = 0, first_ok = 0, placed = 0, objects = 0, sim_s = 0;
+    for (std::size_t i = 0; i < trials.rows.size(); ++i) {
+      first += trials.Num(i, "first_picks");
+      first_ok += trials.Num(i, "first_picks_ok");
+      placed += trials.Num(i, "placed");
+      objects += trials.Num(i, "objects");
+      sim_s += trials.Num(i, "sim_s") / 20.0;
+    }
+    std::vector<double> wall;
+    for (std::size_t i = 0; i < timing.rows.size(); ++i) wall.push_back(timing.Num(i, "wall_s"));
+    std::sort(wall.begin(), wall.end());
+    char cell[5][64];
+    std::snprintf(cell[0], sizeof cell[0], " %.0f of %.0f (%.1f%%) |", first_ok, first, 100.0 * first_ok / first);
+    std::snprintf(cell[1], sizeof cell[1], " %.0f of %.0f |", placed, objects);
+    std::snprintf(cell[2], sizeof cell[2], " %.3f / %.2f |", summary["error_cm"]["xyz"]["mean"].get<double>(),
+                  summary["error_cm"]["xyz"]["max"].get<double>());
+    std::snprintf(cell[3], sizeof cell[3], " %.1f |", sim_s);
+    std::snprintf(cell[4], sizeof cell[4], " %.2f |", (wall[9] + wall[10]) / 2.0);
+    for (int r = 0; r < 5; ++r) rows[r] += cell[r];
+  }
+  const char* names[5] = {"| first picks that succeeded |", "| objects placed |",
+                          "| xyz error of every route, mean / max (cm) |", "| simulated time a trial, mean (s) |",
+                          "| wall time a trial, median of timing.csv (s) |"};
+  for (int r = 0; r < 5; ++r) {
+    const std::string row = names[r] + rows[r];
+    EXPECT_NE(readme.find(row), std::string::npos) << row;
   }
 }
 

@@ -60,8 +60,8 @@ TEST(Layout, TooManyOverlappingOrOverflowingObjectsAreRefusedBeforeMuJoCo) {
     return json + "]}";
   };
   EXPECT_EQ(Error(grid(kMaxLayoutObjects)), "");
-  EXPECT_NE(Error(grid(kMaxLayoutObjects + 1)).find("objects: 49 objects; a layout holds at most 48"), std::string::npos);
-  EXPECT_NE(Error(grid(10000)).find("at most 48"), std::string::npos);
+  EXPECT_NE(Error(grid(kMaxLayoutObjects + 1)).find("objects: 97 objects; a layout holds at most 96"), std::string::npos);
+  EXPECT_NE(Error(grid(10000)).find("at most 96"), std::string::npos);
   EXPECT_NE(Error(R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 40}, {"color": "blue", "x_cm": 1.9, "y_cm": 40}]})")
                 .find("objects[1] overlaps objects[0]: centres 1.90 cm apart"),
             std::string::npos);
@@ -69,10 +69,21 @@ TEST(Layout, TooManyOverlappingOrOverflowingObjectsAreRefusedBeforeMuJoCo) {
   const std::string overflow = Error(R"({"objects": [{"color": "red", "x_cm": 1e309, "y_cm": 40}]})");
   EXPECT_NE(overflow.find("layout.json:1: x_cm: 1e309 is past a double's range"), std::string::npos) << overflow;
   EXPECT_EQ(overflow.find("json.exception"), std::string::npos) << overflow;
-  // The most objects a layout holds load and settle without running out of contacts.
-  const std::unique_ptr<Twin> twin = LoadLayoutScene(ParseLayoutJson(grid(kMaxLayoutObjects), "48.json"), "48.json");
-  for (int k = 0; k < 200; ++k) twin->Step();
-  EXPECT_EQ(twin->WarningCount(), 0);
+  // The most objects a layout holds, packed as tight as the check admits
+  // (touching, in rows offset by half a width: six neighbours each), awake
+  // and in contact, run without running out of contacts or constraint rows
+  // (a buffer too small overflows at the first contacts: a few steps tell).
+  std::string packed = R"({"objects": [)";
+  for (std::size_t i = 0; i < kMaxLayoutObjects; ++i) {
+    const double row = static_cast<double>(i / 12), x = -12.0 + static_cast<double>(i % 12) * 2.0 + (i / 12 % 2) * 1.0;
+    packed += (i ? ", " : "") + std::string(R"({"color": "green", "x_cm": )") + std::to_string(x) + R"(, "y_cm": )" +
+              std::to_string(30.0 + row * 1.7321) + "}";
+  }
+  const std::unique_ptr<Twin> tight = LoadLayoutScene(ParseLayoutJson(packed + "]}", "packed.json"), "packed.json");
+  tight->SetSleep({.enabled = false});
+  for (int k = 0; k < 5; ++k) tight->Step();
+  EXPECT_EQ(tight->WarningCount(), 0) << tight->WarningSummary();
+  EXPECT_GT(tight->data()->ncon, 4 * static_cast<int>(kMaxLayoutObjects));  // the table and the neighbours
   EXPECT_THROW(LoadLayout(std::string(MEARM_SOURCE_DIR) + "/scenes"), SimError);  // a folder
 }
 
