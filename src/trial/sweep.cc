@@ -389,7 +389,7 @@ std::vector<CampaignConfig> PrepareSweep(const SweepConfig& s, const std::vector
   if (s.campaign.resume && fs::exists(sweep_path)) {
     const Json before = Json::parse(ReadFileBytes(sweep_path, "sweep:"), nullptr, false);
     if (before != sweep) {
-      throw TrialError("sweep: --resume with other parameters, values, seed, trials or profile than " + sweep_path +
+      throw TrialError("sweep: --resume with other parameters, values, seed, trials, profile, area or backend than " + sweep_path +
                        " holds: give the same, or start a new sweep in another --out");
     }
   }
