@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 
@@ -56,11 +57,12 @@ const CodecsTable* Load() {
                    ": rebuild (cmake --build build), or set MEARM_MEDIA_MODULE to the module's path");
 }
 
-bool loaded = false;
+// Set once the table is in; read from any thread (CodecsLoaded).
+std::atomic<bool> loaded{false};
 
 const CodecsTable& Codecs() {
   static const CodecsTable* table = Load();  // thread-safe, once
-  loaded = true;
+  loaded.store(true, std::memory_order_release);
   return *table;
 }
 
@@ -85,6 +87,6 @@ std::unique_ptr<VideoWriter> VideoWriter::Open(const std::string& path, const ch
   return std::unique_ptr<VideoWriter>(Codecs().open_writer(path, fourcc, fps, size));
 }
 
-bool CodecsLoaded() { return loaded; }
+bool CodecsLoaded() { return loaded.load(std::memory_order_acquire); }
 
 }  // namespace mearm::media
