@@ -151,8 +151,9 @@ sim::Layout GridLayout(int n) {
   return layout;
 }
 
-void BM_Trial_Grid(benchmark::State& state) {
+void RunTrialGrid(benchmark::State& state, bool piles) {
   trial::TrialInputs in = Paper12Inputs(true);
+  in.sleep_piles = piles;
   in.layout = GridLayout(static_cast<int>(state.range(0)));
   trial::TrialResult r;
   double wall_s = 0;
@@ -166,7 +167,12 @@ void BM_Trial_Grid(benchmark::State& state) {
   state.counters["placed"] = r.twin.placed;
   state.counters["ms_per_route"] = r.routes.empty() ? 0.0 : 1000.0 * wall_s / static_cast<double>(r.routes.size());
 }
+// The default sleeping (piles sleep and wake whole) and sleepers that hold up
+// what rests on them (SleepOptions::piles: a pile sleeps one object at a time).
+void BM_Trial_Grid(benchmark::State& state) { RunTrialGrid(state, false); }
+void BM_Trial_Grid_Piles(benchmark::State& state) { RunTrialGrid(state, true); }
 BENCHMARK(BM_Trial_Grid)->Arg(4)->Arg(12)->Arg(24)->Arg(36)->Arg(72)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Trial_Grid_Piles)->Arg(4)->Arg(12)->Arg(24)->Arg(36)->Arg(72)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

@@ -1,9 +1,29 @@
 #include "sim/object_sleep.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace mearm::sim {
+
+namespace {
+
+// How much heavier a sleeper is: an awake object of the same mass resting on
+// it moves it by less than 1e-10 m in a step (and it is put back after each).
+constexpr double kSleeperMassScale = 1e6;
+
+// The highest contact bit no geom uses (0 when all 32 are taken: then
+// SleepOptions::piles cannot be had, and piles sleep and wake whole).
+int FreeContactBit(const mjModel* m) {
+  unsigned used = 0;
+  for (int g = 0; g < m->ngeom; ++g) used |= static_cast<unsigned>(m->geom_contype[g] | m->geom_conaffinity[g]);
+  for (int bit = 30; bit >= 0; --bit) {
+    if (!(used & (1u << bit))) return 1 << bit;
+  }
+  return 0;
+}
+
+}  // namespace
 
 ObjectSleep::ObjectSleep(mjModel* m, const SleepOptions& options) : options_(options) {
   std::vector<bool> is_object_body(m->nbody, false);
@@ -22,9 +42,13 @@ ObjectSleep::ObjectSleep(mjModel* m, const SleepOptions& options) : options_(opt
       o.conaffinity.push_back(m->geom_conaffinity[g]);
     }
     if (o.geoms.empty()) continue;
+    o.mass = m->body_mass[b];
+    for (int k = 0; k < 3; ++k) o.inertia[k] = m->body_inertia[3 * b + k];
     is_object_body[b] = true;
     objects_.push_back(o);
   }
+  free_bit_ = FreeContactBit(m);
+  UsePiles(m, options.piles);
   for (int g = 0; g < m->ngeom; ++g) {
     const int b = m->geom_bodyid[g];
     const bool collides = m->geom_contype[g] || m->geom_conaffinity[g];
@@ -50,38 +74,72 @@ bool ObjectSleep::NearObject(const mjModel* m, const mjData* d, const Object& a,
   return false;
 }
 
+// With piles, awake objects touch sleepers by the free bit (a sleeper's
+// contype is that bit alone); without, nothing touches a sleeper.
+void ObjectSleep::UsePiles(mjModel* m, bool on) {
+  sleeper_bit_ = on ? free_bit_ : 0;
+  for (Object& o : objects_) {
+    for (std::size_t k = 0; k < o.geoms.size(); ++k) m->geom_conaffinity[o.geoms[k]] = o.conaffinity[k] | sleeper_bit_;
+  }
+}
+
+bool ObjectSleep::NearAnchor(const mjData* d, const Object& o) const {
+  const mjtNum* q = d->qpos + o.qpos;
+  const double dx = q[0] - o.anchor[0], dy = q[1] - o.anchor[1], dz = q[2] - o.anchor[2];
+  if (dx * dx + dy * dy + dz * dz > options_.jitter_drift_m * options_.jitter_drift_m) return false;
+  // The angle between two unit quaternions: 2 acos |<q, a>|.
+  const double dot = std::abs(q[3] * o.anchor[3] + q[4] * o.anchor[4] + q[5] * o.anchor[5] + q[6] * o.anchor[6]);
+  return 2.0 * std::acos(std::min(1.0, dot)) < options_.jitter_turn_rad;
+}
+
 void ObjectSleep::Sleep(mjModel* m, mjData* d, Object* o) {
   o->asleep = true;
   for (int k = 0; k < 7; ++k) o->qpos_rest[k] = d->qpos[o->qpos + k];
   for (int k = 0; k < 6; ++k) d->qvel[o->dof + k] = 0.0;
-  for (int g : o->geoms) m->geom_contype[g] = m->geom_conaffinity[g] = 0;
+  for (int g : o->geoms) {
+    m->geom_contype[g] = sleeper_bit_;  // touched by awake objects only
+    m->geom_conaffinity[g] = 0;
+  }
+  const double scale = sleeper_bit_ ? kSleeperMassScale : 1.0;
+  m->body_mass[o->body] = o->mass * scale;
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * o->body + k] = o->inertia[k] * scale;
   // Carry its weight at the centre of mass: no acceleration while asleep.
   for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * o->body + k] = -m->body_mass[o->body] * m->opt.gravity[k];
 }
 
 void ObjectSleep::Wake(mjModel* m, mjData* d, Object* o) {
   o->asleep = false;
-  o->rest_s = 0.0;
+  o->rest_s = o->jitter_s = 0.0;
+  std::copy(d->qpos + o->qpos, d->qpos + o->qpos + 7, o->anchor);
   for (std::size_t k = 0; k < o->geoms.size(); ++k) {
     m->geom_contype[o->geoms[k]] = o->contype[k];
-    m->geom_conaffinity[o->geoms[k]] = o->conaffinity[k];
+    m->geom_conaffinity[o->geoms[k]] = o->conaffinity[k] | sleeper_bit_;
   }
+  m->body_mass[o->body] = o->mass;
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * o->body + k] = o->inertia[k];
   for (int k = 0; k < 6; ++k) d->xfrc_applied[6 * o->body + k] = 0.0;
 }
 
 void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
   if (!options_.enabled) return;
-  // Wake any sleeper that something awake has come near, then whatever
-  // sleeps near the ones just woken (a pile wakes whole).
+  // Wake any sleeper that something moving has come near: the arm's pads or
+  // an awake object not at rest. One that merely rests on it is held up by
+  // it; without a free contact bit a sleeper holds nothing up, so whatever
+  // sleeps near any awake object wakes, and whatever sleeps near those (a
+  // pile wakes whole).
   for (bool changed = true; changed;) {
     changed = false;
     for (Object& o : objects_) {
       if (!o.asleep) continue;
       bool wake = false;
       for (int g : movers_) wake = wake || Near(m, d, o, g);
-      for (const Object& other : objects_) wake = wake || (!other.asleep && NearObject(m, d, o, other));
+      for (const Object& other : objects_) {
+        const bool wakes_it = !other.asleep && (other.moving || !sleeper_bit_);
+        wake = wake || (wakes_it && NearObject(m, d, o, other));
+      }
       if (wake) Wake(m, d, &o), changed = true;
     }
+    if (sleeper_bit_) break;  // a woken sleeper is at rest: it wakes nobody before it moves
   }
 }
 
@@ -90,10 +148,7 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
   const double dt = m->opt.timestep * base_steps;
   const double v2 = options_.rest_speed_m_s * options_.rest_speed_m_s;
   const double w2 = options_.rest_spin_rad_s * options_.rest_spin_rad_s;
-  std::vector<char>& ready = ready_;  // kept between steps: no allocation per step
-  ready.assign(objects_.size(), 0);
-  for (std::size_t i = 0; i < objects_.size(); ++i) {
-    Object& o = objects_[i];
+  for (Object& o : objects_) {
     const mjtNum* v = d->qvel + o.dof;
     if (o.asleep) {
       for (int k = 0; k < 7; ++k) d->qpos[o.qpos + k] = o.qpos_rest[k];
@@ -101,37 +156,54 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
       continue;
     }
     const bool resting = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v2 && v[3] * v[3] + v[4] * v[4] + v[5] * v[5] < w2;
+    o.moving = !resting;
     o.rest_s = resting ? o.rest_s + dt : 0.0;
-    if (o.rest_s < options_.rest_time_s) continue;
-    bool near_mover = false;
-    for (int g : movers_) near_mover = near_mover || Near(m, d, o, g);
-    ready[i] = !near_mover;
+    o.jitter_s = sleeper_bit_ && NearAnchor(d, o) ? o.jitter_s + dt : 0.0;
+    if (o.jitter_s == 0.0) std::copy(d->qpos + o.qpos, d->qpos + o.qpos + 7, o.anchor);
   }
-  // Only whole groups fall asleep: none next to an awake object that is not
-  // ready too (it would wake them again at once, or lose its support).
+  // An object that has rested long enough sleeps unless something moves
+  // near it: the pads, or an awake object not at rest (it would be woken
+  // again at once). Without a free contact bit only whole groups sleep: none
+  // next to an awake object that is not ready too (it would lose its support).
+  auto ready = [&](const Object& o) {
+    const bool trembles_in_place = sleeper_bit_ && o.jitter_s >= options_.jitter_time_s;
+    if (o.asleep || (o.rest_s < options_.rest_time_s && !trembles_in_place)) return false;
+    for (int g : movers_) {
+      if (Near(m, d, o, g)) return false;
+    }
+    return true;
+  };
+  std::vector<char>& ok = ready_;  // kept between steps: no allocation per step
+  ok.assign(objects_.size(), 0);
+  for (std::size_t i = 0; i < objects_.size(); ++i) ok[i] = ready(objects_[i]);
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t i = 0; i < objects_.size(); ++i) {
-      if (!ready[i]) continue;
+      if (!ok[i]) continue;
       for (std::size_t j = 0; j < objects_.size(); ++j) {
-        if (j != i && !objects_[j].asleep && !ready[j] && NearObject(m, d, objects_[i], objects_[j])) {
-          ready[i] = false, changed = true;
+        const Object& other = objects_[j];
+        const bool blocks = j != i && !other.asleep && (sleeper_bit_ ? other.moving : !ok[j]);
+        if (blocks && NearObject(m, d, objects_[i], other)) {
+          ok[i] = false, changed = true;
           break;
         }
       }
     }
+    if (sleeper_bit_) break;
   }
   for (std::size_t i = 0; i < objects_.size(); ++i) {
-    if (ready[i]) Sleep(m, d, &objects_[i]);
+    if (ok[i]) Sleep(m, d, &objects_[i]);
   }
 }
 
 void ObjectSleep::Configure(mjModel* m, mjData* d, const SleepOptions& options) {
   for (Object& o : objects_) {
     if (o.asleep) Wake(m, d, &o);
-    o.rest_s = 0.0;
+    o.rest_s = o.jitter_s = 0.0;
+    o.moving = false;
   }
   options_ = options;
+  UsePiles(m, options.piles);
 }
 
 int ObjectSleep::asleep_count() const {

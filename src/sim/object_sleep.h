@@ -7,6 +7,11 @@
 /// off, its weight carried); it wakes, at rest, before anything can touch it.
 /// Objects resting together fall asleep together and wake together, so a pile
 /// in a bin never loses the support of a sleeping neighbour.
+///
+/// With SleepOptions::piles a sleeper holds up what rests on it instead (it
+/// keeps its contacts with awake objects and is made a million times
+/// heavier): objects sleep one at a time, and only something moving wakes
+/// them, so a pile wakes where an object lands on it, not whole.
 
 #include <vector>
 
@@ -18,13 +23,26 @@ struct SleepOptions {
   bool enabled = true;
   double rest_speed_m_s = 1e-3;   ///< at rest: centre slower than this …
   double rest_spin_rad_s = 0.05;  ///< … and turning slower than this …
-  double rest_time_s = 0.2;       ///< … for this long
+  double rest_time_s = 0.2;       ///< … for this long,
+  /// or (with piles) the centre within this of where it was and turned less than
+  /// jitter_turn_rad from it for jitter_time_s: at rest though it trembles
+  /// (a cylinder leaning in a pile can rock in place for ever, above the
+  /// speeds above, going nowhere).
+  double jitter_drift_m = 5e-4;
+  double jitter_turn_rad = 0.035;
+  double jitter_time_s = 0.8;
   /// Bounding spheres closer than this wake a sleeper: more than anything
   /// here moves in one 2 ms step (a thrown object moves 0.4 cm at 2 m/s).
   double wake_margin_m = 0.015;
   /// While every object sleeps and the gripper is still, take two base steps
   /// as one (Twin::IdleStride). Off: sleeping alone, every step the base one.
   bool merge_idle_steps = true;
+  /// Sleepers hold up awake objects (see the file's note), and trembling in
+  /// place (the jitter_* fields) counts as rest. Off: the rules above alone.
+  /// Off by default until the kept campaigns are run again with it (it moves
+  /// where objects in a bin come to rest, and so the outcomes of marginal
+  /// places).
+  bool piles = false;
 };
 
 /// The free bodies named obj* of a model, asleep or awake. Call BeforeStep
@@ -38,6 +56,7 @@ class ObjectSleep {
   /// Wakes every object (and stops putting them to sleep when disabled).
   void Configure(mjModel* m, mjData* d, const SleepOptions& options);
   int asleep_count() const;
+  int object_count() const { return static_cast<int>(objects_.size()); }
   bool all_asleep() const { return !objects_.empty() && asleep_count() == static_cast<int>(objects_.size()); }
   bool enabled() const { return options_.enabled; }
   bool merges_idle_steps() const { return options_.merge_idle_steps; }
@@ -47,18 +66,26 @@ class ObjectSleep {
     int body = -1, dof = -1, qpos = -1;
     std::vector<int> geoms;
     std::vector<int> contype, conaffinity;  // the geoms' own, restored on waking
+    double mass = 0.0, inertia[3] = {};     // the body's own, restored on waking
     double qpos_rest[7] = {};
     double rest_s = 0.0;
+    double anchor[7] = {};  // the pose it trembles about, and for how long
+    double jitter_s = 0.0;
     bool asleep = false;
+    bool moving = false;  // awake and not at rest after the last step: wakes sleepers it comes near
   };
   bool Near(const mjModel* m, const mjData* d, const Object& o, int geom) const;
   bool NearObject(const mjModel* m, const mjData* d, const Object& a, const Object& b) const;
+  bool NearAnchor(const mjData* d, const Object& o) const;
+  void UsePiles(mjModel* m, bool on);
   void Sleep(mjModel* m, mjData* d, Object* o);
   void Wake(mjModel* m, mjData* d, Object* o);
 
   SleepOptions options_;
   std::vector<Object> objects_;
   std::vector<int> movers_;  // colliding geoms of moving bodies that are not objects (the pads)
+  int free_bit_ = 0;     // a contact bit no geom of the model uses
+  int sleeper_bit_ = 0;  // with piles, free_bit_: awake objects touch sleepers by it; else 0
   std::vector<char> ready_;
 };
 

@@ -50,6 +50,9 @@ struct TrialInputs {
   std::array<serial::JointCalibration, backend::kServoCount> servo_calibration = serial::DefaultCalibration();
   /// With sleep on: two idle steps taken as one (off only to measure what it buys).
   bool merge_idle_steps = true;
+  /// With sleep on: sleepers hold up what rests on them, so piles sleep one
+  /// object at a time (sim::SleepOptions::piles; off by default for now).
+  bool sleep_piles = false;
   /// The controller's options (the colours it sorts, its timings).
   control::SortingOptions sorting;
   /// A layout given in memory (the pick map's), instead of config's scene or layout.
