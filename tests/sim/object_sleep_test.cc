@@ -84,6 +84,48 @@ TEST(ObjectSleep, ADroppedObjectWakesTheOneBelowAndComesToRestOnIt) {
   EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
 }
 
+// With piles: a blue cylinder dropped onto a sleeping red one wakes it as it
+// comes near, comes to rest on it or beside it, never through it, and both
+// sleep again; a sleeper is a million times heavier, and its mass and
+// contacts are the model's own once awake or back on the default rules.
+TEST(ObjectSleep, WithPilesADroppedObjectRestsOnTheOneBelowAndBothSleep) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}};
+  const auto twin = LoadLayoutScene(layout, "pile test");
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  const mjModel* m = twin->model();
+  const int red_body = mj_name2id(m, mjOBJ_BODY, "obj00_red");
+  const int red_geom = m->body_geomadr[red_body];
+  const double mass = m->body_mass[red_body];
+  const int conaffinity = m->geom_conaffinity[red_geom];
+  twin->SetSleep({.piles = true});
+  twin->Step(250);
+  ASSERT_EQ(twin->SleepingObjects(), 2);
+  EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass * 1e6);  // asleep: a million times heavier
+  mjData* d = twin->data();
+  const int blue = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]];
+  twin->SetSleep({.piles = true});  // wake both; the blue one is moved while awake
+  EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass);
+  d->qpos[blue + 0] = 0.002, d->qpos[blue + 1] = 0.45, d->qpos[blue + 2] = 0.025;
+  mj_forward(m, d);
+  int min_asleep = 2;
+  for (int k = 0; k < 1500; ++k) {
+    twin->Step();
+    min_asleep = std::min(min_asleep, twin->SleepingObjects());
+  }
+  EXPECT_EQ(min_asleep, 0);  // the red one woke as the blue one came near, moving
+  const std::vector<ObjectState> o = twin->Objects();
+  EXPECT_NEAR(o[0].p_B_cm.z(), 0.5, 0.05);
+  const double apart_cm = (o[1].p_B_cm.head<2>() - o[0].p_B_cm.head<2>()).norm();
+  EXPECT_TRUE(o[1].p_B_cm.z() > 1.2 || apart_cm > 1.9) << "z " << o[1].p_B_cm.z() << " apart " << apart_cm;
+  EXPECT_EQ(twin->SleepingObjects(), 2);
+  EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
+  // Back to the default: the model's own contacts and mass, whatever slept.
+  twin->SetSleep({});
+  EXPECT_EQ(m->geom_conaffinity[red_geom], conaffinity);
+  EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass);
+}
+
 // The pick of the grasp tests, through the sim backend and its servo model:
 // the fingers close on a sleeping cylinder, it lifts, and stays in the
 // gripper while the base swings at the controller's top speed.

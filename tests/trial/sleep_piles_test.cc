@@ -1,0 +1,65 @@
+// Sleepers that hold up what rests on them (SleepOptions::piles) judge every
+// pick and place as the default sleeping does: on paper12 and on 20 random
+// layouts (seeds 101..120, none of them used to tune the sleeping), the same
+// object in every route, the same success, and every route's error within
+// 0.02 cm. The default's judgements are kept in
+// tests/support/golden/judgements_default/ (`mearm sort --scene paper12` and
+// `mearm sort --scene random --seed S`, routes.csv).
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "../support/csv.h"
+#include "trial/run_trial.h"
+
+namespace mearm::trial {
+namespace {
+
+const std::string kJudgements = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/judgements_default";
+
+TrialInputs Layout(const std::string& name) {
+  TrialConfig c;
+  c.scene = name == "paper12" ? "paper12" : "random";
+  if (name != "paper12") c.seed = std::stoull(name.substr(1));
+  return LoadTrialInputs(c);
+}
+
+// Every route of `r` against the kept routes.csv: the object, the step, the
+// judgement, and the error within `tol_cm`.
+void ExpectJudgedAsKept(const TrialResult& r, const std::string& name, double tol_cm) {
+  const testing::Csv kept = testing::ReadCsv(kJudgements + "/" + name + ".csv");
+  ASSERT_EQ(r.routes.size(), kept.rows.size()) << name;
+  for (std::size_t i = 0; i < r.routes.size(); ++i) {
+    const RouteRecord& route = r.routes[i];
+    EXPECT_EQ(route.object_name, kept.Str(i, "body")) << name << " route " << i;
+    EXPECT_EQ(route.is_pick() ? "pick" : "place", kept.Str(i, "step")) << name << " route " << i;
+    const std::string success = route.success ? (*route.success ? "1" : "0") : "";
+    EXPECT_EQ(success, kept.Str(i, "success")) << name << " route " << i;
+    EXPECT_NEAR(route.err_cm.x(), kept.Num(i, "err_x_cm"), tol_cm) << name << " route " << i;
+    EXPECT_NEAR(route.err_cm.y(), kept.Num(i, "err_y_cm"), tol_cm) << name << " route " << i;
+    EXPECT_NEAR(route.err_cm.z(), kept.Num(i, "err_z_cm"), tol_cm) << name << " route " << i;
+  }
+}
+
+// The kept judgements are today's default sleeping (to the CSV's 4 decimals).
+TEST(SleepPiles, TheKeptJudgementsAreTheDefaultSleeping) {
+  ExpectJudgedAsKept(RunTrial(Layout("paper12")), "paper12", 1e-4);
+}
+
+class SleepPilesJudgements : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SleepPilesJudgements, AreTheDefaultsWithin0p02Cm) {
+  TrialInputs in = Layout(GetParam());
+  in.sleep_piles = true;
+  const TrialResult r = RunTrial(in);
+  EXPECT_EQ(r.warnings, 0);
+  ExpectJudgedAsKept(r, GetParam(), 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Layouts, SleepPilesJudgements,
+                         ::testing::Values("paper12", "r101", "r102", "r103", "r104", "r105", "r106", "r107", "r108",
+                                           "r109", "r110", "r111", "r112", "r113", "r114", "r115", "r116", "r117",
+                                           "r118", "r119", "r120"));
+
+}  // namespace
+}  // namespace mearm::trial
