@@ -123,8 +123,8 @@ void ObjectSleep::Wake(mjModel* m, mjData* d, Object* o) {
 void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
   if (!options_.enabled) return;
   // Wake any sleeper that something moving has come near: the arm's pads or
-  // an awake object not at rest. One that merely rests on it is held up by
-  // it; without a free contact bit a sleeper holds nothing up, so whatever
+  // an awake object not at rest; with piles, one that merely rests on it is
+  // held up by it. Without piles a sleeper holds nothing up, so whatever
   // sleeps near any awake object wakes, and whatever sleeps near those (a
   // pile wakes whole).
   for (bool changed = true; changed;) {
@@ -163,8 +163,8 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
   }
   // An object that has rested long enough sleeps unless something moves
   // near it: the pads, or an awake object not at rest (it would be woken
-  // again at once). Without a free contact bit only whole groups sleep: none
-  // next to an awake object that is not ready too (it would lose its support).
+  // again at once). Without piles only whole groups sleep: none next to an
+  // awake object that is not ready too (it would lose its support).
   auto ready = [&](const Object& o) {
     const bool trembles_in_place = sleeper_bit_ && o.jitter_s >= options_.jitter_time_s;
     if (o.asleep || (o.rest_s < options_.rest_time_s && !trembles_in_place)) return false;
