@@ -47,6 +47,7 @@ ObjectSleep::ObjectSleep(mjModel* m, const SleepOptions& options) : options_(opt
     is_object_body[b] = true;
     objects_.push_back(o);
   }
+  subtree_mass_.assign(m->body_subtreemass, m->body_subtreemass + m->nbody);
   free_bit_ = FreeContactBit(m);
   UsePiles(m, options.piles);
   for (int g = 0; g < m->ngeom; ++g) {
@@ -100,9 +101,7 @@ void ObjectSleep::Sleep(mjModel* m, mjData* d, Object* o) {
     m->geom_contype[g] = sleeper_bit_;  // touched by awake objects only
     m->geom_conaffinity[g] = 0;
   }
-  const double scale = sleeper_bit_ ? kSleeperMassScale : 1.0;
-  m->body_mass[o->body] = o->mass * scale;
-  for (int k = 0; k < 3; ++k) m->body_inertia[3 * o->body + k] = o->inertia[k] * scale;
+  SetMassScale(m, o, sleeper_bit_ ? kSleeperMassScale : 1.0);
   // Carry its weight at the centre of mass: no acceleration while asleep.
   for (int k = 0; k < 3; ++k) d->xfrc_applied[6 * o->body + k] = -m->body_mass[o->body] * m->opt.gravity[k];
 }
@@ -115,9 +114,33 @@ void ObjectSleep::Wake(mjModel* m, mjData* d, Object* o) {
     m->geom_contype[o->geoms[k]] = o->contype[k];
     m->geom_conaffinity[o->geoms[k]] = o->conaffinity[k] | sleeper_bit_;
   }
-  m->body_mass[o->body] = o->mass;
-  for (int k = 0; k < 3; ++k) m->body_inertia[3 * o->body + k] = o->inertia[k];
+  SetMassScale(m, o, 1.0);
   for (int k = 0; k < 6; ++k) d->xfrc_applied[6 * o->body + k] = 0.0;
+}
+
+// A body's mass and inertia times `scale`, and the subtree masses above it
+// with it (MuJoCo divides by them for the subtrees' centres of mass, the
+// reference points of its spatial algebra: left at the model's, a sleeper's
+// would lie a million times its distance from the origin away). The subtree
+// masses are the model's own plus what the heavier sleepers add, so they
+// come back exactly when everyone is awake.
+void ObjectSleep::SetMassScale(mjModel* m, Object* o, double scale) {
+  o->mass_scale = scale;
+  m->body_mass[o->body] = o->mass * scale;
+  for (int k = 0; k < 3; ++k) m->body_inertia[3 * o->body + k] = o->inertia[k] * scale;
+  for (int b = o->body;; b = m->body_parentid[b]) {
+    double extra = 0.0;
+    for (const Object& other : objects_) {
+      bool below = false;
+      for (int a = other.body;; a = m->body_parentid[a]) {
+        below = below || a == b;
+        if (a == 0) break;
+      }
+      if (below) extra += other.mass * (other.mass_scale - 1.0);
+    }
+    m->body_subtreemass[b] = subtree_mass_[b] + extra;
+    if (b == 0) break;
+  }
 }
 
 void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {

@@ -67,6 +67,7 @@ class ObjectSleep {
     std::vector<int> geoms;
     std::vector<int> contype, conaffinity;  // the geoms' own, restored on waking
     double mass = 0.0, inertia[3] = {};     // the body's own, restored on waking
+    double mass_scale = 1.0;                // now (SetMassScale)
     double qpos_rest[7] = {};
     double rest_s = 0.0;
     double anchor[7] = {};  // the pose it trembles about, and for how long
@@ -78,12 +79,14 @@ class ObjectSleep {
   bool NearObject(const mjModel* m, const mjData* d, const Object& a, const Object& b) const;
   bool NearAnchor(const mjData* d, const Object& o) const;
   void UsePiles(mjModel* m, bool on);
+  void SetMassScale(mjModel* m, Object* o, double scale);
   void Sleep(mjModel* m, mjData* d, Object* o);
   void Wake(mjModel* m, mjData* d, Object* o);
 
   SleepOptions options_;
   std::vector<Object> objects_;
   std::vector<int> movers_;  // colliding geoms of moving bodies that are not objects (the pads)
+  std::vector<double> subtree_mass_;  // the model's body_subtreemass
   int free_bit_ = 0;     // a contact bit no geom of the model uses
   int sleeper_bit_ = 0;  // with piles, free_bit_: awake objects touch sleepers by it; else 0
   std::vector<char> ready_;

@@ -96,12 +96,13 @@ TEST(ObjectSleep, WithPilesADroppedObjectRestsOnTheOneBelowAndBothSleep) {
   const mjModel* m = twin->model();
   const int red_body = mj_name2id(m, mjOBJ_BODY, "obj00_red");
   const int red_geom = m->body_geomadr[red_body];
-  const double mass = m->body_mass[red_body];
+  const double mass = m->body_mass[red_body], world_mass = m->body_subtreemass[0];
   const int conaffinity = m->geom_conaffinity[red_geom];
   twin->SetSleep({.piles = true});
   twin->Step(250);
   ASSERT_EQ(twin->SleepingObjects(), 2);
-  EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass * 1e6);  // asleep: a million times heavier
+  EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass * 1e6);  // asleep: a million times heavier,
+  EXPECT_DOUBLE_EQ(m->body_subtreemass[red_body], mass * 1e6);  // and so its subtree (its centre's divisor)
   mjData* d = twin->data();
   const int blue = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]];
   twin->SetSleep({.piles = true});  // wake both; the blue one is moved while awake
@@ -124,6 +125,7 @@ TEST(ObjectSleep, WithPilesADroppedObjectRestsOnTheOneBelowAndBothSleep) {
   twin->SetSleep({});
   EXPECT_EQ(m->geom_conaffinity[red_geom], conaffinity);
   EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass);
+  EXPECT_EQ(m->body_subtreemass[0], world_mass);  // exactly the model's again
 }
 
 // The pick of the grasp tests, through the sim backend and its servo model:
