@@ -54,6 +54,14 @@ void RunTrialPaper12(benchmark::State& state, const trial::TrialInputs& inputs, 
 }
 
 void BM_Trial_Paper12(benchmark::State& state) { RunTrialPaper12(state, Paper12Inputs(true), nullptr); }
+// Before issue 16's cheaper trial: whole groups asleep, every step the full
+// model's (sleepers' degrees of freedom carried through every step).
+void BM_Trial_Paper12_FullModel(benchmark::State& state) {
+  trial::TrialInputs in = Paper12Inputs(true);
+  in.sleep_piles = false;
+  in.step_without_sleepers = false;
+  RunTrialPaper12(state, in, nullptr);
+}
 void BM_Trial_Paper12_SleepOnly(benchmark::State& state) { RunTrialPaper12(state, Paper12Inputs(true), nullptr, false); }
 void BM_Trial_Paper12_NoSleep(benchmark::State& state) { RunTrialPaper12(state, Paper12Inputs(false), nullptr); }
 void BM_Trial_Paper12_PaperErrors(benchmark::State& state) {
@@ -66,6 +74,7 @@ void BM_Trial_Paper12_Observed(benchmark::State& state) {
   state.counters["steps_seen"] = static_cast<double>(observer.steps);
 }
 BENCHMARK(BM_Trial_Paper12)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Trial_Paper12_FullModel)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Trial_Paper12_Observed)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Trial_Paper12_SleepOnly)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Trial_Paper12_NoSleep)->Unit(benchmark::kSecond)->Iterations(1);
@@ -151,9 +160,10 @@ sim::Layout GridLayout(int n) {
   return layout;
 }
 
-void RunTrialGrid(benchmark::State& state, bool piles) {
+void RunTrialGrid(benchmark::State& state, bool before) {
   trial::TrialInputs in = Paper12Inputs(true);
-  in.sleep_piles = piles;
+  in.sleep_piles = !before;
+  in.step_without_sleepers = !before;
   in.layout = GridLayout(static_cast<int>(state.range(0)));
   trial::TrialResult r;
   double wall_s = 0;
@@ -167,12 +177,13 @@ void RunTrialGrid(benchmark::State& state, bool piles) {
   state.counters["placed"] = r.twin.placed;
   state.counters["ms_per_route"] = r.routes.empty() ? 0.0 : 1000.0 * wall_s / static_cast<double>(r.routes.size());
 }
-// The default sleeping (piles sleep and wake whole) and sleepers that hold up
-// what rests on them (SleepOptions::piles: a pile sleeps one object at a time).
+// The default sleeping (a pile sleeps one object at a time, a model without
+// the sleepers stepped wherever one can stand in), and the sleeping before
+// issue 16 (whole groups, every step the full model's).
 void BM_Trial_Grid(benchmark::State& state) { RunTrialGrid(state, false); }
-void BM_Trial_Grid_Piles(benchmark::State& state) { RunTrialGrid(state, true); }
+void BM_Trial_Grid_Before(benchmark::State& state) { RunTrialGrid(state, true); }
 BENCHMARK(BM_Trial_Grid)->Arg(4)->Arg(12)->Arg(24)->Arg(36)->Arg(72)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_Trial_Grid_Piles)->Arg(4)->Arg(12)->Arg(24)->Arg(36)->Arg(72)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_Trial_Grid_Before)->Arg(4)->Arg(12)->Arg(24)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

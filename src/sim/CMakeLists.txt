@@ -3,7 +3,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 mearm_add_library(sim
-  SOURCES twin.cc object_sleep.cc scene.cc camera.cc servo_model.cc sim_backend.cc error_model.cc workspace.cc
+  SOURCES twin.cc object_sleep.cc reduced_stepping.cc scene.cc camera.cc servo_model.cc sim_backend.cc error_model.cc workspace.cc
   DEPS mearm::io mearm::kinematics mearm::vision mearm::backend mearm::mujoco mearm::stats
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(mearm_sim PRIVATE MEARM_DATA_DIR="${MEARM_DATA_DIR}")

@@ -57,11 +57,11 @@ ObjectSleep::ObjectSleep(mjModel* m, const SleepOptions& options) : options_(opt
   }
 }
 
-bool ObjectSleep::Near(const mjModel* m, const mjData* d, const Object& o, int geom) const {
+bool ObjectSleep::Near(const mjModel* m, const mjData* d, const Object& o, int geom, double margin_m) const {
   for (int g : o.geoms) {
     const mjtNum* a = d->geom_xpos + 3 * g;
     const mjtNum* b = d->geom_xpos + 3 * geom;
-    const double reach = m->geom_rbound[g] + m->geom_rbound[geom] + options_.wake_margin_m;
+    const double reach = m->geom_rbound[g] + m->geom_rbound[geom] + margin_m;
     const double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
     if (dx * dx + dy * dy + dz * dz < reach * reach) return true;
   }
@@ -70,9 +70,28 @@ bool ObjectSleep::Near(const mjModel* m, const mjData* d, const Object& o, int g
 
 bool ObjectSleep::NearObject(const mjModel* m, const mjData* d, const Object& a, const Object& b) const {
   for (int g : b.geoms) {
-    if (Near(m, d, a, g)) return true;
+    if (Near(m, d, a, g, options_.wake_margin_m)) return true;
   }
   return false;
+}
+
+void ObjectSleep::TouchableSleepers(const mjModel* m, const mjData* d, std::vector<int>* out) const {
+  out->clear();
+  if (!sleeper_bit_) return;
+  constexpr double kReachInAStepM = 0.004;
+  for (const Object& sleeper : objects_) {
+    if (!sleeper.asleep) continue;
+    bool touchable = false;
+    for (const Object& awake : objects_) {
+      if (awake.asleep || touchable) continue;
+      for (int g : awake.geoms) {
+        for (int h : sleeper.geoms) {
+          touchable = touchable || Near(m, d, sleeper, g, kReachInAStepM + m->geom_margin[g] + m->geom_margin[h]);
+        }
+      }
+    }
+    if (touchable) out->push_back(sleeper.body);
+  }
 }
 
 // With piles, awake objects touch sleepers by the free bit (a sleeper's
@@ -155,7 +174,7 @@ void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
     for (Object& o : objects_) {
       if (!o.asleep) continue;
       bool wake = false;
-      for (int g : movers_) wake = wake || Near(m, d, o, g);
+      for (int g : movers_) wake = wake || Near(m, d, o, g, options_.wake_margin_m);
       for (const Object& other : objects_) {
         const bool wakes_it = !other.asleep && (other.moving || !sleeper_bit_);
         wake = wake || (wakes_it && NearObject(m, d, o, other));
@@ -192,7 +211,7 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
     const bool trembles_in_place = sleeper_bit_ && o.jitter_s >= options_.jitter_time_s;
     if (o.asleep || (o.rest_s < options_.rest_time_s && !trembles_in_place)) return false;
     for (int g : movers_) {
-      if (Near(m, d, o, g)) return false;
+      if (Near(m, d, o, g, options_.wake_margin_m)) return false;
     }
     return true;
   };
@@ -227,6 +246,19 @@ void ObjectSleep::Configure(mjModel* m, mjData* d, const SleepOptions& options) 
   }
   options_ = options;
   UsePiles(m, options.piles);
+}
+
+std::vector<int> ObjectSleep::object_bodies() const {
+  std::vector<int> out;
+  for (const Object& o : objects_) out.push_back(o.body);
+  return out;
+}
+
+void ObjectSleep::AwakeBodies(std::vector<int>* out) const {
+  out->clear();
+  for (const Object& o : objects_) {
+    if (!o.asleep) out->push_back(o.body);
+  }
 }
 
 int ObjectSleep::asleep_count() const {

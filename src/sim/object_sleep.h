@@ -38,11 +38,13 @@ struct SleepOptions {
   /// as one (Twin::IdleStride). Off: sleeping alone, every step the base one.
   bool merge_idle_steps = true;
   /// Sleepers hold up awake objects (see the file's note), and trembling in
-  /// place (the jitter_* fields) counts as rest. Off: the rules above alone.
-  /// Off by default until the kept campaigns are run again with it (it moves
-  /// where objects in a bin come to rest, and so the outcomes of marginal
-  /// places).
-  bool piles = false;
+  /// place (the jitter_* fields) counts as rest. Off: the rules above alone
+  /// (whole groups sleep and wake; the default before issue 16).
+  bool piles = true;
+  /// Step a model of the scene without the sleepers whenever one can stand
+  /// in (reduced_stepping.h): the same physics, less work. Off: the full
+  /// model every step.
+  bool step_without_sleepers = true;
 };
 
 /// The free bodies named obj* of a model, asleep or awake. Call BeforeStep
@@ -60,6 +62,14 @@ class ObjectSleep {
   bool all_asleep() const { return !objects_.empty() && asleep_count() == static_cast<int>(objects_.size()); }
   bool enabled() const { return options_.enabled; }
   bool merges_idle_steps() const { return options_.merge_idle_steps; }
+  bool steps_without_sleepers() const { return options_.step_without_sleepers; }
+  /// With piles: the sleepers an awake object may touch in the next step
+  /// (bounding spheres closer than their margins and 4 mm, more than
+  /// anything here moves in a step), in model order. Without piles, none.
+  void TouchableSleepers(const mjModel* m, const mjData* d, std::vector<int>* out) const;
+  /// Every object's body, and those awake now, in model order.
+  std::vector<int> object_bodies() const;
+  void AwakeBodies(std::vector<int>* out) const;
 
  private:
   struct Object {
@@ -75,7 +85,7 @@ class ObjectSleep {
     bool asleep = false;
     bool moving = false;  // awake and not at rest after the last step: wakes sleepers it comes near
   };
-  bool Near(const mjModel* m, const mjData* d, const Object& o, int geom) const;
+  bool Near(const mjModel* m, const mjData* d, const Object& o, int geom, double margin_m) const;
   bool NearObject(const mjModel* m, const mjData* d, const Object& a, const Object& b) const;
   bool NearAnchor(const mjData* d, const Object& o) const;
   void UsePiles(mjModel* m, bool on);

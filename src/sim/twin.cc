@@ -5,9 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
+#include <sstream>
 
-#include "io/atomic_file.h"
 #include "core/units.h"
 
 namespace mearm::sim {
@@ -28,9 +27,12 @@ std::string Trim(std::string s) {
 
 }  // namespace
 
-Twin::Twin(ModelPtr m, DataPtr d)
+Twin::Twin(ModelPtr m, DataPtr d, std::string xml)
     : model_(std::move(m)), data_(std::move(d)), sleep_(std::make_unique<ObjectSleep>(model_.get(), SleepOptions{})),
       base_dt_s_(model_->opt.timestep) {
+  if (sleep_->object_count() > 0) {
+    reduced_ = std::make_unique<ReducedStepping>(std::move(xml), model_.get(), sleep_->object_bodies());
+  }
   for (std::size_t i = 0; i < kJoints.size(); ++i) {
     const int j = mj_name2id(model_.get(), mjOBJ_JOINT, kJoints[i]);
     if (j < 0) throw SimError(std::string("the model has no joint '") + kJoints[i] + "': include models/mearm/mearm.xml");
@@ -45,52 +47,43 @@ Twin::Twin(ModelPtr m, DataPtr d)
 
 Twin::~Twin() = default;
 
+namespace {
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+std::unique_ptr<Twin> Twin::Make(ModelPtr m, const std::string& what, std::string xml) {
+  DataPtr d(mj_makeData(m.get()));
+  if (!d) throw SimError(what + ": MuJoCo cannot allocate its data (out of memory?)");
+  mjModel* raw_m = m.get();
+  mjData* raw_d = d.get();
+  std::unique_ptr<Twin> twin(new Twin(std::move(m), std::move(d), std::move(xml)));
+  mj_forward(raw_m, raw_d);
+  return twin;
+}
+
 std::unique_ptr<Twin> Twin::LoadFile(const std::string& path) {
   if (!std::filesystem::exists(path)) throw SimError(path + ": no such scene file");
   char error[1024] = "";
   ModelPtr m(mj_loadXML(path.c_str(), nullptr, error, sizeof error));
   if (!m) throw SimError(path + ": MuJoCo cannot load it: " + Trim(error));
   if (error[0]) throw SimError(path + ": MuJoCo warns: " + Trim(error));
-  DataPtr d(mj_makeData(m.get()));
-  if (!d) throw SimError(path + ": MuJoCo cannot allocate its data (out of memory?)");
-  mjModel* raw_m = m.get();
-  mjData* raw_d = d.get();
-  std::unique_ptr<Twin> twin(new Twin(std::move(m), std::move(d)));
-  mj_forward(raw_m, raw_d);
-  return twin;
+  const std::string dir = std::filesystem::absolute(path).parent_path().string();
+  return Make(std::move(m), path, AbsoluteFilePaths(ReadText(path), dir));
 }
 
 std::unique_ptr<Twin> Twin::LoadText(const std::string& xml, const std::string& what) {
-  char dir_template[] = "/tmp/mearm_scene_XXXXXX";
-  if (!mkdtemp(dir_template)) throw SimError(what + ": cannot create a temporary folder for the scene");
-  const std::string dir = dir_template, path = dir + "/scene.xml";
-  // MuJoCo 2.2.2 resolves includes against the model's folder, even absolute
-  // ones: rewrite them relative to the temporary folder.
-  std::string text = xml;
-  const std::string key = "file=\"/";
-  for (std::size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
-    const std::size_t start = at + key.size() - 1, end = text.find('"', start);
-    const std::string abs = text.substr(start, end - start);
-    const std::string rel = std::filesystem::relative(abs, dir).string();
-    text.replace(start, end - start, rel);
-  }
-  try {
-    io::WriteFileAtomically(path, text);
-  } catch (const io::WriteError&) {
-    std::filesystem::remove_all(dir);
-    throw;
-  }
-  std::unique_ptr<Twin> twin;
-  try {
-    twin = LoadFile(path);
-  } catch (const SimError& e) {
-    std::filesystem::remove_all(dir);
-    std::string msg = e.what();
-    if (msg.rfind(path, 0) == 0) msg = what + msg.substr(path.size());
-    throw SimError(msg);
-  }
-  std::filesystem::remove_all(dir);
-  return twin;
+  std::string error;
+  ModelPtr m(CompileMjcfText(xml, &error));
+  if (!m) throw SimError(what + ": MuJoCo cannot load it: " + Trim(error));
+  if (!error.empty()) throw SimError(what + ": MuJoCo warns: " + Trim(error));
+  return Make(std::move(m), what, xml);
 }
 
 void Twin::SetServoTargets(const ArmPose& pose) {
@@ -112,16 +105,32 @@ void Twin::SetArmPose(const ArmPose& pose) {
 void Twin::Step(int n) {
   for (int i = 0; i < n; ++i) {
     sleep_->BeforeStep(model_.get(), data_.get());
-    if (i == 0 && n > 1 && n == IdleStride()) {  // still so after waking whoever came near
-      model_->opt.timestep = base_dt_s_ * n;
-      mj_step(model_.get(), data_.get());
-      model_->opt.timestep = base_dt_s_;
-      sleep_->AfterStep(model_.get(), data_.get(), n);
-      return;
-    }
-    mj_step(model_.get(), data_.get());
-    sleep_->AfterStep(model_.get(), data_.get(), 1);
+    const bool merge = i == 0 && n > 1 && n == IdleStride();  // still so after waking whoever came near
+    const int base_steps = merge ? n : 1;
+    StepOnce(base_steps);
+    sleep_->AfterStep(model_.get(), data_.get(), base_steps);
+    if (merge) return;
   }
+}
+
+// The full model, or one without the sleepers where one can stand in.
+void Twin::StepOnce(int base_steps) {
+  model_->opt.timestep = base_dt_s_ * base_steps;
+  bool reduced = false;
+  if (reduced_ && sleep_->enabled() && sleep_->steps_without_sleepers()) {
+    awake_before_.swap(awake_);
+    sleep_->AwakeBodies(&awake_);
+    // An object that fell asleep after the last step has its positions from
+    // that step's start: bring them to where it sleeps, as a full step would.
+    if (awake_ != awake_before_) mj_kinematics(model_.get(), data_.get());
+    sleep_->TouchableSleepers(model_.get(), data_.get(), &touchable_);
+    reduced = reduced_->Step(model_.get(), data_.get(), awake_, touchable_);
+  }
+  if (!reduced) {
+    mj_step(model_.get(), data_.get());
+    ++full_steps_;
+  }
+  model_->opt.timestep = base_dt_s_;
 }
 
 int Twin::IdleStride() const {

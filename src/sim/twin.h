@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include "sim/object_sleep.h"
+#include "sim/reduced_stepping.h"
 
 namespace mearm::sim {
 
@@ -58,14 +59,20 @@ class Twin {
   /// Servo targets only (the physics moves the arm on the next steps).
   void SetServoTargets(const ArmPose& pose);
   /// Advances the physics by n base steps (the model's timestep); resting
-  /// objects sleep (see object_sleep.h). n = IdleStride() steps are taken as
-  /// one step of n times the length.
+  /// objects sleep (see object_sleep.h) and, asleep, leave the model stepped
+  /// (reduced_stepping.h: data() afterwards holds the state, positions and
+  /// orientations; contacts and forces only after mj_forward). n =
+  /// IdleStride() steps are taken as one step of n times the length.
   void Step(int n = 1);
   /// Sleeping of resting objects: on by default; off gives MuJoCo's own
   /// stepping, every object in the solver all the time.
   void SetSleep(const SleepOptions& options);
   /// Objects asleep now.
   int SleepingObjects() const { return sleep_->asleep_count(); }
+  /// Steps taken by a model without the sleepers (reduced_stepping.h), and
+  /// steps the full model took, since loading.
+  long ReducedSteps() const { return reduced_ ? reduced_->steps_taken() : 0; }
+  long FullSteps() const { return full_steps_; }
   /// How many base steps the next Step(k) may merge into one: 2 while every
   /// object sleeps and the gripper (pitch and fingers) is still — only the
   /// arm's links move, stable and accurate at twice the step — else 1.
@@ -97,13 +104,20 @@ class Twin {
   };
   using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
   using DataPtr = std::unique_ptr<mjData, DataDeleter>;
-  Twin(ModelPtr m, DataPtr d);
+  /// `xml`: the scene's text, its file paths absolute (for the reduced models).
+  Twin(ModelPtr m, DataPtr d, std::string xml);
+  static std::unique_ptr<Twin> Make(ModelPtr m, const std::string& what, std::string xml);
+  void StepOnce(int base_steps);
   ModelPtr model_;
   DataPtr data_;
   int qadr_[7];       // theta1..4, gripper_pitch, finger_left, finger_right
   int joint_[7];      // their joint ids
   int actuator_[5];   // servo1..5
   std::unique_ptr<ObjectSleep> sleep_;
+  std::unique_ptr<ReducedStepping> reduced_;
+  std::vector<int> awake_, awake_before_;  // object bodies awake now, and at the last step
+  std::vector<int> touchable_;             // sleepers an awake object may touch
+  long full_steps_ = 0;
   double base_dt_s_ = 0.0;
 };
 

@@ -51,8 +51,12 @@ struct TrialInputs {
   /// With sleep on: two idle steps taken as one (off only to measure what it buys).
   bool merge_idle_steps = true;
   /// With sleep on: sleepers hold up what rests on them, so piles sleep one
-  /// object at a time (sim::SleepOptions::piles; off by default for now).
-  bool sleep_piles = false;
+  /// object at a time (sim::SleepOptions::piles; off: whole groups).
+  bool sleep_piles = true;
+  /// With sleep on: a model without the sleepers is stepped whenever one can
+  /// stand in (sim::SleepOptions::step_without_sleepers; off only to measure
+  /// what it buys, or to compare).
+  bool step_without_sleepers = true;
   /// The controller's options (the colours it sorts, its timings).
   control::SortingOptions sorting;
   /// A layout given in memory (the pick map's), instead of config's scene or layout.

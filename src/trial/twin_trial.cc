@@ -112,7 +112,10 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   sim::ApplyToScene(in.errors, out.errors, twin.get());
   // The controller solves with the DH table it believes in; the physics moves the true arm.
   const kinematics::ArmModel arm = sim::BelievedArm(in.arm.model, out.errors);
-  twin->SetSleep({.enabled = in.config.sleep, .merge_idle_steps = in.merge_idle_steps, .piles = in.sleep_piles});
+  twin->SetSleep({.enabled = in.config.sleep,
+                  .merge_idle_steps = in.merge_idle_steps,
+                  .piles = in.sleep_piles,
+                  .step_without_sleepers = in.step_without_sleepers});
   twin->SetArmPose(sim::HomePose(in.arm.model));
   TwinBackend backend = MakeBackend(in, twin.get());
   backend.twin_servos->SetMountingOffsets(out.errors.joint_offset_deg);

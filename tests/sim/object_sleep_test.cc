@@ -55,18 +55,20 @@ TEST(ObjectSleep, OffKeepsEveryObjectInTheSolver) {
   EXPECT_GT(twin->data()->ncon, 12);  // every object on the table has its contacts
 }
 
+// The group rule (piles off): whole groups sleep and wake.
 TEST(ObjectSleep, ADroppedObjectWakesTheOneBelowAndComesToRestOnIt) {
   Layout layout;
   layout.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}};
   const auto twin = LoadLayoutScene(layout, "drop test");
   twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->SetSleep({.piles = false});
   twin->Step(250);
   ASSERT_EQ(twin->SleepingObjects(), 2);
   // Hold the blue one 1 cm above the red one and let it fall.
   mjData* d = twin->data();
   const mjModel* m = twin->model();
   const int blue = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]];
-  twin->SetSleep({});  // wake both; the blue one is moved while awake
+  twin->SetSleep({.piles = false});  // wake both; the blue one is moved while awake
   d->qpos[blue + 0] = 0.002, d->qpos[blue + 1] = 0.45, d->qpos[blue + 2] = 0.025;
   mj_forward(m, d);
   int min_asleep = 2;
@@ -93,6 +95,7 @@ TEST(ObjectSleep, WithPilesADroppedObjectRestsOnTheOneBelowAndBothSleep) {
   layout.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}};
   const auto twin = LoadLayoutScene(layout, "pile test");
   twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->SetSleep({.piles = false});  // the model's own contacts
   const mjModel* m = twin->model();
   const int red_body = mj_name2id(m, mjOBJ_BODY, "obj00_red");
   const int red_geom = m->body_geomadr[red_body];
@@ -121,8 +124,8 @@ TEST(ObjectSleep, WithPilesADroppedObjectRestsOnTheOneBelowAndBothSleep) {
   EXPECT_TRUE(o[1].p_B_cm.z() > 1.2 || apart_cm > 1.9) << "z " << o[1].p_B_cm.z() << " apart " << apart_cm;
   EXPECT_EQ(twin->SleepingObjects(), 2);
   EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
-  // Back to the default: the model's own contacts and mass, whatever slept.
-  twin->SetSleep({});
+  // Back to the group rule: the model's own contacts and mass, whatever slept.
+  twin->SetSleep({.piles = false});
   EXPECT_EQ(m->geom_conaffinity[red_geom], conaffinity);
   EXPECT_DOUBLE_EQ(m->body_mass[red_body], mass);
   EXPECT_EQ(m->body_subtreemass[0], world_mass);  // exactly the model's again

@@ -207,7 +207,7 @@ TEST_P(RandomLayouts, AreSortedTwelveOfTwelve) {
   for (const ObjectOutcome& o : r.twin.outcomes) EXPECT_TRUE(o.in_bin) << o.name;
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, RandomLayouts, ::testing::Values(1, 2));  // 20 more: Layouts/SleepPilesJudgements.*
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomLayouts, ::testing::Values(1, 2));  // 20 more: Layouts/DefaultJudgements.*
 
 // Resting objects asleep change nothing but the cost: the same routes step for
 // step; the arm's double steps while everything sleeps move `s` by hundredths of a mm.

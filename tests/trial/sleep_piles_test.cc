@@ -1,10 +1,13 @@
-// Sleepers that hold up what rests on them (SleepOptions::piles) judge every
-// pick and place as the default sleeping does: on paper12 and on 20 random
-// layouts (seeds 101..120, none of them used to tune the sleeping), the same
-// object in every route, the same success, and every route's error within
-// 0.02 cm. The default's judgements are kept in
-// tests/support/golden/judgements_default/ (`mearm sort --scene paper12` and
-// `mearm sort --scene random --seed S`, routes.csv).
+// The default sleeping (sleepers that hold up what rests on them,
+// SleepOptions::piles, and a model without the sleepers stepped wherever one
+// can stand in, reduced_stepping.h) judges every pick and place as the
+// earlier default did (whole groups asleep, every step the full model's): on
+// paper12 and on 20 random layouts (seeds 101..120, none of them used to
+// tune the sleeping), the same object in every route, the same success, and
+// every route's error within 0.02 cm. The earlier default's judgements are
+// kept in tests/support/golden/judgements_default/ (`mearm sort --scene
+// paper12` and `mearm sort --scene random --seed S` before issue 16's
+// change, routes.csv).
 #include <string>
 
 #include <gtest/gtest.h>
@@ -41,25 +44,39 @@ void ExpectJudgedAsKept(const TrialResult& r, const std::string& name, double to
   }
 }
 
-// The kept judgements are today's default sleeping (to the CSV's 4 decimals).
-TEST(SleepPiles, TheKeptJudgementsAreTheDefaultSleeping) {
-  ExpectJudgedAsKept(RunTrial(Layout("paper12")), "paper12", 1e-4);
+// The kept judgements are the group rule's, every step the full model's (to
+// the CSV's 4 decimals).
+TEST(SleepPiles, TheKeptJudgementsAreTheGroupRuleSteppedFull) {
+  TrialInputs in = Layout("paper12");
+  in.sleep_piles = false;
+  in.step_without_sleepers = false;
+  ExpectJudgedAsKept(RunTrial(in), "paper12", 1e-4);
 }
 
-class SleepPilesJudgements : public ::testing::TestWithParam<std::string> {};
+// Today's default (piles, and a model without the sleepers stepped wherever
+// one can stand in) judges as the kept ones, within 0.02 cm: issue 16's
+// test of a trial made cheaper.
+class DefaultJudgements : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(SleepPilesJudgements, AreTheDefaultsWithin0p02Cm) {
-  TrialInputs in = Layout(GetParam());
-  in.sleep_piles = true;
-  const TrialResult r = RunTrial(in);
+TEST_P(DefaultJudgements, AreTheKeptOnesWithin0p02Cm) {
+  const TrialResult r = RunTrial(Layout(GetParam()));
   EXPECT_EQ(r.warnings, 0);
   ExpectJudgedAsKept(r, GetParam(), 0.02);
 }
 
-INSTANTIATE_TEST_SUITE_P(Layouts, SleepPilesJudgements,
+INSTANTIATE_TEST_SUITE_P(Layouts, DefaultJudgements,
                          ::testing::Values("paper12", "r101", "r102", "r103", "r104", "r105", "r106", "r107", "r108",
                                            "r109", "r110", "r111", "r112", "r113", "r114", "r115", "r116", "r117",
                                            "r118", "r119", "r120"));
+
+// The group rule stepped without the sleepers, on paper12.
+TEST(SleepPiles, TheGroupRuleSteppedReducedJudgesAsKept) {
+  TrialInputs in = Layout("paper12");
+  in.sleep_piles = false;
+  const TrialResult r = RunTrial(in);
+  EXPECT_EQ(r.warnings, 0);
+  ExpectJudgedAsKept(r, "paper12", 0.02);
+}
 
 }  // namespace
 }  // namespace mearm::trial

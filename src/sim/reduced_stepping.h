@@ -1,0 +1,79 @@
+#pragma once
+/// @file
+/// Stepping a scene without its sleeping objects. MuJoCo 2.2.2 cannot take
+/// degrees of freedom out of a compiled model, and carries every free body's
+/// six through every stage of a step, asleep or not (about 1 µs an object a
+/// step, where the arm alone costs 7). A reduced model is the same scene
+/// with the objects taken out and k stand-ins (proxies, k = 0..kMaxProxies)
+/// for the objects awake now: the state of the arm and of the awake objects
+/// goes into it before a step and comes back after, so the full model's
+/// mjData stays the one truth. Sleepers are held still and touch nothing
+/// (ObjectSleep), so nothing they do is lost; with SleepOptions::piles
+/// sleepers hold up awake objects, and those an awake object may touch are
+/// in the reduced model as fixed bodies (a sleeper is a million times
+/// heavier there, and put back after every step).
+///
+/// What comes back after a reduced step: time, qpos, qvel, qacc and its warm
+/// start, act, the warnings, and the positions and orientations of bodies,
+/// geoms, sites, cameras and lights (as mj_step leaves them: at the step's
+/// start). Not: contacts, constraint rows, sensors, actuator forces; call
+/// mj_forward on the full model for those.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+namespace mearm::sim {
+
+class ReducedStepping {
+ public:
+  /// Stand-ins for awake objects (free bodies), and for sleepers an awake
+  /// object may touch (bodies fixed where the sleeper sleeps, touched as it
+  /// is: its contact parameters and its inverse weight for the solver).
+  static constexpr int kMaxProxies = 6;
+  static constexpr int kMaxStaticProxies = 12;
+
+  /// `xml` is the scene's MJCF text with every file path absolute; `objects`
+  /// the full model's object bodies (ObjectSleep's). Compiles nothing yet.
+  ReducedStepping(std::string xml, const mjModel* full, std::vector<int> objects);
+  ~ReducedStepping();
+  ReducedStepping(const ReducedStepping&) = delete;
+  ReducedStepping& operator=(const ReducedStepping&) = delete;
+
+  /// One step of `full` (its opt, timestep included) with only the `awake`
+  /// object bodies in the solver, and the `touchable` sleepers fixed; false
+  /// when it cannot be taken reduced (more of either than their proxies, an
+  /// object no proxy can stand in for, a scene whose objects cannot be cut
+  /// out of its text): then step the full model.
+  bool Step(const mjModel* full, mjData* d, const std::vector<int>& awake, const std::vector<int>& touchable);
+
+  /// Reduced steps taken, and steps refused, since construction.
+  long steps_taken() const { return taken_; }
+  long steps_refused() const { return refused_; }
+
+ private:
+  struct Reduced;
+  Reduced* ModelFor(const mjModel* full, int k);
+  bool Assign(const mjModel* full, Reduced* r, const std::vector<int>& awake);
+  bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);
+
+  std::string stripped_xml_;       // the objects cut out; "" when they cannot be
+  std::string proxy_template_;     // the first object's body element
+  std::string static_template_;    // the same without its joints
+  std::vector<int> objects_;
+  std::vector<std::unique_ptr<Reduced>> reduced_;  // by k; compiled on first use
+  long taken_ = 0, refused_ = 0;
+};
+
+/// `xml` with every relative file="…" made absolute against `dir`.
+std::string AbsoluteFilePaths(const std::string& xml, const std::string& dir);
+
+/// Compiles MJCF text whose file paths are absolute (written to a temporary
+/// folder, removed after); nullptr with MuJoCo's message in `error` when it
+/// cannot, or a model with its warning there. Throws io::WriteError when the
+/// text cannot be written (no temporary folder, a full disk).
+mjModel* CompileMjcfText(const std::string& xml, std::string* error);
+
+}  // namespace mearm::sim

@@ -1,0 +1,156 @@
+// Stepping without the sleepers (reduced_stepping.h): the arm and the awake
+// objects move as the full model moves them, the sleepers stay where they
+// sleep, and whatever cannot be taken reduced is stepped full.
+#include <filesystem>
+#include <functional>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "kinematics/arm_model.h"
+#include "sim/scene.h"
+#include "sim/sim_backend.h"
+#include "sim/twin.h"
+
+namespace mearm::sim {
+namespace {
+
+// Two twins of one scene: reduced stepping on (the default) and off.
+struct Pair {
+  std::unique_ptr<Twin> reduced, full;
+  explicit Pair(const std::function<std::unique_ptr<Twin>()>& load) : reduced(load()), full(load()) {
+    full->SetSleep({.step_without_sleepers = false});
+    for (Twin* t : {reduced.get(), full.get()}) t->SetArmPose(HomePose(kinematics::PaperArm()));
+  }
+  void Step(int n) {
+    reduced->Step(n);
+    full->Step(n);
+  }
+  // Both at the same time, the arm and every object within tol_m of each other.
+  void ExpectSame(double tol_m, const std::string& when) const {
+    ASSERT_EQ(reduced->time_s(), full->time_s()) << when;
+    EXPECT_LT((reduced->ArmJointsRad() - full->ArmJointsRad()).cwiseAbs().maxCoeff(), tol_m) << when;
+    EXPECT_NEAR(reduced->FingerHalfGapM(), full->FingerHalfGapM(), tol_m) << when;
+    EXPECT_LT((reduced->SitePositionCm("grip") - full->SitePositionCm("grip")).norm(), 100 * tol_m) << when;
+    const std::vector<ObjectState> a = reduced->Objects(), b = full->Objects();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_LT((a[i].p_B_cm - b[i].p_B_cm).norm(), 100 * tol_m) << when << ": " << a[i].name;
+    }
+    EXPECT_EQ(reduced->SleepingObjects(), full->SleepingObjects()) << when;
+  }
+};
+
+std::unique_ptr<Twin> Paper12() { return Twin::LoadFile(ResolveScenePath("paper12")); }
+
+TEST(ReducedStepping, WhileEverythingSleepsTheArmMovesAsInTheFullModel) {
+  Pair p(Paper12);
+  p.Step(250);  // settle, rest 0.2 s, sleep
+  ASSERT_EQ(p.reduced->SleepingObjects(), 12);
+  EXPECT_GE(p.reduced->FullSteps(), 100);  // twelve awake: more than kMaxProxies, the full model
+  p.ExpectSame(1e-12, "asleep");
+  ArmPose swing = HomePose(kinematics::PaperArm());
+  swing.q_rad += Eigen::Vector3d(0.6, -0.3, 0.4);
+  swing.gripper_pitch_rad = -0.5;
+  swing.finger_half_gap_m = 0.005;
+  for (Twin* t : {p.reduced.get(), p.full.get()}) t->SetServoTargets(swing);
+  const long before = p.reduced->ReducedSteps();
+  for (int k = 0; k < 6; ++k) {
+    p.Step(250);
+    p.ExpectSame(1e-9, "swing, step " + std::to_string(250 * (k + 1)));
+  }
+  EXPECT_EQ(p.reduced->ReducedSteps() - before, 1500);  // every step without the sleepers
+  EXPECT_EQ(p.full->ReducedSteps(), 0);
+  EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
+// Three objects awake, one of them dropped
+// from 2 cm: it falls, lands and sleeps as in the full model.
+TEST(ReducedStepping, ProxiesStandInForTheAwakeObjects) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}, {"green", -8.0, 40.0}};
+  Pair p([&] { return LoadLayoutScene(layout, "proxy test"); });
+  p.Step(250);
+  ASSERT_EQ(p.reduced->SleepingObjects(), 3);
+  for (Twin* t : {p.reduced.get(), p.full.get()}) {
+    t->SetSleep({.step_without_sleepers = t == p.reduced.get()});  // wakes all three
+    mjData* d = t->data();
+    const mjModel* m = t->model();
+    const int blue = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]];
+    d->qpos[blue + 2] += 0.02;
+    mj_forward(m, d);
+  }
+  int most_awake_reduced = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const long r = p.reduced->ReducedSteps();
+    const int awake = 3 - p.reduced->SleepingObjects();
+    p.Step(1);
+    if (p.reduced->ReducedSteps() > r) most_awake_reduced = std::max(most_awake_reduced, awake);
+  }
+  EXPECT_EQ(most_awake_reduced, 3);  // three awake: three proxies
+  p.ExpectSame(1e-7, "after the drop");
+  EXPECT_EQ(p.reduced->SleepingObjects(), 3);
+  EXPECT_NEAR(p.reduced->Objects()[1].p_B_cm.z(), 0.5, 0.02);  // landed on the table
+  EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
+// With piles, a sleeper an awake object may touch is a fixed stand-in in
+// the reduced model: a blue cylinder dropped on a sleeping red one lands on
+// it, as in the full model, and the steps while it falls and rests on it are
+// reduced ones.
+TEST(ReducedStepping, WithPilesASleeperHoldsUpWhatLandsOnItAsInTheFullModel) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}};
+  Pair p([&] { return LoadLayoutScene(layout, "pile test"); });
+  for (Twin* t : {p.reduced.get(), p.full.get()}) t->SetSleep({.piles = true, .step_without_sleepers = t == p.reduced.get()});
+  p.Step(250);
+  ASSERT_EQ(p.reduced->SleepingObjects(), 2);
+  for (Twin* t : {p.reduced.get(), p.full.get()}) {
+    mjData* d = t->data();
+    const mjModel* m = t->model();
+    const int blue_body = mj_name2id(m, mjOBJ_BODY, "obj01_blue");
+    t->SetSleep({.piles = true, .step_without_sleepers = t == p.reduced.get()});  // wakes both
+    const int blue = m->jnt_qposadr[m->body_jntadr[blue_body]];
+    d->qpos[blue + 0] = 0.0, d->qpos[blue + 1] = 0.45, d->qpos[blue + 2] = 0.018;  // 3 mm above the red one
+    mj_forward(m, d);
+  }
+  p.Step(150);  // the red one rests and sleeps; the blue one lands on it
+  const long full_before = p.reduced->FullSteps();
+  p.Step(1000);
+  EXPECT_LT(p.reduced->FullSteps() - full_before, 10);  // the red one asleep under it: reduced
+  p.ExpectSame(1e-5, "on the pile");  // 0.001 cm: a fixed stand-in for one a million times heavier
+  const std::vector<ObjectState> o = p.reduced->Objects();
+  EXPECT_NEAR(o[1].p_B_cm.z(), 1.5, 0.05);  // standing on the red one
+  EXPECT_EQ(p.reduced->SleepingObjects(), 2);
+  EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
+// Objects the scene's own text does not hold (an included file) cannot be
+// cut out: every step is the full model's, and sleeping works as ever.
+TEST(ReducedStepping, ObjectsInAnIncludedFileAreSteppedFull) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "mearm_reduced_include";
+  std::filesystem::create_directories(dir);
+  const std::string data = std::filesystem::path(MEARM_SOURCE_DIR).string();
+  const std::string rel = std::filesystem::relative(data, dir).string();
+  std::ofstream(dir / "objects.xml") << "<mujoco><worldbody><body name=\"obj00_red\" pos=\"0 0.45 0.005\" "
+                                        "childclass=\"cell\"><joint type=\"free\"/><geom class=\"object\" "
+                                        "material=\"red\"/></body></worldbody></mujoco>\n";
+  std::ofstream(dir / "scene.xml") << "<mujoco model=\"included\"><include file=\"" << rel
+                                   << "/models/mearm/mearm.xml\"/><include file=\"" << rel
+                                   << "/scenes/table.xml\"/><include file=\"objects.xml\"/></mujoco>\n";
+  const auto twin = Twin::LoadFile((dir / "scene.xml").string());
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->Step(500);
+  EXPECT_EQ(twin->SleepingObjects(), 1);
+  EXPECT_EQ(twin->ReducedSteps(), 0);
+  EXPECT_GT(twin->FullSteps(), 250);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ReducedStepping, FilePathsAreMadeAbsolute) {
+  EXPECT_EQ(AbsoluteFilePaths("<include file=\"../a/b.xml\"/> <mesh file=\"/abs/m.stl\"/>", "/x/y"),
+            "<include file=\"/x/a/b.xml\"/> <mesh file=\"/abs/m.stl\"/>");
+}
+
+}  // namespace
+}  // namespace mearm::sim
