@@ -1,5 +1,5 @@
 set terminal png size 900,700
-set output '.pickmap.tmp-22061.png'
+set output 'pickmap.png'
 set title 'Pick map, nominal errors, 1.00 cm grid: pickable 100.0% of the admitted area, 84.2% of the view'
 set xlabel 'x (cm)'
 set ylabel 'y (cm)'

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <unistd.h>
 
 #include "io/atomic_file.h"
@@ -115,6 +117,34 @@ void CopyGeomContact(const mjModel* from, int g, mjModel* to, int h) {
   to->geom_conaffinity[h] = from->geom_conaffinity[g];
 }
 
+// Reduced models compiled before in this process: a campaign's trials of one
+// scene compile each once (about 15 ms; a copy takes 0.02 ms). Bounded; the
+// map lives as long as the process.
+mjModel* CompileCached(const std::string& xml) {
+  static std::mutex mutex;
+  static auto* cache = new std::map<std::string, mjModel*>();
+  std::lock_guard<std::mutex> lock(mutex);
+  auto it = cache->find(xml);
+  if (it == cache->end()) {
+    std::string error;
+    mjModel* m = nullptr;
+    try {
+      m = CompileMjcfText(xml, &error);
+    } catch (...) {
+      m = nullptr;
+    }
+    if (m && !error.empty()) mj_deleteModel(m), m = nullptr;
+    if (cache->size() >= 64) {
+      for (auto& entry : *cache) {
+        if (entry.second) mj_deleteModel(entry.second);
+      }
+      cache->clear();
+    }
+    it = cache->emplace(xml, m).first;
+  }
+  return it->second ? mj_copyModel(nullptr, it->second) : nullptr;
+}
+
 }  // namespace
 
 std::string AbsoluteFilePaths(const std::string& xml, const std::string& dir) {
@@ -212,13 +242,8 @@ ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k) 
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
   for (int i = 0; i < kMaxStaticProxies; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
-  std::string error;
-  try {
-    r.m = CompileMjcfText(xml, &error);
-  } catch (...) {
-    r.m = nullptr;
-  }
-  if (!r.m || !error.empty()) return nullptr;
+  r.m = CompileCached(xml);
+  if (!r.m) return nullptr;
   const mjModel* m = r.m;
   const int nobj = static_cast<int>(objects_.size());
   if (m->nbody != full->nbody - nobj + k + kMaxStaticProxies || m->njnt != full->njnt - nobj + k || m->nu != full->nu ||
