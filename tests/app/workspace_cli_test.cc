@@ -116,7 +116,7 @@ TEST(CliWorkspace, EveryRuleIsRefusedAlikeByEveryCommand) {
   // The overlap the issue found (two objects at one spot): refused as the layout is read.
   const std::string twice = Tmp("rule_twice.json");
   std::ofstream(twice) << R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 45}, {"color": "red", "x_cm": 0, "y_cm": 45}]})";
-  for (const std::string command : {"sort --out " + Fresh("rule_twice"), "render --out " + Tmp("twice.png")}) {
+  for (const std::string& command : {"sort --out " + Fresh("rule_twice"), "render --out " + Tmp("twice.png")}) {
     ExpectOneLineError(Mearm(command + " --layout " + twice), 2, "objects[1] overlaps objects[0]: centres 0.00 cm apart");
   }
   // On purpose: the run names what it expects to lose, and goes on.

@@ -126,7 +126,9 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
         EXPECT_EQ(ReadFile(out + point + f), ReadFile(golden + point + f)) << ranks << " ranks, point " << k << " " << f;
       }
     }
-    if (ranks == "3") EXPECT_NE(r.err.find("point 4 of 4, 1 trial, seed 2, 3 MPI ranks"), std::string::npos) << r.err;
+    if (ranks == "3") {
+      EXPECT_NE(r.err.find("point 4 of 4, 1 trial, seed 2, 3 MPI ranks"), std::string::npos) << r.err;
+    }
   }
 }
 
