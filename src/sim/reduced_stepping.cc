@@ -95,6 +95,11 @@ bool SameName(const mjModel* a, const mjModel* b, mjtObj type, int ia, int ib) {
 }
 
 template <class T>
+bool Same(const T* a, const T* b, int ia, int ib, int n) {
+  return std::equal(a + n * ia, a + n * ia + n, b + n * ib);
+}
+
+template <class T>
 void CopyRow(const T* from, T* to, int f, int r, int n) {
   std::copy(from + n * f, from + n * f + n, to + n * r);
 }
@@ -222,11 +227,14 @@ ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vect
   if (spans.empty() || worldbody_end == std::string::npos) return;
   proxy_template_ = xml.substr(spans.front().begin, spans.front().end - spans.front().begin);
   static_template_ = WithoutJoints(proxy_template_);
+  // Spans that overlap (a body element half inside a comment, say) mean the
+  // text was not read as MuJoCo reads it: no reduced stepping.
   std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.begin > b.begin; });
-  for (const Span& s : spans) {
-    if (s.end > worldbody_end) return;
-    xml.erase(s.begin, s.end - s.begin);
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    if (spans[i].end > worldbody_end || (i > 0 && spans[i].end > spans[i - 1].begin)) return;
   }
+  for (const Span& s : spans) xml.erase(s.begin, s.end - s.begin);
+  if (xml.rfind("</worldbody>") == std::string::npos) return;
   stripped_xml_ = std::move(xml);
 }
 
@@ -237,23 +245,35 @@ ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k) 
   std::unique_ptr<Reduced>& slot = reduced_[k];
   if (slot) return slot->ok ? slot.get() : nullptr;
   slot = std::make_unique<Reduced>();
-  Reduced& r = *slot;
+  try {
+    return Build(full, k, slot.get()) ? slot.get() : nullptr;
+  } catch (const std::exception&) {
+    slot->ok = false;  // a text this cannot read: the full model steps
+    return nullptr;
+  }
+}
+
+bool ReducedStepping::Build(const mjModel* full, int k, Reduced* built) {
+  Reduced& r = *built;
   std::string xml = stripped_xml_, proxies;
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
   for (int i = 0; i < kMaxStaticProxies; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
   r.m = CompileCached(xml);
-  if (!r.m) return nullptr;
+  if (!r.m) return false;
   const mjModel* m = r.m;
   const int nobj = static_cast<int>(objects_.size());
   if (m->nbody != full->nbody - nobj + k + kMaxStaticProxies || m->njnt != full->njnt - nobj + k || m->nu != full->nu ||
       m->na != full->na || m->ncam != full->ncam || m->nlight != full->nlight) {
-    return nullptr;
+    return false;
   }
   std::vector<int> body_of(full->nbody, -1);
   for (int b = 0, rb = 0; b < full->nbody; ++b) {
     if (std::find(objects_.begin(), objects_.end(), b) != objects_.end()) continue;
-    if (!SameName(full, m, mjOBJ_BODY, b, rb)) return nullptr;
+    if (!SameName(full, m, mjOBJ_BODY, b, rb) || !Same(full->body_pos, m->body_pos, b, rb, 3) ||
+        !Same(full->body_quat, m->body_quat, b, rb, 4) || full->body_mass[b] != m->body_mass[rb]) {
+      return false;
+    }
     body_of[b] = rb;
     r.fixed_body.emplace_back(b, rb++);
   }
@@ -261,42 +281,43 @@ ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k) 
   r.first_static_body = r.first_proxy_body + k;
   for (int i = 0; i < kMaxStaticProxies; ++i) {
     const int b = r.first_static_body + i;
-    if (m->body_jntnum[b] != 0 || m->body_weldid[b] != 0) return nullptr;
+    if (m->body_jntnum[b] != 0 || m->body_weldid[b] != 0) return false;
   }
   for (int j = 0, rj = 0; j < full->njnt; ++j) {
     if (body_of[full->jnt_bodyid[j]] < 0) continue;
     const int type = full->jnt_type[j];
-    if (m->jnt_type[rj] != type || m->jnt_bodyid[rj] != body_of[full->jnt_bodyid[j]]) return nullptr;
+    if (m->jnt_type[rj] != type || m->jnt_bodyid[rj] != body_of[full->jnt_bodyid[j]]) return false;
     for (int q = 0; q < JointQposSize(type); ++q) r.fixed_qpos.emplace_back(full->jnt_qposadr[j] + q, m->jnt_qposadr[rj] + q);
     for (int v = 0; v < JointDofSize(type); ++v) r.fixed_dof.emplace_back(full->jnt_dofadr[j] + v, m->jnt_dofadr[rj] + v);
     ++rj;
   }
   for (int g = 0, rg = 0; g < full->ngeom; ++g) {
     if (body_of[full->geom_bodyid[g]] < 0) continue;
-    if (rg >= m->ngeom || m->geom_type[rg] != full->geom_type[g] || m->geom_bodyid[rg] != body_of[full->geom_bodyid[g]]) {
-      return nullptr;
+    if (rg >= m->ngeom || m->geom_type[rg] != full->geom_type[g] || m->geom_bodyid[rg] != body_of[full->geom_bodyid[g]] ||
+        m->geom_dataid[rg] != full->geom_dataid[g] || !Same(full->geom_size, m->geom_size, g, rg, 3)) {
+      return false;
     }
     r.fixed_geom.emplace_back(g, rg++);
   }
   for (int s = 0, rs = 0; s < full->nsite; ++s) {
     if (body_of[full->site_bodyid[s]] < 0) continue;
-    if (rs >= m->nsite || m->site_bodyid[rs] != body_of[full->site_bodyid[s]]) return nullptr;
+    if (rs >= m->nsite || m->site_bodyid[rs] != body_of[full->site_bodyid[s]]) return false;
     r.site.emplace_back(s, rs++);
   }
   for (int c = 0; c < full->ncam; ++c) {
-    if (m->cam_bodyid[c] != body_of[full->cam_bodyid[c]]) return nullptr;
+    if (m->cam_bodyid[c] != body_of[full->cam_bodyid[c]]) return false;
     r.cam.emplace_back(c, c);
   }
   for (int l = 0; l < full->nlight; ++l) {
-    if (m->light_bodyid[l] != body_of[full->light_bodyid[l]]) return nullptr;
+    if (m->light_bodyid[l] != body_of[full->light_bodyid[l]]) return false;
     r.light.emplace_back(l, l);
   }
   for (int u = 0; u < full->nu; ++u) {
-    if (!SameName(full, m, mjOBJ_ACTUATOR, u, u)) return nullptr;
+    if (!SameName(full, m, mjOBJ_ACTUATOR, u, u)) return false;
   }
   r.d = mj_makeData(r.m);
   r.ok = r.d != nullptr;
-  return r.ok ? slot.get() : nullptr;
+  return r.ok;
 }
 
 // Proxies stand in for the awake objects, in their order: each takes its
@@ -314,7 +335,8 @@ bool ReducedStepping::Assign(const mjModel* full, Reduced* r, const std::vector<
     }
     const int og0 = full->body_geomadr[ob], pg0 = m->body_geomadr[pb];
     for (int g = 0; g < n; ++g) {
-      if (m->geom_type[pg0 + g] != full->geom_type[og0 + g] || m->geom_sameframe[pg0 + g] != full->geom_sameframe[og0 + g]) {
+      if (m->geom_type[pg0 + g] != full->geom_type[og0 + g] || m->geom_sameframe[pg0 + g] != full->geom_sameframe[og0 + g] ||
+          m->geom_dataid[pg0 + g] != full->geom_dataid[og0 + g]) {
         return false;
       }
     }
@@ -365,7 +387,10 @@ bool ReducedStepping::AssignStatic(const mjModel* full, const mjData* d, Reduced
     CopyRow(full->body_invweight0, m->body_invweight0, ob, pb, 2);
     for (int g = 0; g < n; ++g) {
       const int og = og0 + g, pg = pg0 + g;
-      if (m->geom_type[pg] != full->geom_type[og] || m->geom_sameframe[pg] != full->geom_sameframe[og]) return false;
+      if (m->geom_type[pg] != full->geom_type[og] || m->geom_sameframe[pg] != full->geom_sameframe[og] ||
+          m->geom_dataid[pg] != full->geom_dataid[og]) {
+        return false;
+      }
       CopyGeomContact(full, og, m, pg);
     }
   }

@@ -56,6 +56,7 @@ class ReducedStepping {
  private:
   struct Reduced;
   Reduced* ModelFor(const mjModel* full, int k);
+  bool Build(const mjModel* full, int k, Reduced* r);
   bool Assign(const mjModel* full, Reduced* r, const std::vector<int>& awake);
   bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);
 

@@ -147,6 +147,22 @@ TEST(ReducedStepping, ObjectsInAnIncludedFileAreSteppedFull) {
   std::filesystem::remove_all(dir);
 }
 
+// A scene text that hides a body tag in comments (so an object's element,
+// read naively, swallows the others): no reduced stepping, no error, and the
+// objects sleep as ever. An adversary's find.
+TEST(ReducedStepping, BodyTagsInCommentsLeaveTheFullModel) {
+  std::string xml = SceneXml(ParseLayoutJson(R"({"objects": [{"color": "red", "x_cm": 0, "y_cm": 45},
+      {"color": "blue", "x_cm": 8, "y_cm": 45}]})", "comments.json"));
+  xml.insert(xml.find("<body name=\"obj00_red\""), "<!-- <body name=\"obj00_red\"> -->\n");
+  xml.insert(xml.rfind("</worldbody>"), "<!-- </body> -->\n");
+  const auto twin = Twin::LoadText(xml, "comments.xml");
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  ASSERT_NO_THROW(twin->Step(500));
+  EXPECT_EQ(twin->SleepingObjects(), 2);
+  EXPECT_EQ(twin->ReducedSteps(), 0);
+  EXPECT_EQ(twin->WarningCount(), 0) << twin->WarningSummary();
+}
+
 TEST(ReducedStepping, FilePathsAreMadeAbsolute) {
   EXPECT_EQ(AbsoluteFilePaths("<include file=\"../a/b.xml\"/> <mesh file=\"/abs/m.stl\"/>", "/x/y"),
             "<include file=\"/x/a/b.xml\"/> <mesh file=\"/abs/m.stl\"/>");
