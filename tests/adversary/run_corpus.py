@@ -113,6 +113,7 @@ def procs_mentioning(text, exclude=()):
     return [p for p in all_pids() if p not in own and p not in exclude and alive(p) and text in cmdline(p)]
 
 
+XVFB_CLEANUP_ERROR = "xvfb-run: error: problem while cleaning up temporary directory"
 HELPERS = {"Xvfb", "xvfb-run", "xauth"}  # xvfb-run's own processes, gone a moment after it
 
 
@@ -748,6 +749,13 @@ class Case:
             return None
         else:
             self.finish(run, timeout)
+            if run.get("rc") == 5 and XVFB_CLEANUP_ERROR in "".join(run["err"]):
+                # xvfb-run's own exit: it could not remove its temporary folder
+                # (its X server still writing there, seen under load), whatever
+                # the command did. Not the command's verdict: run it once more.
+                killpg(run["proc"].pid)
+                run = self.start(st)
+                self.finish(run, timeout)
             verdicts.append(self.judge_output(st, run))
             if not run["timed_out"] and not run.get("crash_killed"):
                 leaked = group_members(run["proc"].pid)
