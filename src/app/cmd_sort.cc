@@ -56,6 +56,7 @@ trial::TrialConfig ResolveConfig(const GlobalOptions& global, const SortArgs& a,
   MEARM_TAKE("--errors-file", errors_file);
   MEARM_TAKE("--profile", detection);
   MEARM_TAKE("--calibration", calibration);
+  MEARM_TAKE("--camera-mount", camera_mount);
   MEARM_TAKE("--firmware", firmware);
   MEARM_TAKE("--servo-calibration", servo_calibration);
   MEARM_TAKE("--port", port);
@@ -145,7 +146,7 @@ std::string AsOptions(const std::string& what, const SortArgs& a, const CLI::App
   static const std::pair<std::string, std::string> kFields[] = {
       {"scene and layout:", "--scene and --layout:"}, {"port:", "--port:"}, {"camera:", "--camera:"},
       {"errors:", "--errors:"}, {"firmware:", "--firmware:"}, {"servos:", "--servos and --servo-profile:"},
-      {"sleep:", "--no-sleep:"}, {"servo_calibration:", "--servo-calibration:"}, {"record_frames ", "--record-frames "},
+      {"sleep:", "--no-sleep:"}, {"camera_mount", "--camera-mount"}, {"servo_calibration:", "--servo-calibration:"}, {"record_frames ", "--record-frames "},
       {"video fps", "--video-fps"}};
   for (const auto& [field, option] : kFields) {
     if (what.rfind(field, 0) != 0) continue;
@@ -268,6 +269,8 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--out", a->out, "Folder for routes.csv and trial.json (default sort_out)");
   sort->add_option("--calibration", t.calibration,
                    "Camera calibration YAML for the projection (default: the scene's overhead camera)");
+  sort->add_option("--camera-mount", t.camera_mount,
+                   "Hang the twin's overhead camera as this YAML says (position_cm, fovy_deg, yaw/tilt/roll_deg)");
   sort->add_option("--video", a->video,
                    "Also record the trial as an H.264 MP4 (rendered offscreen; --backend serial: the twin mirroring the arm)");
   sort->add_option("--video-camera", a->video_camera, "Scene camera for --video (default perspective)");

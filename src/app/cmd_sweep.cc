@@ -62,11 +62,12 @@ void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBo
   c.out = "sweep_out";
   CLI::App* sw = app.add_subcommand(
       "sweep", "What-if curves: one Monte Carlo campaign per point of a grid over values of the model files "
-               "(errors.*, servos.*, arm.*), with common random numbers and 95% intervals over trials");
+               "(errors.*, servos.*, arm.*, detection.*, camera.*), with common random numbers and 95% intervals over trials");
   sw->add_option("--param", s.params,
                  "NAME=V1,V2,... (repeat for a grid; the last varies fastest); NAME=LO:HI with --random. NAME is a "
                  "value's path in its file: errors.profiles.paper.camera.position_std_cm, "
-                 "servos.profiles.paper.shoulder.deadband_deg, arm.ik.kp (every name: --list-params)");
+                 "servos.profiles.paper.shoulder.deadband_deg, arm.ik.kp, detection.min_area_px, camera.position_cm[2] (every "
+                 "name: --list-params)");
   sw->add_option("--random", s.random_points, "K points drawn uniformly in the --param ranges (from --seed)");
   sw->add_option("--trials", c.trials, "Trials a point (default 100)");
   sw->add_option("--seed", c.seed, "The campaign seed every point runs (common random numbers; recorded)");
@@ -74,6 +75,8 @@ void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBo
   sw->add_option("--profile", c.profile, "Error-model profile (default paper)");
   sw->add_option("--area", c.area, "Where the random layouts draw: admitted (default) or paper");
   sw->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
+  sw->add_option("--detection", c.detection, "Detection profile every point starts from: default, paper, or a YAML file");
+  sw->add_option("--camera-mount", c.camera_mount, "Camera mount YAML every point starts from (default: the scene's)");
   sw->add_option("--out", c.out, "Folder for points.csv, report.html and the points' campaigns (default sweep_out)");
   a->backend.Register(sw);
   sw->add_flag("--resume", c.resume, "Finish a sweep in --out that was stopped (each point's campaign resumes)");

@@ -1,5 +1,6 @@
 #include "config/vision_config.h"
 
+#include <cstdio>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -152,6 +153,28 @@ vision::DetectionProfile LoadDetectionProfile(const std::string& path) {
     throw ConfigError(path + ": " + e.what());
   }
   return p;
+}
+
+std::string DetectionProfileYaml(const vision::DetectionProfile& p) {
+  auto num = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.12g", v);
+    return std::string(text);
+  };
+  std::ostringstream out;
+  out << "# A detection profile: hue ranges in degrees, saturation and value in [0, 1]; earlier classes win overlaps.\n"
+      << "name: " << p.name << "\nmedian_kernel_px: " << p.median_kernel_px << "\nmin_area_px: " << p.min_area_px << "\n";
+  if (p.roi_px) out << "roi_px: [" << p.roi_px->x << ", " << p.roi_px->y << ", " << p.roi_px->width << ", " << p.roi_px->height << "]\n";
+  out << "classes:\n";
+  for (const vision::ColorClass& c : p.classes) {
+    out << "  - name: " << c.name << "\n    hue_deg: [";
+    for (std::size_t i = 0; i < c.hue_deg.size(); ++i) {
+      out << (i ? ", " : "") << "[" << num(c.hue_deg[i].lo_deg) << ", " << num(c.hue_deg[i].hi_deg) << "]";
+    }
+    out << "]\n    s_min: " << num(c.s_min) << "\n    s_max: " << num(c.s_max) << "\n    v_min: " << num(c.v_min)
+        << "\n    v_max: " << num(c.v_max) << "\n";
+  }
+  return out.str();
 }
 
 vision::DetectionProfile ResolveDetectionProfile(const std::string& name_or_file) {

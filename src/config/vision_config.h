@@ -20,6 +20,9 @@ namespace mearm::config {
 /// Throws ConfigError naming the file, line and field.
 vision::DetectionProfile LoadDetectionProfile(const std::string& path);
 
+/// `profile` as a file LoadDetectionProfile reads (12 significant digits).
+std::string DetectionProfileYaml(const vision::DetectionProfile& profile);
+
 /// "default", "paper" or a YAML file.
 vision::DetectionProfile ResolveDetectionProfile(const std::string& name_or_file);
 

@@ -412,6 +412,11 @@ bool ReducedStepping::Step(const mjModel* full, mjData* d, const std::vector<int
   mjModel* m = r->m;
   mjData* rd = r->d;
   m->opt = full->opt;
+  for (auto [f, i] : r->cam) {  // a camera moved while the twin runs (SetMount)
+    CopyRow(full->cam_pos, m->cam_pos, f, i, 3), CopyRow(full->cam_quat, m->cam_quat, f, i, 4);
+    CopyRow(full->cam_pos0, m->cam_pos0, f, i, 3), CopyRow(full->cam_mat0, m->cam_mat0, f, i, 9);
+    m->cam_fovy[i] = full->cam_fovy[f];
+  }
   rd->time = d->time;
   for (auto [f, i] : r->qpos) rd->qpos[i] = d->qpos[f];
   for (auto [f, i] : r->dof) {

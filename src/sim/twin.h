@@ -50,6 +50,9 @@ class Twin {
   Twin& operator=(const Twin&) = delete;
 
   const mjModel* model() const { return model_.get(); }
+  /// The model, to change what may change while it runs (a camera's pose, a
+  /// material's colour); the reduced models take its cameras' poses each step.
+  mjModel* mutable_model() { return model_.get(); }
   mjData* data() { return data_.get(); }
   const mjData* data() const { return data_.get(); }
 

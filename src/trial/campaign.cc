@@ -140,6 +140,8 @@ TrialInputs LoadCampaignInputs(const CampaignConfig& c) {
   t.errors_file = c.errors_file;
   t.arm_config = c.arm_config;
   t.servo_file = c.servo_file;
+  t.detection = c.detection;
+  t.camera_mount = c.camera_mount;
   t.backend = c.backend;
   t.firmware = c.firmware;
   return LoadTrialInputs(t);
@@ -158,9 +160,11 @@ Json CampaignJson(const CampaignConfig& c) {
       {"arm", c.arm_config.empty() ? std::string("built-in") : Fingerprint(ReadFileBytes(c.arm_config, "--config"))},
       {"servos", Fingerprint(ReadFileBytes(servos, "montecarlo: servo model"))}};
   Json files_read = files;
+  if (!vision::BuiltInProfile(c.detection)) files_read["detection"] = Fingerprint(ReadFileBytes(c.detection, "montecarlo: --detection"));
+  if (!c.camera_mount.empty()) files_read["camera_mount"] = Fingerprint(ReadFileBytes(c.camera_mount, "montecarlo: --camera-mount"));
   if (c.backend == Backend::kHil) files_read["firmware"] = Fingerprint(ReadFileBytes(FirmwareElf(c.firmware), "montecarlo: --firmware"));
   Json j = {{"seed", c.seed}, {"profile", c.profile}, {"area", c.area}, {"backend", ToString(c.backend)}, {"errors_file", errors},
-            {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files_read}};
+            {"detection", c.detection}, {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files_read}};
   if (c.IsSlice()) j["slice"] = {{"trials", c.trials}, {"first", c.First()}, {"end", c.End()}};
   return j;
 }
@@ -174,12 +178,14 @@ std::string SliceText(const Json& campaign) {
 
 // Refuses a resume whose configuration differs from the one the campaign began with.
 void CheckSameCampaign(const Json& before, const Json& now, const std::string& path) {
-  for (const char* key : {"seed", "profile", "area", "backend", "slice"}) {
+  for (const char* key : {"seed", "profile", "area", "backend", "detection", "slice"}) {
     // A campaign from before the admitted area drew from the paper's box;
-    // one from before backends ran on the twin's servo model.
-    const Json began = before.value(key, key == std::string("area")      ? Json("paper")
-                                         : key == std::string("backend") ? Json("sim")
-                                                                         : Json());
+    // one from before backends ran on the twin's servo model; one from
+    // before --detection saw with the default profile.
+    const Json began = before.value(key, key == std::string("area")        ? Json("paper")
+                                         : key == std::string("backend")   ? Json("sim")
+                                         : key == std::string("detection") ? Json("default")
+                                                                           : Json());
     if (key == std::string("slice")) {
       if (began != now.value(key, Json())) {
         throw TrialError("montecarlo: --resume with --trials-range " + SliceText(now) + ", but " + path +

@@ -39,6 +39,8 @@ struct CampaignConfig {
   std::string errors_file;  ///< "": models/mearm/errors.yaml
   std::string arm_config;   ///< "": the built-in arm
   std::string servo_file;   ///< "": models/mearm/servos.yaml
+  std::string detection = "default";  ///< detection profile: default, paper, or a YAML file
+  std::string camera_mount;  ///< "": the scene's overhead camera; else a camera mount YAML (sim/camera.h)
   /// Where every trial's servo commands go: kSim (the servo model) or kHil
   /// (the firmware ELF in simavr, each worker or rank with its own board and
   /// pty). The real arm (kSerial) runs no campaigns.

@@ -97,9 +97,9 @@ void WriteDataFiles(const std::string& plots, const Json& summary, const config:
 
 // The error PDF's plot command: the histogram, the twin's Weibull fit when
 // there is one (never a stand-in), and the paper's fit.
-std::string ErrorPdfPlot(const Json& weibull) {
+std::string ErrorPdfPlot(const Json& weibull, bool routes) {
   std::ostringstream p;
-  p << "plot 'error_pdf.dat' using 1:2 with boxes title 'twin, 0.05 cm bins', ";
+  p << (routes ? "plot 'error_pdf.dat' using 1:2 with boxes title 'twin, 0.05 cm bins', " : "plot [0:3] ");
   if (weibull.is_object()) {
     const double k = weibull["shape"].get<double>(), lam = weibull["scale"].get<double>();
     p << "weib(x," << k << "," << lam << ") with lines lw 2 title 'twin Weibull fit (k " << Fmt(k, 3) << ", lambda "
@@ -125,17 +125,22 @@ bool IsWholePng(const std::string& path) {
          bytes.compare(bytes.size() - 8, 4, "IEND") == 0;
 }
 
+// A plot of no routes (nothing was seen): its axes and a label saying so.
+std::string NoRoutesPlot() { return "set label 1 'no routes: the trials found no object' at graph 0.5, 0.5 center\nplot [0:2] [0:1] NaN notitle\nunset label 1\n"; }
+
 void RunGnuplot(const std::string& plots, const Json& summary) {
+  const bool routes = summary["routes"].get<long>() > 0;
   DrawWithGnuplot(plots, "plots.gp", ReportPlots(), "report", [&](std::map<std::string, std::string> out) {
     std::ostringstream gp;
     gp << "set terminal png size 800,500\nset grid\nset key top right\n"
        << "weib(x,k,l) = x < 0 ? 0 : k/l*(x/l)**(k-1)*exp(-(x/l)**k)\n"
        << out["error_pdf"] << "set title 'Final EE-to-target error (all routes)'\n"
        << "set xlabel 'xyz error (cm)'\nset ylabel 'probability density (1/cm)'\nset style fill solid 0.5\n"
-       << ErrorPdfPlot(summary["weibull"])
+       << ErrorPdfPlot(summary["weibull"], routes)
        << out["success_vs_error"] << "set title 'Pick success against xyz error'\nset xlabel 'xyz error (cm)'\n"
        << "set ylabel 'success rate'\nset yrange [0:1.05]\n"
-       << "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\nset yrange [*:*]\n"
+       << (routes ? "plot 'success_vs_error.dat' using 1:2 with linespoints lw 2 title 'twin (0.1 cm bins)'\n" : NoRoutesPlot())
+       << "set yrange [*:*]\n"
        << out["error_vs_iteration"] << "set title 'One route: error against iteration'\nset xlabel 'iteration'\n"
        << "set ylabel 'error (cm)'\nset logscale y\n"
        << "plot 'route_iterations.dat' using 1:2 with lines lw 2 title 'PD-PIJ'\nunset logscale y\n"
@@ -200,7 +205,7 @@ void WriteHtml(const std::string& dir, const Json& s) {
   for (const PaperRow& p : kPaperTable8) {
     const Json& t = s["error_cm"][p.axis];
     h << "<tr><th>" << p.axis << "</th>";
-    for (const char* k : {"mean", "std", "max", "min"}) h << "<td>" << Fmt(t[k].get<double>()) << "</td>";
+    for (const char* k : {"mean", "std", "max", "min"}) h << "<td>" << (t.is_object() ? Fmt(t[k].get<double>()) : "–") << "</td>";
     h << "<td>" << p.mean << "</td><td>" << p.std << "</td><td>" << p.max << "</td><td>" << p.min << "</td></tr>\n";
   }
   h << "</table>\n<h2>Weibull fit of the xyz error</h2>\n<table><tr><th></th><th>twin</th><th>95% interval</th><th>paper</th></tr>\n";
@@ -279,6 +284,7 @@ std::string WriteReport(const std::string& dir, const config::ArmConfig& arm) {
   RunGnuplot(plots, summary);
   WriteHtml(dir, summary);
   if (summary["weibull"].is_object()) return "";
+  if (summary["routes"].get<long>() == 0) return "no routes: the trials found no object to sort (the report says so)";
   return "the Weibull fit of the xyz errors failed (" + summary["weibull_error"].get<std::string>() +
          "): the report says so and draws no fitted curve";
 }

@@ -151,6 +151,7 @@ TrialInputs LoadChecked(const TrialConfig& c) {
     }
   }
   in.detection = config::ResolveDetectionProfile(c.detection);
+  if (!c.camera_mount.empty()) in.camera_mount = LoadCameraMount(c.camera_mount);
   in.calibration_path = CalibrationPath(c);
   if (!in.calibration_path.empty()) in.calibration = config::LoadCameraCalibration(in.calibration_path);
   const vision::PinholeCamera frame = in.calibration.value_or(vision::PinholeCamera{});  // the twin's 640x480 without one

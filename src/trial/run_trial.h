@@ -19,6 +19,7 @@
 #include "config/arm_config.h"
 #include "control/supervisor.h"
 #include "serial/serial_backend.h"
+#include "sim/camera.h"
 #include "sim/error_model.h"
 #include "sim/scene.h"
 #include "sim/servo_model.h"
@@ -47,6 +48,7 @@ struct TrialInputs {
   vision::DetectionProfile detection;
   std::optional<vision::PinholeCamera> calibration;
   std::string calibration_path;
+  std::optional<sim::CameraMount> camera_mount;  ///< config.camera_mount, read
   std::array<serial::JointCalibration, backend::kServoCount> servo_calibration = serial::DefaultCalibration();
   /// With sleep on: two idle steps taken as one (off only to measure what it buys).
   bool merge_idle_steps = true;

@@ -134,7 +134,7 @@ Json ErrorStats(RouteCounts& c) {
   for (const char* a : kAxes) {
     std::string key = a;
     key = key.substr(4, key.size() - 7);  // err_x_cm → x
-    error_cm[key] = SummaryJson(stats::Describe(c.err[a]));
+    error_cm[key] = c.err[a].empty() ? Json(nullptr) : SummaryJson(stats::Describe(c.err[a]));  // no routes: nothing seen
   }
   return error_cm;
 }
@@ -227,7 +227,6 @@ Json SummariseCampaign(const std::string& dir, std::uint64_t seed, const std::st
   const Table trials = ReadCsv(trials_path, CampaignCsv::kTrials);
   CheckTheyBelongTogether(trials, routes, trials_path, routes_path, first_trial);
   RouteCounts c = CountRoutes(routes, routes_path);
-  if (routes.rows.empty()) throw TrialError(routes_path + ": no routes yet");
   const std::vector<double>& e = c.err["err_xyz_cm"];
   const auto [weibull, weibull_error] = WeibullJson(e);
   return {{"routes", routes.rows.size()},

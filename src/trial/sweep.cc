@@ -19,7 +19,11 @@
 #include "io/output_dir.h"
 #include "stats/bootstrap.h"
 #include "stats/seeding.h"
+#include "config/vision_config.h"
+#include "sim/camera.h"
+#include "sim/scene.h"
 #include "trial/campaign_files.h"
+#include "trial/model_files.h"
 #include "trial/report.h"
 #include "trial/run_trial.h"
 #include "trial/summary.h"
@@ -31,22 +35,41 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
-// A model file a sweep can edit: the prefix of its names and where it is.
+// A model file a sweep can edit: the prefix of its names and where it is
+// (or, for what is built in, its text).
 struct ModelFile {
   std::string prefix;  ///< "errors"
   std::string path;
+  std::string text;    ///< a built-in detection profile, the scene's camera mount
 };
+
+// The detection profile as a file: the campaign's, or the built-in one written out.
+ModelFile DetectionFile(const CampaignConfig& c) {
+  if (const auto built_in = vision::BuiltInProfile(c.detection)) {
+    return {"detection", "the built-in detection profile '" + c.detection + "'", config::DetectionProfileYaml(*built_in)};
+  }
+  return {"detection", c.detection, ""};
+}
+
+// The overhead camera's mount: the campaign's file, or where the scene hangs it.
+ModelFile CameraFile(const CampaignConfig& c) {
+  if (!c.camera_mount.empty()) return {"camera", c.camera_mount, ""};
+  const std::unique_ptr<sim::Twin> cell = sim::LoadLayoutScene(sim::Layout{}, "the default cell");
+  return {"camera", "the scene's overhead camera", CameraMountYaml(sim::MountOf(cell->model(), "overhead"))};
+}
 
 std::vector<ModelFile> ModelFiles(const CampaignConfig& c) {
   auto or_shipped = [](const std::string& p, const std::string& shipped) { return p.empty() ? shipped : p; };
-  return {{"errors", or_shipped(c.errors_file, config::ShippedErrorConfigPath())},
-          {"servos", or_shipped(c.servo_file, config::ShippedServoConfigPath())},
-          {"arm", or_shipped(c.arm_config, config::ShippedArmConfigPath())}};
+  return {{"errors", or_shipped(c.errors_file, config::ShippedErrorConfigPath()), ""},
+          {"servos", or_shipped(c.servo_file, config::ShippedServoConfigPath()), ""},
+          {"arm", or_shipped(c.arm_config, config::ShippedArmConfigPath()), ""},
+          DetectionFile(c),
+          CameraFile(c)};
 }
 
 YAML::Node LoadModel(const ModelFile& f) {
   try {
-    return YAML::LoadFile(f.path);
+    return f.text.empty() ? YAML::LoadFile(f.path) : YAML::Load(f.text);
   } catch (const YAML::Exception& e) {
     throw TrialError("sweep: " + f.path + ": not YAML (" + std::string(e.what()) + ")");
   }
@@ -107,7 +130,7 @@ struct Param {
   }
   std::string listed;
   if (prefix.empty()) {
-    listed = "errors.*, servos.*, arm.*";
+    listed = "errors.*, servos.*, arm.*, detection.*, camera.*";
   } else {
     for (std::size_t i = 0; i < near.size() && i < 40; ++i) listed += (i ? ", " : "") + near[i];
     if (near.size() > 40) listed += ", ... (" + std::to_string(near.size()) + " in all)";
@@ -225,6 +248,8 @@ CampaignConfig PointCampaign(const SweepConfig& s, const std::vector<ModelFile>&
     if (files[file].prefix == "errors") c.errors_file = path;
     if (files[file].prefix == "servos") c.servo_file = path;
     if (files[file].prefix == "arm") c.arm_config = path;
+    if (files[file].prefix == "detection") c.detection = path;
+    if (files[file].prefix == "camera") c.camera_mount = path;
   }
   return c;
 }

@@ -7,6 +7,10 @@
 ///                errors.profiles.paper.camera.position_std_cm
 ///   servos.PATH  models/mearm/servos.yaml, e.g. servos.profiles.paper.shoulder.deadband_deg
 ///   arm.PATH     models/mearm/arm.yaml (or --config), e.g. arm.ik.kp, arm.dh[1].a_cm
+///   detection.PATH  the detection profile (--detection; a built-in one as its file),
+///                e.g. detection.min_area_px, detection.classes[0].s_min
+///   camera.PATH  the overhead camera's mount (--camera-mount; else the scene's),
+///                e.g. camera.position_cm[2], camera.fovy_deg, camera.tilt_deg
 ///
 /// Each point's campaign reads copies of the files with its values set
 /// (DIR/point_KKK/inputs/), checked by the files' own loaders before any

@@ -41,6 +41,7 @@ void ValidateSerialOptions(const TrialConfig& c) {
     Refuse("servos: the servo model is the twin's: the real arm has real servos (not with backend serial)");
   }
   if (!c.sleep) Refuse("sleep: is the twin's physics (not with backend serial)");
+  if (!c.camera_mount.empty()) Refuse("camera_mount: hangs the twin's camera (not with backend serial: the real camera's pose is its calibration file)");
 }
 
 }  // namespace

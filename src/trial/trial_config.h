@@ -46,6 +46,10 @@ struct TrialConfig {
   std::string errors = "nominal";  ///< error profile
   std::string detection = "default";  ///< detection profile: default, paper, or a YAML file
   std::string calibration;        ///< camera calibration YAML ("": the scene's camera; serial: required)
+  /// A camera mount YAML (sim/camera.h): the twin's overhead camera hung
+  /// there ("": where the scene hangs it). Admission and random layouts stay
+  /// the scene camera's; the controller's calibration follows the mount.
+  std::string camera_mount;
   bool sleep = true;              ///< resting objects sleep (off: every object in the solver always)
   /// Run a cell with objects outside the admitted area (sim/workspace.h), a
   /// test of a failure: the result names the objects it expects to lose.
@@ -75,6 +79,7 @@ struct TrialConfig {
     a->Visit(MEARM_NVP(errors));
     a->Visit(MEARM_NVP(detection));
     a->Visit(MEARM_NVP(calibration));
+    a->Visit(MEARM_NVP(camera_mount));
     a->Visit(MEARM_NVP(sleep));
     a->Visit(MEARM_NVP(allow_unsortable));
     a->Visit(MEARM_NVP(firmware));

@@ -52,6 +52,16 @@ TwinBackend MakeBackend(const TrialInputs& in, sim::Twin* twin) {
 }
 
 
+// The overhead camera moved to a mount after admission (which stays the
+// scene camera's, as random layouts are drawn): what it no longer sees goes unsorted.
+void HangCamera(const sim::CameraMount& mount, const std::string& file, sim::Twin* twin) {
+  try {
+    sim::SetMount(mount, "overhead", twin);
+  } catch (const sim::SimError& e) {
+    throw TrialError("camera_mount " + file + ": " + e.what());
+  }
+}
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -108,6 +118,7 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   out.servo_profile = in.servo_profile;
   std::unique_ptr<sim::Twin> twin = LoadCell(in.config, in.arm.model, &out.scene, in.layout ? &*in.layout : nullptr);
   out.expected_lost = CheckAdmitted(in.config, in.arm.model, *twin, out.scene);
+  if (in.camera_mount) HangCamera(*in.camera_mount, in.config.camera_mount, twin.get());
   out.errors = sim::DrawErrors(in.errors, stats::DeriveSeed(in.config.seed, 1));
   sim::ApplyToScene(in.errors, out.errors, twin.get());
   // The controller solves with the DH table it believes in; the physics moves the true arm.

@@ -723,6 +723,38 @@ for label, pairs, field in [("fx-zero", [("fx_px: 831.5", "fx_px: 0")], "fx_px")
     add("cal-guess-" + label, "camera-cal-yaml", ["mearm", "calibrate-camera", "--camera", "frame.png", "--guess", "my_cam.yaml",
                                                   "--out", "my_out.yaml"], "error", token=["my_cam.yaml", field],
         setup=detect_setup(w("my_cam.yaml", mutate(CAL, *pairs))), checks=[("absent", "my_out.yaml")])
+# ======================================================================= camera mount YAML (--camera-mount)
+MOUNT = "position_cm: [-0.5, 44, 52]\nfovy_deg: 32.2\nyaw_deg: 0\ntilt_deg: 0\nroll_deg: 0\n"
+MOUNT_BAD = [
+    ("below-table", [("[-0.5, 44, 52]", "[-0.5, 44, 0]")], "position_cm"),
+    ("pos-nan", [("[-0.5, 44, 52]", "[.nan, 44, 52]")], "position_cm"),
+    ("pos-two", [("[-0.5, 44, 52]", "[-0.5, 44]")], "position_cm"),
+    ("fovy-zero", [("fovy_deg: 32.2", "fovy_deg: 0")], "fovy_deg"),
+    ("fovy-180", [("fovy_deg: 32.2", "fovy_deg: 180")], "fovy_deg"),
+    ("fovy-inf", [("fovy_deg: 32.2", "fovy_deg: .inf")], "fovy_deg"),
+    ("tilt-90", [("tilt_deg: 0", "tilt_deg: 90")], "tilt_deg"),
+    ("roll-word", [("roll_deg: 0", "roll_deg: sideways")], "roll_deg"),
+    ("yaw-1e309", [("yaw_deg: 0", "yaw_deg: 1e309")], "yaw_deg"),
+    ("yaw-missing", [("yaw_deg: 0\n", "")], "yaw_deg"),
+    ("unknown-field", [("roll_deg: 0", "roll_deg: 0\nheight_cm: 52")], "height_cm"),
+]
+for label, pairs, field in MOUNT_BAD:
+    add("mount-sort-" + label, "camera-mount-yaml", ["mearm", "sort", "--layout", "one.json", "--camera-mount", "my_mount.yaml",
+                                                     "--out", "sortdir"], "error", token=["my_mount.yaml", field],
+        setup=[w("one.json", ONE_JSON), w("my_mount.yaml", mutate(MOUNT, *pairs))], checks=[("absent", "sortdir")])
+for suffix, acts in bad_file_variants("my_mount.yaml", MOUNT):
+    add("mount-file-" + suffix, "file-" + suffix, ["mearm", "sort", "--layout", "one.json", "--camera-mount", "my_mount.yaml",
+                                                   "--out", "sortdir"], "error", token="my_mount.yaml",
+        setup=[w("one.json", ONE_JSON)] + acts, checks=[("absent", "sortdir")])
+add("mount-montecarlo-below-table", "camera-mount-yaml", ["mearm", "montecarlo", "--trials", "1", "--camera-mount", "my_mount.yaml",
+                                                          "--out", "mcdir"], "error", token=["my_mount.yaml", "position_cm"],
+    setup=[w("my_mount.yaml", mutate(MOUNT, ("[-0.5, 44, 52]", "[-0.5, 44, -52]")))], checks=[("absent", "mcdir")])
+add("mount-sort-serial", "camera-mount-yaml", ["mearm", "sort", "--backend", "serial", "--port", "/dev/null", "--camera", "frame.png",
+                                               "--camera-mount", "my_mount.yaml", "--out", "sortdir"], "error",
+    token=["--camera-mount"], setup=[w("my_mount.yaml", MOUNT)], checks=[("absent", "sortdir")])
+add("mount-sort-ok", "ok", ["mearm", "sort", "--layout", "one.json", "--camera-mount", "my_mount.yaml", "--out", "sortdir"], "ok",
+    setup=[w("one.json", ONE_JSON), w("my_mount.yaml", MOUNT)])
+
 add("cal-sort-missing", "file-missing", ["mearm", "sort", "--layout", "one.json", "--calibration", "my_cam.yaml", "--out", "sortdir"],
     "error", token="my_cam.yaml", setup=[w("one.json", ONE_JSON)], checks=[("absent", "sortdir")])
 add("cal-guess-missing", "file-missing", ["mearm", "calibrate-camera", "--camera", "frame.png", "--guess", "my_cam.yaml",

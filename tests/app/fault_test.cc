@@ -123,6 +123,55 @@ TEST(Faults, ACampaignKilledAtRandomMomentsAndResumedEqualsAnUninterruptedOne) {
   EXPECT_EQ(LineCount(killed + "/timing.csv"), 4);
 }
 
+// A sweep of K random points killed while a point's campaign runs, then
+// resumed, ends with the files of the same sweep run whole: the points (drawn
+// from the seed, so the same again), every point's campaign and points.csv.
+TEST(Faults, ARandomSweepKilledMidPointAndResumedEqualsAnUninterruptedOne) {
+  const std::string whole = Tmp("sweep_whole"), killed = Tmp("sweep_killed");
+  const std::string sweep_of = "sweep --random 3 --param servos.profiles.paper.shoulder.deadband_deg=0.5:3 "
+                               "--param camera.tilt_deg=-2:2 --trials 2 --jobs 2 --seed ";
+  const std::string sweep = sweep_of + "4";
+  const CommandResult first = RunCommand(kMearm + " " + sweep + " --out " + whole);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const pid_t pid = StartMearm(sweep + " --out " + killed);
+  ASSERT_TRUE(WaitFor([&] { return fs::exists(killed + "/point_001/trials.csv.partial") || waitpid(pid, nullptr, WNOHANG) == pid; }, 120));
+  std::mt19937 kill_at(29);
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 1000)(kill_at)));
+  KillAndReap(pid, SIGKILL);
+  EXPECT_TRUE(WaitFor([&] { return ProcessesWritingTo(killed) == 0; }, 5)) << "a worker outlived its sweep";
+  EXPECT_FALSE(fs::exists(killed + "/points.csv"));
+  ExpectOneLineError(RunCommand(kMearm + " " + sweep_of + "5 --resume --out " + killed), 2, "--resume with other parameters");
+  const CommandResult resumed = RunCommand(kMearm + " " + sweep + " --resume --out " + killed);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* f : {"sweep.json", "points.csv"}) EXPECT_EQ(ReadFile(killed + "/" + f), ReadFile(whole + "/" + f)) << f;
+  for (const char* p : {"/point_000/", "/point_001/", "/point_002/"}) {
+    for (const char* f : {"routes.csv", "trials.csv", "summary.json", "inputs/servos.yaml", "inputs/camera.yaml"}) {
+      EXPECT_EQ(ReadFile(killed + p + f), ReadFile(whole + p + f)) << p << f;
+    }
+  }
+  // The random points: three, each value in its range, all different.
+  std::istringstream points(ReadFile(whole + "/points.csv"));
+  std::string line;
+  std::getline(points, line);
+  EXPECT_EQ(line.rfind("point,servos.profiles.paper.shoulder.deadband_deg,camera.tilt_deg,trials,", 0), 0u) << line;
+  std::vector<double> deadbands;
+  while (std::getline(points, line)) {
+    std::istringstream cells(line);
+    std::string point, deadband, tilt;
+    std::getline(cells, point, ',');
+    std::getline(cells, deadband, ',');
+    std::getline(cells, tilt, ',');
+    EXPECT_GE(std::stod(deadband), 0.5);
+    EXPECT_LE(std::stod(deadband), 3.0);
+    EXPECT_GE(std::stod(tilt), -2.0);
+    EXPECT_LE(std::stod(tilt), 2.0);
+    for (double d : deadbands) EXPECT_NE(d, std::stod(deadband));
+    deadbands.push_back(std::stod(deadband));
+  }
+  EXPECT_EQ(deadbands.size(), 3u);
+  EXPECT_NE(ReadFile(whole + "/sweep.json").find("\"range\""), std::string::npos);
+}
+
 // A sort killed mid-trial keeps every route it ran in routes.csv.partial
 // (whole rows) and leaves the earlier trial's files as they were.
 TEST(Faults, ASortKilledMidTrialKeepsItsRoutesAndTheEarlierResult) {

@@ -3,6 +3,7 @@
 // under the paper profile). Common random numbers: points of the same
 // deadband are the same campaign, byte for byte (two points of the same
 // values), and every point draws the same layouts and errors.
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ std::string Fresh(const std::string& name) {
   const std::string dir = ::testing::TempDir() + "/sweep_" + name;
   fs::remove_all(dir);
   return dir;
+}
+
+int LinesIn(const std::string& path) {
+  const std::string text = ReadFile(path);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
 std::string Point(const std::string& dir, int k) { return dir + "/point_00" + std::to_string(k); }
@@ -84,6 +90,39 @@ TEST(CliSweep, PointsOfOneValueAreOneCampaignAndAValueThatCannotMatterChangesNot
   }
 }
 
+// The camera's mount and the detection profile sweep from where the scene
+// hangs the camera and from the built-in profile: a point at those values is
+// the plain campaign, byte for byte. A camera 8 cm higher sees the same
+// layouts (the same draws) from elsewhere; a minimum blob area no object
+// reaches finds nothing, and the point says so instead of failing the sweep.
+TEST(CliSweep, TheCameraMountAndTheDetectionProfileSweepFromTheScenesAndTheBuiltIn) {
+  const std::string out = Fresh("camera"), plain = Fresh("camera_plain");
+  const CommandResult r = RunCommand(kMearm + " sweep --param camera.position_cm[2]=52,60 "
+                                     "--param detection.min_area_px=100,1000000 --trials 1 --seed 2 --jobs 2 --out " + out);
+  ASSERT_EQ(r.exit_code, 1) << r.err;  // two points' reports are incomplete (as montecarlo's: every file written)
+  const CommandResult mc = RunCommand(kMearm + " montecarlo --trials 1 --seed 2 --out " + plain);
+  ASSERT_EQ(mc.exit_code, 0) << mc.err;
+  for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) {
+    EXPECT_EQ(ReadFile(Point(out, 0) + "/" + f), ReadFile(plain + "/" + f)) << f;
+  }
+  EXPECT_NE(ReadFile(Point(out, 2) + "/inputs/camera.yaml").find("position_cm: [-0.5, 44, 60]"), std::string::npos)
+      << ReadFile(Point(out, 2) + "/inputs/camera.yaml");
+  EXPECT_NE(ReadFile(Point(out, 1) + "/inputs/detection.yaml").find("min_area_px: 1000000"), std::string::npos);
+  EXPECT_NE(ReadFile(Point(out, 2) + "/routes.csv"), ReadFile(Point(out, 0) + "/routes.csv"));
+  EXPECT_EQ(Draws(Point(out, 2)), Draws(Point(out, 0)));
+  const Csv points = ReadCsv(out + "/points.csv");
+  ASSERT_EQ(points.rows.size(), 4u);
+  for (int k : {0, 2}) EXPECT_GT(points.Num(k, "first_pick_pct"), 0) << k;  // seed 2, trial 0: a poor arm (issue 17)
+  for (int k : {1, 3}) {
+    EXPECT_EQ(points.Str(k, "first_pick_pct"), "") << k;
+    EXPECT_EQ(points.Num(k, "sorted_all_pct"), 0) << k;
+    EXPECT_EQ(LinesIn(Point(out, k) + "/routes.csv"), 1) << k;  // the header: nothing seen
+    EXPECT_NE(ReadFile(Point(out, k) + "/report.html").find("<td>–</td>"), std::string::npos) << k;
+  }
+  EXPECT_NE(r.err.find("mearm sweep: point 1: no routes: the trials found no object to sort"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mearm sweep: point 3: no routes"), std::string::npos) << r.err;
+}
+
 TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {
   const std::string out = Fresh("refused");
   const CommandResult name = RunCommand(kMearm + " sweep --param errors.profiles.paper.camera.position_std=1 --out " + out);
@@ -92,6 +131,11 @@ TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {
                       "files; valid names under 'errors.profiles.paper.camera': errors.profiles.paper.camera.position_std_cm, "
                       "errors.profiles.paper.camera.rotation_std_deg, errors.profiles.paper.camera.focal_std_pct, "
                       "errors.profiles.paper.camera.principal_point_std_px (every name: mearm sweep --list-params)\n");
+  const CommandResult camera = RunCommand(kMearm + " sweep --param camera.height_cm=50 --out " + out);
+  EXPECT_EQ(camera.exit_code, 2);
+  EXPECT_EQ(camera.err, "mearm: sweep: --param 'camera.height_cm' is not a value of the model files; valid names under "
+                        "'camera': camera.position_cm[0], camera.position_cm[1], camera.position_cm[2], camera.fovy_deg, "
+                        "camera.yaw_deg, camera.tilt_deg, camera.roll_deg (every name: mearm sweep --list-params)\n");
   const CommandResult value = RunCommand(kMearm + " sweep --param arm.ik.kp=0.1,nan --out " + out);
   EXPECT_EQ(value.exit_code, 2);
   EXPECT_EQ(value.err, "mearm: sweep: --param arm.ik.kp: 'nan' is not a finite number: give NAME=V1,V2,...\n");
@@ -110,6 +154,10 @@ TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {
     EXPECT_NE(list.out.find(n), std::string::npos) << n;
   }
   EXPECT_EQ(list.out.find("arm.ik.solver"), std::string::npos);  // a solver's name is not a number
+  EXPECT_EQ(std::count(list.out.begin(), list.out.end(), '\n'), 225);  // the README's count
+  for (const char* n : {"detection.min_area_px\n", "detection.classes[0].s_min\n", "camera.position_cm[2]\n", "camera.tilt_deg\n"}) {
+    EXPECT_NE(list.out.find(n), std::string::npos) << n;
+  }
 }
 
 }  // namespace

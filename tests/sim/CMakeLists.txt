@@ -1,5 +1,5 @@
 mearm_add_test(sim_test
-  SOURCES model_test.cc scene_test.cc servo_model_test.cc sim_backend_test.cc object_sleep_test.cc reduced_stepping_test.cc grasp_capture_test.cc error_model_test.cc workspace_test.cc
+  SOURCES model_test.cc scene_test.cc servo_model_test.cc sim_backend_test.cc object_sleep_test.cc reduced_stepping_test.cc camera_mount_test.cc grasp_capture_test.cc error_model_test.cc workspace_test.cc
   DEPS mearm::sim mearm::kinematics)
 mearm_add_test(render_test
   SOURCES render_test.cc
