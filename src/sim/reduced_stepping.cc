@@ -201,7 +201,7 @@ struct ReducedStepping::Reduced {
   mjData* d = nullptr;
   bool ok = false;
   bool mapped = false;  // the maps below hold `assigned`
-  int first_proxy_body = 0, first_static_body = 0;
+  int first_proxy_body = 0, first_static_body = 0, statics = 0;
   std::vector<int> assigned;  // the object body each proxy stands in for
   std::vector<int> assigned_static = std::vector<int>(1, -1);  // and each static proxy (none yet)
   // (full, reduced) index pairs: the scene's own, then the proxies'.
@@ -215,7 +215,7 @@ struct ReducedStepping::Reduced {
 
 ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vector<int> objects)
     : objects_(std::move(objects)) {
-  reduced_.resize(kMaxProxies + 1);
+  reduced_.resize((kMaxProxies + 1) * std::size(kStaticSizes));
   std::vector<Span> spans;
   for (int b : objects_) {
     const char* name = mj_id2name(full, mjOBJ_BODY, b);
@@ -240,30 +240,33 @@ ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vect
 
 ReducedStepping::~ReducedStepping() = default;
 
-ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k) {
+ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k, int touchable) {
   if (stripped_xml_.empty()) return nullptr;
-  std::unique_ptr<Reduced>& slot = reduced_[k];
+  std::size_t size = 0;
+  while (kStaticSizes[size] < touchable) ++size;  // touchable <= kMaxStaticProxies
+  std::unique_ptr<Reduced>& slot = reduced_[static_cast<std::size_t>(k) * std::size(kStaticSizes) + size];
   if (slot) return slot->ok ? slot.get() : nullptr;
   slot = std::make_unique<Reduced>();
   try {
-    return Build(full, k, slot.get()) ? slot.get() : nullptr;
+    return Build(full, k, kStaticSizes[size], slot.get()) ? slot.get() : nullptr;
   } catch (const std::exception&) {
     slot->ok = false;  // a text this cannot read: the full model steps
     return nullptr;
   }
 }
 
-bool ReducedStepping::Build(const mjModel* full, int k, Reduced* built) {
+bool ReducedStepping::Build(const mjModel* full, int k, int statics, Reduced* built) {
   Reduced& r = *built;
+  r.statics = statics;
   std::string xml = stripped_xml_, proxies;
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
-  for (int i = 0; i < kMaxStaticProxies; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
+  for (int i = 0; i < statics; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
   r.m = CompileCached(xml);
   if (!r.m) return false;
   const mjModel* m = r.m;
   const int nobj = static_cast<int>(objects_.size());
-  if (m->nbody != full->nbody - nobj + k + kMaxStaticProxies || m->njnt != full->njnt - nobj + k || m->nu != full->nu ||
+  if (m->nbody != full->nbody - nobj + k + statics || m->njnt != full->njnt - nobj + k || m->nu != full->nu ||
       m->na != full->na || m->ncam != full->ncam || m->nlight != full->nlight) {
     return false;
   }
@@ -279,7 +282,7 @@ bool ReducedStepping::Build(const mjModel* full, int k, Reduced* built) {
   }
   r.first_proxy_body = full->nbody - nobj;
   r.first_static_body = r.first_proxy_body + k;
-  for (int i = 0; i < kMaxStaticProxies; ++i) {
+  for (int i = 0; i < statics; ++i) {
     const int b = r.first_static_body + i;
     if (m->body_jntnum[b] != 0 || m->body_weldid[b] != 0) return false;
   }
@@ -315,6 +318,11 @@ bool ReducedStepping::Build(const mjModel* full, int k, Reduced* built) {
   for (int u = 0; u < full->nu; ++u) {
     if (!SameName(full, m, mjOBJ_ACTUATOR, u, u)) return false;
   }
+  // Room for what this model holds (the scene's is sized for all its
+  // objects, and mj_makeData clears an njmax x njmax matrix: ~1 ms at 500).
+  const int held = k + statics;
+  r.m->nconmax = std::min(full->nconmax, 50 + 12 * held);
+  r.m->njmax = std::min(full->njmax, 200 + 40 * held);
   r.d = mj_makeData(r.m);
   r.ok = r.d != nullptr;
   return r.ok;
@@ -373,7 +381,7 @@ bool ReducedStepping::Assign(const mjModel* full, Reduced* r, const std::vector<
 bool ReducedStepping::AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable) {
   mjModel* m = r->m;
   r->assigned_static.assign(1, -1);
-  for (int i = 0; i < kMaxStaticProxies; ++i) {
+  for (int i = 0; i < r->statics; ++i) {
     const int pb = r->first_static_body + i, pg0 = m->body_geomadr[pb], n = m->body_geomnum[pb];
     if (i >= static_cast<int>(touchable.size())) {
       for (int g = pg0; g < pg0 + n; ++g) m->geom_contype[g] = m->geom_conaffinity[g] = 0;
@@ -402,7 +410,7 @@ bool ReducedStepping::Step(const mjModel* full, mjData* d, const std::vector<int
                            const std::vector<int>& touchable) {
   const int k = static_cast<int>(awake.size());
   const bool fits = k <= kMaxProxies && static_cast<int>(touchable.size()) <= kMaxStaticProxies;
-  Reduced* r = fits ? ModelFor(full, k) : nullptr;
+  Reduced* r = fits ? ModelFor(full, k, static_cast<int>(touchable.size())) : nullptr;
   if (r && (!r->mapped || r->assigned != awake) && !Assign(full, r, awake)) r = nullptr;
   if (r && r->assigned_static != touchable && !AssignStatic(full, d, r, touchable)) r = nullptr;
   if (!r) {

@@ -34,6 +34,9 @@ class ReducedStepping {
   /// is: its contact parameters and its inverse weight for the solver).
   static constexpr int kMaxProxies = 6;
   static constexpr int kMaxStaticProxies = 12;
+  /// Each k is compiled with as few fixed stand-ins as the touchable
+  /// sleepers need, of these counts: a stand-in costs a body every step.
+  static constexpr int kStaticSizes[] = {0, 3, kMaxStaticProxies};
 
   /// `xml` is the scene's MJCF text with every file path absolute; `objects`
   /// the full model's object bodies (ObjectSleep's). Compiles nothing yet.
@@ -55,8 +58,8 @@ class ReducedStepping {
 
  private:
   struct Reduced;
-  Reduced* ModelFor(const mjModel* full, int k);
-  bool Build(const mjModel* full, int k, Reduced* r);
+  Reduced* ModelFor(const mjModel* full, int k, int statics);
+  bool Build(const mjModel* full, int k, int statics, Reduced* r);
   bool Assign(const mjModel* full, Reduced* r, const std::vector<int>& awake);
   bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);
 
@@ -64,7 +67,7 @@ class ReducedStepping {
   std::string proxy_template_;     // the first object's body element
   std::string static_template_;    // the same without its joints
   std::vector<int> objects_;
-  std::vector<std::unique_ptr<Reduced>> reduced_;  // by k; compiled on first use
+  std::vector<std::unique_ptr<Reduced>> reduced_;  // by k and static size; compiled on first use
   long taken_ = 0, refused_ = 0;
 };
 
