@@ -58,7 +58,7 @@ class ReducedStepping {
 
  private:
   struct Reduced;
-  Reduced* ModelFor(const mjModel* full, int k, int statics);
+  Reduced* ModelFor(const mjModel* full, int k, int touchable);  // the fewest fixed stand-ins that hold `touchable`
   bool Build(const mjModel* full, int k, int statics, Reduced* r);
   bool Assign(const mjModel* full, Reduced* r, const std::vector<int>& awake);
   bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);

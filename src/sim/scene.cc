@@ -190,7 +190,7 @@ std::string SceneXml(const Layout& layout) {
 }
 
 void ApplyAppearance(const Appearance& a, Twin* twin) {
-  mjModel* m = const_cast<mjModel*>(twin->model());
+  mjModel* m = twin->mutable_model();
   if (a.table_rgb) {
     const int mat = mj_name2id(m, mjOBJ_MATERIAL, "table");
     if (mat >= 0) {
