@@ -60,6 +60,7 @@ void BM_Trial_Paper12_FullModel(benchmark::State& state) {
   trial::TrialInputs in = Paper12Inputs(true);
   in.sleep_piles = false;
   in.step_without_sleepers = false;
+  in.start_resting = false;
   RunTrialPaper12(state, in, nullptr);
 }
 void BM_Trial_Paper12_SleepOnly(benchmark::State& state) { RunTrialPaper12(state, Paper12Inputs(true), nullptr, false); }
@@ -164,6 +165,7 @@ void RunTrialGrid(benchmark::State& state, bool before) {
   trial::TrialInputs in = Paper12Inputs(true);
   in.sleep_piles = !before;
   in.step_without_sleepers = !before;
+  in.start_resting = !before;
   in.layout = GridLayout(static_cast<int>(state.range(0)));
   trial::TrialResult r;
   double wall_s = 0;

@@ -162,6 +162,69 @@ void ObjectSleep::SetMassScale(mjModel* m, Object* o, double scale) {
   }
 }
 
+// Flat on a plane: three contact points or more, each within 0.1 mm of it
+// (a cylinder or a box standing on the table; a ball, a tilted cylinder or
+// anything above the table does not count).
+bool ObjectSleep::StandsOnAPlane(const mjModel* m, const mjData* d, const Object& o) const {
+  constexpr double kWithinM = 1e-4;
+  mjContact contacts[mjMAXCONPAIR];
+  int touching = 0;
+  for (int p = 0; p < m->ngeom; ++p) {
+    if (m->geom_type[p] != mjGEOM_PLANE || m->body_weldid[m->geom_bodyid[p]] != 0) continue;
+    for (int g : o.geoms) {
+      mjfCollision collide = mjCOLLISIONFUNC[mjGEOM_PLANE][m->geom_type[g]];
+      if (!collide) continue;
+      const int n = collide(m, d, contacts, p, g, kWithinM);
+      for (int c = 0; c < n; ++c) {
+        if (std::abs(contacts[c].dist) > kWithinM) return false;  // sunk into it
+        ++touching;
+      }
+    }
+  }
+  return touching >= 3;
+}
+
+// Another object, or any colliding geom that is not a plane, within 1 mm
+// (MuJoCo's own collision test, where the bounding spheres come that near);
+// the pads within the wake margin.
+bool ObjectSleep::TouchesAnother(const mjModel* m, const mjData* d, const Object& o) const {
+  constexpr double kWithinM = 1e-3;
+  mjContact contacts[mjMAXCONPAIR];
+  for (int g = 0; g < m->ngeom; ++g) {
+    const bool collides = m->geom_contype[g] || m->geom_conaffinity[g];
+    if (!collides || m->geom_bodyid[g] == o.body || m->geom_type[g] == mjGEOM_PLANE) continue;
+    if (!Near(m, d, o, g, kWithinM)) continue;
+    for (int own : o.geoms) {
+      const bool in_order = m->geom_type[own] <= m->geom_type[g];
+      const int g1 = in_order ? own : g, g2 = in_order ? g : own;
+      mjfCollision collide = mjCOLLISIONFUNC[m->geom_type[g1]][m->geom_type[g2]];
+      if (!collide || collide(m, d, contacts, g1, g2, kWithinM) > 0) return true;  // no test: say it touches
+    }
+  }
+  for (int g : movers_) {
+    if (Near(m, d, o, g, options_.wake_margin_m)) return true;
+  }
+  return false;
+}
+
+std::vector<int> ObjectSleep::StandingStill(const mjModel* m, mjData* d) const {
+  std::vector<int> out;
+  if (!options_.enabled) return out;
+  mj_kinematics(m, d);  // the poses the scene gave: positions only, nothing else touched
+  for (const Object& o : objects_) {
+    const mjtNum* v = d->qvel + o.dof;
+    const bool still = std::all_of(v, v + 6, [](mjtNum x) { return x == 0.0; });
+    if (!o.asleep && still && StandsOnAPlane(m, d, o) && !TouchesAnother(m, d, o)) out.push_back(o.body);
+  }
+  return out;
+}
+
+void ObjectSleep::SleepNow(mjModel* m, mjData* d, int body) {
+  for (Object& o : objects_) {
+    if (o.body == body && !o.asleep && options_.enabled) Sleep(m, d, &o);
+  }
+}
+
 void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
   if (!options_.enabled) return;
   // Wake any sleeper that something moving has come near: the arm's pads or
@@ -198,10 +261,13 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
       continue;
     }
     const bool resting = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v2 && v[3] * v[3] + v[4] * v[4] + v[5] * v[5] < w2;
-    o.moving = !resting;
     o.rest_s = resting ? o.rest_s + dt : 0.0;
     o.jitter_s = sleeper_bit_ && NearAnchor(d, o) ? o.jitter_s + dt : 0.0;
     if (o.jitter_s == 0.0) std::copy(d->qpos + o.qpos, d->qpos + o.qpos + 7, o.anchor);
+    // Trembling in place long enough is rest: it moves nothing near it (two
+    // tremblers side by side in a pile would otherwise keep each other awake
+    // for ever).
+    o.moving = !resting && o.jitter_s < options_.jitter_time_s;
   }
   // An object that has rested long enough sleeps unless something moves
   // near it: the pads, or an awake object not at rest (it would be woken

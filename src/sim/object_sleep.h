@@ -45,6 +45,13 @@ struct SleepOptions {
   /// in (reduced_stepping.h): the same physics, less work. Off: the full
   /// model every step.
   bool step_without_sleepers = true;
+  /// Objects still at the first step, standing flat on a plane and touching
+  /// nothing else (ObjectSleep::StandingStill), settle each alone (Twin:
+  /// ReducedStepping::Settle, the rules above) and sleep from the start, as
+  /// Bullet's and PhysX's bodies can. Off: they settle into the table
+  /// together (0.2 s of every object in the solver: a tenth of a paper12
+  /// trial's cost).
+  bool start_resting = true;
 };
 
 /// The free bodies named obj* of a model, asleep or awake. Call BeforeStep
@@ -67,6 +74,14 @@ class ObjectSleep {
   /// (bounding spheres closer than their margins and 4 mm, more than
   /// anything here moves in a step), in model order. Without piles, none.
   void TouchableSleepers(const mjModel* m, const mjData* d, std::vector<int>* out) const;
+  /// The awake objects, still (every velocity zero), standing flat on a
+  /// plane (three contact points or more within 0.1 mm of it) and touching
+  /// nothing else, in model order (none when sleeping is off). Runs
+  /// mj_kinematics on `d` (positions only).
+  std::vector<int> StandingStill(const mjModel* m, mjData* d) const;
+  /// Puts an awake object to sleep where it is now (nothing when off).
+  void SleepNow(mjModel* m, mjData* d, int body);
+  const SleepOptions& options() const { return options_; }
   /// Every object's body, and those awake now, in model order.
   std::vector<int> object_bodies() const;
   void AwakeBodies(std::vector<int>* out) const;
@@ -83,13 +98,15 @@ class ObjectSleep {
     double anchor[7] = {};  // the pose it trembles about, and for how long
     double jitter_s = 0.0;
     bool asleep = false;
-    bool moving = false;  // awake and not at rest after the last step: wakes sleepers it comes near
+    bool moving = false;  // awake, not at rest nor trembling in place: wakes sleepers it comes near
   };
   bool Near(const mjModel* m, const mjData* d, const Object& o, int geom, double margin_m) const;
   bool NearObject(const mjModel* m, const mjData* d, const Object& a, const Object& b) const;
   bool NearAnchor(const mjData* d, const Object& o) const;
   void UsePiles(mjModel* m, bool on);
   void SetMassScale(mjModel* m, Object* o, double scale);
+  bool StandsOnAPlane(const mjModel* m, const mjData* d, const Object& o) const;
+  bool TouchesAnother(const mjModel* m, const mjData* d, const Object& o) const;
   void Sleep(mjModel* m, mjData* d, Object* o);
   void Wake(mjModel* m, mjData* d, Object* o);
 

@@ -104,6 +104,34 @@ void CopyRow(const T* from, T* to, int f, int r, int n) {
   std::copy(from + n * f, from + n * f + n, to + n * r);
 }
 
+// Consecutive (from, to) index pairs as one run: a step copies runs.
+struct Run {
+  int from = 0, to = 0, count = 0;
+};
+
+std::vector<Run> Runs(const std::vector<std::pair<int, int>>& pairs) {
+  std::vector<Run> runs;
+  for (auto [f, t] : pairs) {
+    if (!runs.empty() && runs.back().from + runs.back().count == f && runs.back().to + runs.back().count == t) {
+      ++runs.back().count;
+    } else {
+      runs.push_back({f, t, 1});
+    }
+  }
+  return runs;
+}
+
+// Rows of `width` values, run by run, from `from` (indexed by run.from) to
+// `to` (by run.to); Back copies the other way.
+template <class T>
+void CopyRuns(const std::vector<Run>& runs, const T* from, T* to, int width) {
+  for (const Run& r : runs) std::copy(from + width * r.from, from + width * (r.from + r.count), to + width * r.to);
+}
+template <class T>
+void CopyRunsBack(const std::vector<Run>& runs, const T* from, T* to, int width) {
+  for (const Run& r : runs) std::copy(from + width * r.to, from + width * (r.to + r.count), to + width * r.from);
+}
+
 // A geom's shape, place on its body and contact parameters.
 void CopyGeomContact(const mjModel* from, int g, mjModel* to, int h) {
   CopyRow(from->geom_size, to->geom_size, g, h, 3);
@@ -123,9 +151,10 @@ void CopyGeomContact(const mjModel* from, int g, mjModel* to, int h) {
 }
 
 // Reduced models compiled before in this process: a campaign's trials of one
-// scene compile each once (about 15 ms; a copy takes 0.02 ms). Bounded; the
-// map lives as long as the process.
-mjModel* CompileCached(const std::string& xml) {
+// scene compile each once (about 15 ms; a copy takes 0.02 ms), copied into
+// `into` when given (a kept model of the same text). Bounded; the map lives
+// as long as the process.
+mjModel* CompileCached(const std::string& xml, mjModel* into = nullptr) {
   static std::mutex mutex;
   static auto* cache = new std::map<std::string, mjModel*>();
   std::lock_guard<std::mutex> lock(mutex);
@@ -147,7 +176,9 @@ mjModel* CompileCached(const std::string& xml) {
     }
     it = cache->emplace(xml, m).first;
   }
-  return it->second ? mj_copyModel(nullptr, it->second) : nullptr;
+  if (!it->second) return nullptr;
+  if (into && into->nbuffer != it->second->nbuffer) return nullptr;
+  return mj_copyModel(into, it->second);
 }
 
 }  // namespace
@@ -197,8 +228,10 @@ mjModel* CompileMjcfText(const std::string& xml, std::string* error) {
 // One reduced model: the scene without objects, k proxies at its end, and
 // the maps between its indices and the full model's.
 struct ReducedStepping::Reduced {
+  std::string xml;  // its text
   mjModel* m = nullptr;
   mjData* d = nullptr;
+  std::array<int, 3> data_sizes{};  // the nconmax, njmax and nstack d was made for
   bool ok = false;
   bool mapped = false;  // the maps below hold `assigned`
   int first_proxy_body = 0, first_static_body = 0, statics = 0;
@@ -207,6 +240,7 @@ struct ReducedStepping::Reduced {
   // (full, reduced) index pairs: the scene's own, then the proxies'.
   std::vector<std::pair<int, int>> fixed_qpos, fixed_dof, fixed_body, fixed_geom;
   std::vector<std::pair<int, int>> qpos, dof, body, geom, site, cam, light;
+  std::vector<Run> qpos_runs, dof_runs, body_runs, geom_runs, site_runs, cam_runs, light_runs;  // the same as runs
   ~Reduced() {
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
@@ -238,7 +272,39 @@ ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vect
   stripped_xml_ = std::move(xml);
 }
 
-ReducedStepping::~ReducedStepping() = default;
+ReducedStepping::~ReducedStepping() {
+  for (std::unique_ptr<Reduced>& r : reduced_) {
+    if (r && r->ok) Keep(std::move(r));
+  }
+}
+
+namespace {
+std::mutex kept_mutex;
+}  // namespace
+
+std::map<std::string, std::vector<std::unique_ptr<ReducedStepping::Reduced>>>& ReducedStepping::KeptByText() {
+  static auto* kept = new std::map<std::string, std::vector<std::unique_ptr<Reduced>>>();  // lives as the process
+  return *kept;
+}
+
+std::unique_ptr<ReducedStepping::Reduced> ReducedStepping::TakeKept(const std::string& xml) {
+  std::lock_guard<std::mutex> lock(kept_mutex);
+  auto it = KeptByText().find(xml);
+  if (it == KeptByText().end() || it->second.empty()) return nullptr;
+  std::unique_ptr<Reduced> r = std::move(it->second.back());
+  it->second.pop_back();
+  return r;
+}
+
+void ReducedStepping::Keep(std::unique_ptr<Reduced> r) {
+  std::lock_guard<std::mutex> lock(kept_mutex);
+  auto& kept = KeptByText();
+  std::size_t total = 0;
+  for (const auto& entry : kept) total += entry.second.size();
+  if (total >= 64) kept.clear();  // bounded, as the compiled texts are
+  std::vector<std::unique_ptr<Reduced>>& same = kept[r->xml];
+  if (same.size() < 4) same.push_back(std::move(r));  // a few twins of one scene at once (threads)
+}
 
 ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k, int touchable) {
   if (stripped_xml_.empty()) return nullptr;
@@ -246,7 +312,10 @@ ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k, 
   while (kStaticSizes[size] < touchable) ++size;  // touchable <= kMaxStaticProxies
   std::unique_ptr<Reduced>& slot = reduced_[static_cast<std::size_t>(k) * std::size(kStaticSizes) + size];
   if (slot) return slot->ok ? slot.get() : nullptr;
-  slot = std::make_unique<Reduced>();
+  const std::string xml = ReducedXml(k, kStaticSizes[size]);
+  slot = TakeKept(xml);
+  if (!slot) slot = std::make_unique<Reduced>();
+  slot->xml = xml;
   try {
     return Build(full, k, kStaticSizes[size], slot.get()) ? slot.get() : nullptr;
   } catch (const std::exception&) {
@@ -255,14 +324,28 @@ ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k, 
   }
 }
 
-bool ReducedStepping::Build(const mjModel* full, int k, int statics, Reduced* built) {
-  Reduced& r = *built;
-  r.statics = statics;
+std::string ReducedStepping::ReducedXml(int k, int statics) const {
   std::string xml = stripped_xml_, proxies;
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
   for (int i = 0; i < statics; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
-  r.m = CompileCached(xml);
+  return xml;
+}
+
+// Compiles r.xml (or copies the compiled text into a kept model), maps it
+// to `full` and checks the maps.
+bool ReducedStepping::Build(const mjModel* full, int k, int statics, Reduced* built) {
+  Reduced& r = *built;
+  r.statics = statics;
+  r.ok = r.mapped = false;
+  r.assigned.clear();
+  r.assigned_static.assign(1, -1);
+  for (auto* pairs : {&r.fixed_qpos, &r.fixed_dof, &r.fixed_body, &r.fixed_geom, &r.site, &r.cam, &r.light}) pairs->clear();
+  if (r.m && !CompileCached(r.xml, r.m)) {  // no longer cached: compile anew
+    if (r.d) mj_deleteData(r.d), r.d = nullptr;
+    mj_deleteModel(r.m), r.m = nullptr;
+  }
+  if (!r.m) r.m = CompileCached(r.xml);
   if (!r.m) return false;
   const mjModel* m = r.m;
   const int nobj = static_cast<int>(objects_.size());
@@ -323,7 +406,14 @@ bool ReducedStepping::Build(const mjModel* full, int k, int statics, Reduced* bu
   const int held = k + statics;
   r.m->nconmax = std::min(full->nconmax, 50 + 12 * held);
   r.m->njmax = std::min(full->njmax, 200 + 40 * held);
-  r.d = mj_makeData(r.m);
+  const bool fits = r.d && r.data_sizes == std::array<int, 3>{r.m->nconmax, r.m->njmax, r.m->nstack};
+  if (r.d && !fits) mj_deleteData(r.d), r.d = nullptr;
+  if (r.d) {
+    mj_resetData(r.m, r.d);
+  } else {
+    r.d = mj_makeData(r.m);
+    r.data_sizes = {r.m->nconmax, r.m->njmax, r.m->nstack};
+  }
   r.ok = r.d != nullptr;
   return r.ok;
 }
@@ -372,6 +462,8 @@ bool ReducedStepping::Assign(const mjModel* full, Reduced* r, const std::vector<
     r->body.emplace_back(ob, pb);
   }
   r->assigned = awake;
+  r->qpos_runs = Runs(r->qpos), r->dof_runs = Runs(r->dof), r->body_runs = Runs(r->body), r->geom_runs = Runs(r->geom);
+  r->site_runs = Runs(r->site), r->cam_runs = Runs(r->cam), r->light_runs = Runs(r->light);
   r->mapped = true;
   return true;
 }
@@ -426,35 +518,30 @@ bool ReducedStepping::Step(const mjModel* full, mjData* d, const std::vector<int
     m->cam_fovy[i] = full->cam_fovy[f];
   }
   rd->time = d->time;
-  for (auto [f, i] : r->qpos) rd->qpos[i] = d->qpos[f];
-  for (auto [f, i] : r->dof) {
-    rd->qvel[i] = d->qvel[f];
-    rd->qacc_warmstart[i] = d->qacc_warmstart[f];
-    rd->qfrc_applied[i] = d->qfrc_applied[f];
-  }
-  for (auto [f, i] : r->body) CopyRow(d->xfrc_applied, rd->xfrc_applied, f, i, 6);
+  CopyRuns(r->qpos_runs, d->qpos, rd->qpos, 1);
+  CopyRuns(r->dof_runs, d->qvel, rd->qvel, 1);
+  CopyRuns(r->dof_runs, d->qacc_warmstart, rd->qacc_warmstart, 1);
+  CopyRuns(r->dof_runs, d->qfrc_applied, rd->qfrc_applied, 1);
+  CopyRuns(r->body_runs, d->xfrc_applied, rd->xfrc_applied, 6);
   std::copy(d->ctrl, d->ctrl + full->nu, rd->ctrl);
   std::copy(d->act, d->act + full->na, rd->act);
 
   mj_step(m, rd);
 
   d->time = rd->time;
-  for (auto [f, i] : r->qpos) d->qpos[f] = rd->qpos[i];
-  for (auto [f, i] : r->dof) {
-    d->qvel[f] = rd->qvel[i];
-    d->qacc[f] = rd->qacc[i];
-    d->qacc_warmstart[f] = rd->qacc_warmstart[i];
-  }
+  CopyRunsBack(r->qpos_runs, rd->qpos, d->qpos, 1);
+  CopyRunsBack(r->dof_runs, rd->qvel, d->qvel, 1);
+  CopyRunsBack(r->dof_runs, rd->qacc, d->qacc, 1);
+  CopyRunsBack(r->dof_runs, rd->qacc_warmstart, d->qacc_warmstart, 1);
   std::copy(rd->act, rd->act + full->na, d->act);
   // Where mj_step leaves them: at the step's start.
-  for (auto [f, i] : r->body) {
-    CopyRow(rd->xpos, d->xpos, i, f, 3), CopyRow(rd->xquat, d->xquat, i, f, 4), CopyRow(rd->xmat, d->xmat, i, f, 9);
-    CopyRow(rd->xipos, d->xipos, i, f, 3), CopyRow(rd->ximat, d->ximat, i, f, 9);
-  }
-  for (auto [f, i] : r->geom) CopyRow(rd->geom_xpos, d->geom_xpos, i, f, 3), CopyRow(rd->geom_xmat, d->geom_xmat, i, f, 9);
-  for (auto [f, i] : r->site) CopyRow(rd->site_xpos, d->site_xpos, i, f, 3), CopyRow(rd->site_xmat, d->site_xmat, i, f, 9);
-  for (auto [f, i] : r->cam) CopyRow(rd->cam_xpos, d->cam_xpos, i, f, 3), CopyRow(rd->cam_xmat, d->cam_xmat, i, f, 9);
-  for (auto [f, i] : r->light) CopyRow(rd->light_xpos, d->light_xpos, i, f, 3), CopyRow(rd->light_xdir, d->light_xdir, i, f, 3);
+  CopyRunsBack(r->body_runs, rd->xpos, d->xpos, 3), CopyRunsBack(r->body_runs, rd->xquat, d->xquat, 4);
+  CopyRunsBack(r->body_runs, rd->xmat, d->xmat, 9), CopyRunsBack(r->body_runs, rd->xipos, d->xipos, 3);
+  CopyRunsBack(r->body_runs, rd->ximat, d->ximat, 9);
+  CopyRunsBack(r->geom_runs, rd->geom_xpos, d->geom_xpos, 3), CopyRunsBack(r->geom_runs, rd->geom_xmat, d->geom_xmat, 9);
+  CopyRunsBack(r->site_runs, rd->site_xpos, d->site_xpos, 3), CopyRunsBack(r->site_runs, rd->site_xmat, d->site_xmat, 9);
+  CopyRunsBack(r->cam_runs, rd->cam_xpos, d->cam_xpos, 3), CopyRunsBack(r->cam_runs, rd->cam_xmat, d->cam_xmat, 9);
+  CopyRunsBack(r->light_runs, rd->light_xpos, d->light_xpos, 3), CopyRunsBack(r->light_runs, rd->light_xdir, d->light_xdir, 3);
   for (int w = 0; w < mjNWARNING; ++w) {
     if (!rd->warning[w].number) continue;
     d->warning[w].number += rd->warning[w].number;
@@ -462,6 +549,81 @@ bool ReducedStepping::Step(const mjModel* full, mjData* d, const std::vector<int
     rd->warning[w].number = 0;
   }
   ++taken_;
+  return true;
+}
+
+namespace {
+
+template <class T>
+void AppendBytes(std::string* key, const T* p, int n) {
+  key->append(reinterpret_cast<const char*>(p), sizeof(T) * static_cast<std::size_t>(n));
+}
+
+// What an object's settling depends on besides where it stands: its inertia,
+// its joint's damping and armature, its geoms' shapes and contact parameters,
+// its height and orientation.
+std::string SettleKey(const mjModel* m, const mjData* d, int b) {
+  std::string key;
+  AppendBytes(&key, m->body_mass + b, 1), AppendBytes(&key, m->body_inertia + 3 * b, 3);
+  AppendBytes(&key, m->body_ipos + 3 * b, 3), AppendBytes(&key, m->body_iquat + 4 * b, 4);
+  const int j = m->body_jntadr[b], v = m->jnt_dofadr[j];
+  AppendBytes(&key, m->dof_damping + v, 6), AppendBytes(&key, m->dof_armature + v, 6);
+  for (int g = m->body_geomadr[b]; g < m->body_geomadr[b] + m->body_geomnum[b]; ++g) {
+    AppendBytes(&key, m->geom_type + g, 1), AppendBytes(&key, m->geom_dataid + g, 1);
+    AppendBytes(&key, m->geom_size + 3 * g, 3), AppendBytes(&key, m->geom_pos + 3 * g, 3);
+    AppendBytes(&key, m->geom_quat + 4 * g, 4), AppendBytes(&key, m->geom_friction + 3 * g, 3);
+    AppendBytes(&key, m->geom_solref + mjNREF * g, mjNREF), AppendBytes(&key, m->geom_solimp + mjNIMP * g, mjNIMP);
+    AppendBytes(&key, m->geom_solmix + g, 1), AppendBytes(&key, m->geom_margin + g, 1);
+    AppendBytes(&key, m->geom_gap + g, 1), AppendBytes(&key, m->geom_condim + g, 1);
+    AppendBytes(&key, m->geom_priority + g, 1), AppendBytes(&key, m->geom_contype + g, 1);
+    AppendBytes(&key, m->geom_conaffinity + g, 1);
+  }
+  AppendBytes(&key, d->qpos + m->jnt_qposadr[j] + 2, 5);
+  return key;
+}
+
+bool AtRest(const mjtNum* v, const ReducedStepping::RestRule& rule) {
+  return v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < rule.speed_m_s * rule.speed_m_s &&
+         v[3] * v[3] + v[4] * v[4] + v[5] * v[5] < rule.spin_rad_s * rule.spin_rad_s;
+}
+
+}  // namespace
+
+bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, const RestRule& rule, mjtNum qpos_out[7]) {
+  if (full->body_jntnum[body] != 1 || full->jnt_type[full->body_jntadr[body]] != mjJNT_FREE) return false;
+  const mjtNum* q = d->qpos + full->jnt_qposadr[full->body_jntadr[body]];
+  const std::string key = SettleKey(full, d, body);
+  auto it = settled_.find(key);
+  if (it == settled_.end()) {
+    Reduced* r = ModelFor(full, 1, 0);
+    if (!r || !Assign(full, r, {body})) return false;
+    mjModel* m = r->m;
+    m->opt = full->opt;
+    mjData* sd = mj_makeData(m);
+    if (!sd) return false;
+    sd->time = d->time;
+    for (auto [f, i] : r->qpos) sd->qpos[i] = d->qpos[f];
+    for (auto [f, i] : r->dof) sd->qvel[i] = d->qvel[f], sd->qfrc_applied[i] = d->qfrc_applied[f];
+    std::copy(d->ctrl, d->ctrl + full->nu, sd->ctrl);
+    std::copy(d->act, d->act + full->na, sd->act);
+    const int pj = m->body_jntadr[r->first_proxy_body], pq = m->jnt_qposadr[pj], pv = m->jnt_dofadr[pj];
+    for (int v = 0; v < 6; ++v) sd->qvel[pv + v] = 0.0;
+    double rested_s = 0.0;
+    for (double t = 0.0; t < rule.longest_s && rested_s < rule.time_s; t += m->opt.timestep) {
+      mj_step(m, sd);
+      rested_s = AtRest(sd->qvel + pv, rule) ? rested_s + m->opt.timestep : 0.0;
+    }
+    std::array<mjtNum, 7> change{};
+    for (int k = 0; k < 3; ++k) change[k] = sd->qpos[pq + k] - q[k];
+    for (int k = 3; k < 7; ++k) change[k] = sd->qpos[pq + k];
+    const bool rested = rested_s >= rule.time_s;
+    mj_deleteData(sd);
+    it = settled_.emplace(key, rested ? std::optional(change) : std::nullopt).first;
+  }
+  if (!it->second) return false;
+  const std::array<mjtNum, 7>& change = *it->second;
+  for (int k = 0; k < 3; ++k) qpos_out[k] = q[k] + change[k];
+  for (int k = 3; k < 7; ++k) qpos_out[k] = change[k];
   return true;
 }
 

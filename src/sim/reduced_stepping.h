@@ -19,7 +19,10 @@
 /// start). Not: contacts, constraint rows, sensors, actuator forces; call
 /// mj_forward on the full model for those.
 
+#include <array>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +55,21 @@ class ReducedStepping {
   /// out of its text): then step the full model.
   bool Step(const mjModel* full, mjData* d, const std::vector<int>& awake, const std::vector<int>& touchable);
 
+  /// When an object is at rest (ObjectSleep's rules, sleep_options.h).
+  struct RestRule {
+    double speed_m_s = 1e-3, spin_rad_s = 0.05, time_s = 0.2;
+    double longest_s = 1.0;  ///< not at rest by then: no settled pose
+  };
+  /// Steps object `body` alone from its pose in `d` with its velocity zero:
+  /// the cell without the other objects, the arm, its controls and time as
+  /// `d` holds them, in a scratch copy (nothing in `d` changes), until it
+  /// has rested by `rule` for rule.time_s; its pose then in `qpos_out`.
+  /// Objects of one kind standing at one height and orientation settle once
+  /// (their parameters, height and orientation the key: a plane is the same
+  /// everywhere). False when it does not come to rest in rule.longest_s or
+  /// no model can stand in for it.
+  bool Settle(const mjModel* full, const mjData* d, int body, const RestRule& rule, mjtNum qpos_out[7]);
+
   /// Reduced steps taken, and steps refused, since construction.
   long steps_taken() const { return taken_; }
   long steps_refused() const { return refused_; }
@@ -60,6 +78,12 @@ class ReducedStepping {
   struct Reduced;
   Reduced* ModelFor(const mjModel* full, int k, int touchable);  // the fewest fixed stand-ins that hold `touchable`
   bool Build(const mjModel* full, int k, int statics, Reduced* r);
+  std::string ReducedXml(int k, int statics) const;  // the scene's text with k proxies and `statics` fixed ones
+  // Reduced models of ended twins, by their text, for the next twin of the
+  // scene in this process (its mjData kept: making one costs ~1 ms).
+  static std::unique_ptr<Reduced> TakeKept(const std::string& xml);
+  static void Keep(std::unique_ptr<Reduced> r);
+  static std::map<std::string, std::vector<std::unique_ptr<Reduced>>>& KeptByText();
   bool Assign(const mjModel* full, Reduced* r, const std::vector<int>& awake);
   bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);
 
@@ -68,6 +92,8 @@ class ReducedStepping {
   std::string static_template_;    // the same without its joints
   std::vector<int> objects_;
   std::vector<std::unique_ptr<Reduced>> reduced_;  // by k and static size; compiled on first use
+  // Settle's: key -> (position change, orientation); none: did not rest
+  std::map<std::string, std::optional<std::array<mjtNum, 7>>> settled_;
   long taken_ = 0, refused_ = 0;
 };
 

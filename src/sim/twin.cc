@@ -102,7 +102,25 @@ void Twin::SetArmPose(const ArmPose& pose) {
   mj_forward(model_.get(), data_.get());
 }
 
+// Objects the scene stands still on a plane settle each alone and sleep from
+// the first step (SleepOptions::start_resting).
+void Twin::SettleStanding() {
+  const SleepOptions& options = sleep_->options();
+  if (!reduced_ || !options.enabled || !options.start_resting) return;
+  const ReducedStepping::RestRule rule{
+      .speed_m_s = options.rest_speed_m_s, .spin_rad_s = options.rest_spin_rad_s, .time_s = options.rest_time_s};
+  for (int b : sleep_->StandingStill(model_.get(), data_.get())) {
+    mjtNum q[7];
+    if (!reduced_->Settle(model_.get(), data_.get(), b, rule, q)) continue;
+    std::copy(q, q + 7, data_->qpos + model_->jnt_qposadr[model_->body_jntadr[b]]);
+    sleep_->SleepNow(model_.get(), data_.get(), b);
+  }
+  mj_kinematics(model_.get(), data_.get());
+}
+
 void Twin::Step(int n) {
+  if (!stepped_) SettleStanding();
+  stepped_ = true;
   for (int i = 0; i < n; ++i) {
     sleep_->BeforeStep(model_.get(), data_.get());
     const bool merge = i == 0 && n > 1 && n == IdleStride();  // still so after waking whoever came near

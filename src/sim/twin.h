@@ -111,6 +111,8 @@ class Twin {
   Twin(ModelPtr m, DataPtr d, std::string xml);
   static std::unique_ptr<Twin> Make(ModelPtr m, const std::string& what, std::string xml);
   void StepOnce(int base_steps);
+  void SettleStanding();
+  bool stepped_ = false;  // Step has run
   ModelPtr model_;
   DataPtr data_;
   int qadr_[7];       // theta1..4, gripper_pitch, finger_left, finger_right

@@ -59,6 +59,9 @@ struct TrialInputs {
   /// stand in (sim::SleepOptions::step_without_sleepers; off only to measure
   /// what it buys, or to compare).
   bool step_without_sleepers = true;
+  /// With sleep on: objects standing at rest on the table at the start sleep
+  /// at once (sim::SleepOptions::start_resting; off: they settle first).
+  bool start_resting = true;
   /// The controller's options (the colours it sorts, its timings).
   control::SortingOptions sorting;
   /// A layout given in memory (the pick map's), instead of config's scene or layout.

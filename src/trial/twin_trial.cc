@@ -126,7 +126,8 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   twin->SetSleep({.enabled = in.config.sleep,
                   .merge_idle_steps = in.merge_idle_steps,
                   .piles = in.sleep_piles,
-                  .step_without_sleepers = in.step_without_sleepers});
+                  .step_without_sleepers = in.step_without_sleepers,
+                  .start_resting = in.start_resting});
   twin->SetArmPose(sim::HomePose(in.arm.model));
   TwinBackend backend = MakeBackend(in, twin.get());
   backend.twin_servos->SetMountingOffsets(out.errors.joint_offset_deg);

@@ -64,8 +64,8 @@ void ExpectReplayed(const std::string& campaign, const std::string& profile, int
 
 TEST(ReadmeFigures, KeptCampaignTrialsReplayToTheirRecordedOutcome) {
   ExpectReplayed("paper_seed1", "paper", 0);                     // all twelve sorted
-  ExpectReplayed("paper_seed99", "paper", 3);                    // 10 of 12 placed, one skipped
-  ExpectReplayed("paper_seed1_paperbox", "paper", 2, "paper");   // the box: 9 of 12 placed, two skipped
+  ExpectReplayed("paper_seed99", "paper", 4);                    // 11 of 12 placed, one skipped
+  ExpectReplayed("paper_seed1_paperbox", "paper", 2, "paper");   // the box: 6 of 12 placed, four skipped
 }
 
 // The README's pick-map figures are the kept maps' own (bench/pickmap_*/,

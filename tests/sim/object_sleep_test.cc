@@ -55,6 +55,33 @@ TEST(ObjectSleep, OffKeepsEveryObjectInTheSolver) {
   EXPECT_GT(twin->data()->ncon, 12);  // every object on the table has its contacts
 }
 
+// Two objects side by side, each trembling in place (its tilt chattering
+// ±4 mrad a step, as cylinders leaning in a pile do: 2 rad/s, far above the
+// rest speeds): trembling for jitter_time_s is rest, and a trembler does not
+// keep its neighbour awake, so both sleep (before, each kept the other awake
+// for ever: a 36-object table's bins stayed awake for 100 s).
+TEST(ObjectSleep, TremblersSideBySideSleep) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}, {"blue", 2.4, 45.0}};  // bounding spheres 1.6 mm apart
+  const auto twin = LoadLayoutScene(layout, "two tremblers");
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  twin->Step(1);
+  ASSERT_EQ(twin->SleepingObjects(), 2);  // standing still on the table: asleep from the start
+  twin->SetSleep({});                     // wakes both
+  const mjModel* m = twin->model();
+  double slept_s = -1;
+  for (int k = 0; k < 1000 && slept_s < 0; ++k) {
+    for (const ObjectState& o : twin->Objects()) {
+      twin->data()->qvel[m->jnt_dofadr[m->body_jntadr[o.body_id]] + 3] = k % 2 ? 2.0 : -2.0;
+    }
+    twin->Step(1);
+    if (twin->SleepingObjects() == 2) slept_s = twin->time_s() - 0.002;
+  }
+  const SleepOptions rules;
+  EXPECT_GE(slept_s, rules.jitter_time_s);
+  EXPECT_LT(slept_s, rules.jitter_time_s + 0.05);
+}
+
 // The group rule (piles off): whole groups sleep and wake.
 TEST(ObjectSleep, ADroppedObjectWakesTheOneBelowAndComesToRestOnIt) {
   Layout layout;

@@ -43,11 +43,38 @@ struct Pair {
 
 std::unique_ptr<Twin> Paper12() { return Twin::LoadFile(ResolveScenePath("paper12")); }
 
+// The objects paper12 stands on the table settle each alone and sleep from
+// the first step (SleepOptions::start_resting): where they would have come to
+// rest together in the full model (within 1e-9 m and 1e-9 of their
+// orientations), and woken there they stay at rest.
+TEST(ReducedStepping, ObjectsStandingOnTheTableSleepFromTheStartWhereTheyWouldSettle) {
+  auto at_once = Paper12(), settled = Paper12();
+  settled->SetSleep({.start_resting = false});
+  for (Twin* t : {at_once.get(), settled.get()}) t->SetArmPose(HomePose(kinematics::PaperArm()));
+  at_once->Step(1);
+  EXPECT_EQ(at_once->SleepingObjects(), 12);
+  EXPECT_EQ(at_once->FullSteps(), 0);
+  at_once->Step(249);
+  settled->Step(250);  // settle together, rest 0.2 s, sleep
+  ASSERT_EQ(settled->SleepingObjects(), 12);
+  EXPECT_GE(settled->FullSteps(), 100);  // twelve awake: more than kMaxProxies, the full model
+  const mjModel* m = at_once->model();
+  double worst_m = 0, worst_quat = 0;
+  for (int b = 0; b < m->nbody; ++b) {
+    if (m->body_jntnum[b] != 1 || m->jnt_type[m->body_jntadr[b]] != mjJNT_FREE) continue;
+    const int q = m->jnt_qposadr[m->body_jntadr[b]];
+    for (int k = 0; k < 3; ++k) worst_m = std::max(worst_m, std::abs(at_once->data()->qpos[q + k] - settled->data()->qpos[q + k]));
+    for (int k = 3; k < 7; ++k) worst_quat = std::max(worst_quat, std::abs(at_once->data()->qpos[q + k] - settled->data()->qpos[q + k]));
+  }
+  EXPECT_LT(worst_m, 1e-9);
+  EXPECT_LT(worst_quat, 1e-9);
+}
+
 TEST(ReducedStepping, WhileEverythingSleepsTheArmMovesAsInTheFullModel) {
   Pair p(Paper12);
-  p.Step(250);  // settle, rest 0.2 s, sleep
+  p.Step(250);  // every object standing on the table: asleep from the first step
   ASSERT_EQ(p.reduced->SleepingObjects(), 12);
-  EXPECT_GE(p.reduced->FullSteps(), 100);  // twelve awake: more than kMaxProxies, the full model
+  EXPECT_EQ(p.reduced->FullSteps(), 0);
   p.ExpectSame(1e-12, "asleep");
   ArmPose swing = HomePose(kinematics::PaperArm());
   swing.q_rad += Eigen::Vector3d(0.6, -0.3, 0.4);

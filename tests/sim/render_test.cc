@@ -3,6 +3,7 @@
 // figure), no extras — on paper12, 20 seeded random layouts and "photos"
 // (tinted and wooden tables, warm/cool light from dim to bright, camera noise).
 #include <random>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -163,6 +164,41 @@ TEST(RenderedScenes, SegmentationGivesEachObjectItsBody) {
   }
   // The table is a body too; nothing is left unlabelled inside the view.
   EXPECT_EQ(cv::countNonZero(ids == -1), 0);
+}
+
+// A renderer takes the contexts its thread's last renderer of the same
+// assets left (a campaign's next trial): its frames, after that one's frames
+// and a segmentation, and on another layout with another light, are the
+// frames a renderer with contexts of its own (made on a fresh thread) gives,
+// pixel for pixel.
+TEST(RenderedScenes, AKeptRenderContextRendersAsAFreshOne) {
+  auto render = [](Twin* twin, bool segment_first) {
+    OffscreenRenderer r(twin->model(), 640, 480);
+    if (segment_first) r.RenderBodyIds(twin->model(), twin->data(), "overhead");
+    return std::make_pair(r.RenderBgr(twin->model(), twin->data(), "overhead"),
+                          r.RenderBodyIds(twin->model(), twin->data(), "overhead"));
+  };
+  auto paper12 = Twin::LoadFile(ResolveScenePath("paper12"));
+  paper12->SetArmPose(HomePose(kinematics::PaperArm()));
+  Layout layout;
+  layout.objects = {{"red", 3.0, 40.0}, {"blue", -6.0, 50.0}};
+  auto other = LoadLayoutScene(layout, "two objects");
+  other->SetArmPose(HomePose(kinematics::PaperArm()));
+  mjModel* m = other->mutable_model();
+  for (int i = 0; i < 3 * m->nlight; ++i) m->light_diffuse[i] *= 0.6f;
+  std::vector<std::pair<cv::Mat, cv::Mat>> kept, fresh;
+  kept.push_back(render(paper12.get(), true));
+  const long made = OffscreenRenderer::ContextsMade();
+  for (Twin* t : {other.get(), paper12.get()}) kept.push_back(render(t, true));
+  EXPECT_EQ(OffscreenRenderer::ContextsMade(), made);  // both took the kept one
+  for (Twin* t : {paper12.get(), other.get(), paper12.get()}) {
+    std::thread([&] { fresh.push_back(render(t, false)); }).join();  // a thread's first renderer
+  }
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    EXPECT_EQ(cv::norm(kept[i].first, fresh[i].first, cv::NORM_INF), 0.0) << "frame " << i;
+    EXPECT_EQ(cv::countNonZero(kept[i].second != fresh[i].second), 0) << "segmentation " << i;
+  }
+  EXPECT_GT(cv::norm(kept[0].first, kept[1].first, cv::NORM_INF), 0.0);  // the layouts differ
 }
 
 TEST(RenderedScenes, CameraFromTheMjcfIsTheShippedOverheadCamera) {

@@ -50,6 +50,7 @@ TEST(SleepPiles, TheKeptJudgementsAreTheGroupRuleSteppedFull) {
   TrialInputs in = Layout("paper12");
   in.sleep_piles = false;
   in.step_without_sleepers = false;
+  in.start_resting = false;
   ExpectJudgedAsKept(RunTrial(in), "paper12", 1e-4);
 }
 

@@ -68,6 +68,76 @@ struct OffscreenRenderer::Gl {
 const char* OffscreenRenderer::Backend() { return "osmesa"; }
 #endif
 
+namespace {
+
+// FNV-1a over what mjr_makeContext reads from a model (MuJoCo 2.2.2's
+// render_context.c): the visual options, the extent (shadow clip, fog,
+// infinite planes), the planes, meshes, height fields and textures, and the
+// size. 0 for a model with skins (not compared: never kept).
+class Signature {
+ public:
+  template <typename T>
+  void Add(const T* data, long count) {
+    if (count <= 0 || !data) return;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(data);
+    for (long i = 0; i < count * static_cast<long>(sizeof(T)); ++i) hash_ = (hash_ ^ bytes[i]) * 1099511628211ull;
+  }
+  template <typename T>
+  void Add(const T& value) { Add(&value, 1); }
+  std::uint64_t value() const { return hash_ == 0 ? 1 : hash_; }
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ull;
+};
+
+std::uint64_t AssetSignature(const mjModel* m, int width, int height) {
+  if (m->nskin > 0) return 0;
+  Signature s;
+  s.Add(width), s.Add(height), s.Add(m->vis), s.Add(m->stat.extent);
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_type[g] != mjGEOM_PLANE) continue;
+    s.Add(g), s.Add(m->geom_size + 3 * g, 3);
+    const int mat = m->geom_matid[g];
+    s.Add(mat);
+    if (mat >= 0) s.Add(m->mat_texrepeat + 2 * mat, 2);
+  }
+  s.Add(m->nmesh), s.Add(m->nmeshvert), s.Add(m->nmeshface), s.Add(m->nmeshtexvert), s.Add(m->nmeshgraph);
+  s.Add(m->mesh_vertadr, m->nmesh), s.Add(m->mesh_vertnum, m->nmesh), s.Add(m->mesh_texcoordadr, m->nmesh);
+  s.Add(m->mesh_faceadr, m->nmesh), s.Add(m->mesh_facenum, m->nmesh), s.Add(m->mesh_graphadr, m->nmesh);
+  s.Add(m->mesh_vert, 3L * m->nmeshvert), s.Add(m->mesh_normal, 3L * m->nmeshvert);
+  s.Add(m->mesh_texcoord, 2L * m->nmeshtexvert), s.Add(m->mesh_face, 3L * m->nmeshface), s.Add(m->mesh_graph, m->nmeshgraph);
+  s.Add(m->nhfield), s.Add(m->hfield_size, 4L * m->nhfield), s.Add(m->hfield_nrow, m->nhfield);
+  s.Add(m->hfield_ncol, m->nhfield), s.Add(m->hfield_adr, m->nhfield), s.Add(m->hfield_data, m->nhfielddata);
+  s.Add(m->ntex), s.Add(m->tex_type, m->ntex), s.Add(m->tex_height, m->ntex), s.Add(m->tex_width, m->ntex);
+  s.Add(m->tex_adr, m->ntex), s.Add(m->tex_rgb, m->ntexdata);
+  return s.value();
+}
+
+}  // namespace
+
+// The contexts of the last renderer this thread destroyed, and the assets
+// they were made for.
+struct OffscreenRenderer::Spare {
+  std::unique_ptr<Gl> gl;
+  mjrContext context{};
+  std::uint64_t assets = 0;
+  void Free() {
+    if (!gl) return;
+    gl->MakeCurrent();
+    mjr_freeContext(&context);
+    gl.reset();
+    assets = 0;
+  }
+  ~Spare() { Free(); }
+};
+
+std::atomic<long> OffscreenRenderer::made_{0};
+
+OffscreenRenderer::Spare& OffscreenRenderer::ThreadSpare() {
+  thread_local Spare spare;
+  return spare;
+}
+
 OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width_px, int height_px)
     : width_(width_px), height_(height_px) {
   if (width_px <= 0 || height_px <= 0) throw RenderError("render size must be positive");
@@ -76,13 +146,26 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width_px, int hei
                       std::to_string(model->vis.global.offheight) + ", smaller than " + std::to_string(width_px) +
                       "x" + std::to_string(height_px) + ": raise <visual><global offwidth offheight>");
   }
-  gl_ = std::make_unique<Gl>(width_px, height_px);
+  assets_ = AssetSignature(model, width_px, height_px);
   mjv_defaultScene(&scene_);
   mjr_defaultContext(&context_);
   mjv_defaultOption(&option_);
   mjv_defaultCamera(&camera_);
+  Spare& spare = ThreadSpare();
+  if (assets_ != 0 && spare.gl && spare.assets == assets_) {  // made for these assets: take it
+    gl_ = std::move(spare.gl);
+    context_ = spare.context;
+    spare.assets = 0;
+    gl_->MakeCurrent();
+    mjv_makeScene(model, &scene_, 2000);
+    mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+    rgb_.resize(static_cast<std::size_t>(width_px) * height_px * 3);
+    return;
+  }
+  gl_ = std::make_unique<Gl>(width_px, height_px);
   mjv_makeScene(model, &scene_, 2000);
   mjr_makeContext(model, &context_, mjFONTSCALE_100);
+  ++made_;
   mjr_setBuffer(mjFB_OFFSCREEN, &context_);
   if (context_.currentBuffer != mjFB_OFFSCREEN) {
     mjr_freeContext(&context_);
@@ -93,9 +176,17 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model, int width_px, int hei
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
-  gl_->MakeCurrent();
-  mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
+  if (assets_ == 0) {
+    gl_->MakeCurrent();
+    mjr_freeContext(&context_);
+    return;
+  }
+  Spare& spare = ThreadSpare();  // kept for the next renderer of these assets
+  spare.Free();
+  spare.gl = std::move(gl_);
+  spare.context = context_;
+  spare.assets = assets_;
 }
 
 void OffscreenRenderer::Render(const mjModel* model, const mjData* data, const std::string& camera, bool segment) {
