@@ -25,6 +25,12 @@ int FreeContactBit(const mjModel* m) {
 
 }  // namespace
 
+bool AtRest(const mjtNum* v, const SleepOptions& options) {
+  const double v2 = options.rest_speed_m_s * options.rest_speed_m_s;
+  const double w2 = options.rest_spin_rad_s * options.rest_spin_rad_s;
+  return v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v2 && v[3] * v[3] + v[4] * v[4] + v[5] * v[5] < w2;
+}
+
 ObjectSleep::ObjectSleep(mjModel* m, const SleepOptions& options) : options_(options) {
   std::vector<bool> is_object_body(m->nbody, false);
   for (int b = 1; b < m->nbody; ++b) {
@@ -213,7 +219,9 @@ std::vector<int> ObjectSleep::StandingStill(const mjModel* m, mjData* d) const {
   mj_kinematics(m, d);  // the poses the scene gave: positions only, nothing else touched
   for (const Object& o : objects_) {
     const mjtNum* v = d->qvel + o.dof;
-    const bool still = std::all_of(v, v + 6, [](mjtNum x) { return x == 0.0; });
+    const mjtNum* q = d->qpos + o.qpos;
+    const bool still = std::all_of(v, v + 6, [](mjtNum x) { return x == 0.0; }) &&
+                       std::all_of(q, q + 7, [](mjtNum x) { return std::isfinite(x); });
     if (!o.asleep && still && StandsOnAPlane(m, d, o) && !TouchesAnother(m, d, o)) out.push_back(o.body);
   }
   return out;
@@ -251,8 +259,6 @@ void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
 void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
   if (!options_.enabled) return;
   const double dt = m->opt.timestep * base_steps;
-  const double v2 = options_.rest_speed_m_s * options_.rest_speed_m_s;
-  const double w2 = options_.rest_spin_rad_s * options_.rest_spin_rad_s;
   for (Object& o : objects_) {
     const mjtNum* v = d->qvel + o.dof;
     if (o.asleep) {
@@ -260,7 +266,7 @@ void ObjectSleep::AfterStep(mjModel* m, mjData* d, int base_steps) {
       for (int k = 0; k < 6; ++k) d->qvel[o.dof + k] = 0.0;
       continue;
     }
-    const bool resting = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < v2 && v[3] * v[3] + v[4] * v[4] + v[5] * v[5] < w2;
+    const bool resting = AtRest(v, options_);
     o.rest_s = resting ? o.rest_s + dt : 0.0;
     o.jitter_s = sleeper_bit_ && NearAnchor(d, o) ? o.jitter_s + dt : 0.0;
     if (o.jitter_s == 0.0) std::copy(d->qpos + o.qpos, d->qpos + o.qpos + 7, o.anchor);

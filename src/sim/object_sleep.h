@@ -54,6 +54,10 @@ struct SleepOptions {
   bool start_resting = true;
 };
 
+/// A free joint's six velocities (linear, angular) below `options`' rest
+/// speeds: at rest for this step.
+bool AtRest(const mjtNum* qvel, const SleepOptions& options);
+
 /// The free bodies named obj* of a model, asleep or awake. Call BeforeStep
 /// and AfterStep around every mj_step.
 class ObjectSleep {

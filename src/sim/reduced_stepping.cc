@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -582,14 +583,10 @@ std::string SettleKey(const mjModel* m, const mjData* d, int b) {
   return key;
 }
 
-bool AtRest(const mjtNum* v, const ReducedStepping::RestRule& rule) {
-  return v[0] * v[0] + v[1] * v[1] + v[2] * v[2] < rule.speed_m_s * rule.speed_m_s &&
-         v[3] * v[3] + v[4] * v[4] + v[5] * v[5] < rule.spin_rad_s * rule.spin_rad_s;
-}
-
 }  // namespace
 
-bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, const RestRule& rule, mjtNum qpos_out[7]) {
+bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, const SleepOptions& rest,
+                             mjtNum qpos_out[7]) {
   if (full->body_jntnum[body] != 1 || full->jnt_type[full->body_jntadr[body]] != mjJNT_FREE) return false;
   const mjtNum* q = d->qpos + full->jnt_qposadr[full->body_jntadr[body]];
   const std::string key = SettleKey(full, d, body);
@@ -608,15 +605,18 @@ bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, con
     std::copy(d->act, d->act + full->na, sd->act);
     const int pj = m->body_jntadr[r->first_proxy_body], pq = m->jnt_qposadr[pj], pv = m->jnt_dofadr[pj];
     for (int v = 0; v < 6; ++v) sd->qvel[pv + v] = 0.0;
+    const double dt = m->opt.timestep;
+    const long most = dt > 0.0 ? std::lround(kLongestSettleS / dt) : 0;
     double rested_s = 0.0;
-    for (double t = 0.0; t < rule.longest_s && rested_s < rule.time_s; t += m->opt.timestep) {
+    for (long n = 0; n < most && !(rested_s >= rest.rest_time_s); ++n) {
       mj_step(m, sd);
-      rested_s = AtRest(sd->qvel + pv, rule) ? rested_s + m->opt.timestep : 0.0;
+      rested_s = AtRest(sd->qvel + pv, rest) ? rested_s + dt : 0.0;
     }
     std::array<mjtNum, 7> change{};
     for (int k = 0; k < 3; ++k) change[k] = sd->qpos[pq + k] - q[k];
     for (int k = 3; k < 7; ++k) change[k] = sd->qpos[pq + k];
-    const bool rested = rested_s >= rule.time_s;
+    const bool finite = std::all_of(change.begin(), change.end(), [](mjtNum x) { return std::isfinite(x); });
+    const bool rested = rested_s >= rest.rest_time_s && finite;
     mj_deleteData(sd);
     it = settled_.emplace(key, rested ? std::optional(change) : std::nullopt).first;
   }

@@ -28,6 +28,8 @@
 
 #include <mujoco/mujoco.h>
 
+#include "sim/object_sleep.h"
+
 namespace mearm::sim {
 
 class ReducedStepping {
@@ -55,20 +57,17 @@ class ReducedStepping {
   /// out of its text): then step the full model.
   bool Step(const mjModel* full, mjData* d, const std::vector<int>& awake, const std::vector<int>& touchable);
 
-  /// When an object is at rest (ObjectSleep's rules, sleep_options.h).
-  struct RestRule {
-    double speed_m_s = 1e-3, spin_rad_s = 0.05, time_s = 0.2;
-    double longest_s = 1.0;  ///< not at rest by then: no settled pose
-  };
   /// Steps object `body` alone from its pose in `d` with its velocity zero:
   /// the cell without the other objects, the arm, its controls and time as
   /// `d` holds them, in a scratch copy (nothing in `d` changes), until it
-  /// has rested by `rule` for rule.time_s; its pose then in `qpos_out`.
+  /// has been at rest by `rest`'s rules (AtRest) for rest.rest_time_s; its
+  /// pose then in `qpos_out`.
   /// Objects of one kind standing at one height and orientation settle once
   /// (their parameters, height and orientation the key: a plane is the same
-  /// everywhere). False when it does not come to rest in rule.longest_s or
-  /// no model can stand in for it.
-  bool Settle(const mjModel* full, const mjData* d, int body, const RestRule& rule, mjtNum qpos_out[7]);
+  /// everywhere). False when it does not come to rest within kLongestSettleS,
+  /// its pose is not finite, or no model can stand in for it.
+  static constexpr double kLongestSettleS = 1.0;
+  bool Settle(const mjModel* full, const mjData* d, int body, const SleepOptions& rest, mjtNum qpos_out[7]);
 
   /// Reduced steps taken, and steps refused, since construction.
   long steps_taken() const { return taken_; }

@@ -107,11 +107,9 @@ void Twin::SetArmPose(const ArmPose& pose) {
 void Twin::SettleStanding() {
   const SleepOptions& options = sleep_->options();
   if (!reduced_ || !options.enabled || !options.start_resting) return;
-  const ReducedStepping::RestRule rule{
-      .speed_m_s = options.rest_speed_m_s, .spin_rad_s = options.rest_spin_rad_s, .time_s = options.rest_time_s};
   for (int b : sleep_->StandingStill(model_.get(), data_.get())) {
     mjtNum q[7];
-    if (!reduced_->Settle(model_.get(), data_.get(), b, rule, q)) continue;
+    if (!reduced_->Settle(model_.get(), data_.get(), b, options, q)) continue;
     std::copy(q, q + 7, data_->qpos + model_->jnt_qposadr[model_->body_jntadr[b]]);
     sleep_->SleepNow(model_.get(), data_.get(), b);
   }

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <functional>
 #include <fstream>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -68,6 +69,41 @@ TEST(ReducedStepping, ObjectsStandingOnTheTableSleepFromTheStartWhereTheyWouldSe
   }
   EXPECT_LT(worst_m, 1e-9);
   EXPECT_LT(worst_quat, 1e-9);
+}
+
+// Only what stands still on the table alone starts asleep: not two objects
+// 0.5 mm apart, not one held 1 cm above the table (it falls), not one with
+// a velocity, not one whose pose is not finite.
+TEST(ReducedStepping, WhatDoesNotStandStillAloneOnTheTableStartsAwake) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}, {"green", 8.0, 45.0}, {"blue", 10.05, 45.0}, {"red", -8.0, 40.0},
+                    {"green", 0.0, 36.0}};
+  auto twin = LoadLayoutScene(layout, "edge cases");
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  auto adr = [&](Twin* t, const std::string& name, bool dof) {
+    const mjModel* m = t->model();
+    const int j = m->body_jntadr[mj_name2id(m, mjOBJ_BODY, name.c_str())];
+    return dof ? m->jnt_dofadr[j] : m->jnt_qposadr[j];
+  };
+  std::vector<std::string> names;
+  for (const ObjectState& o : twin->Objects()) names.push_back(o.name);
+  ASSERT_EQ(names.size(), 5u);
+  const std::string lifted = names[3], moving = names[4];
+  twin->data()->qpos[adr(twin.get(), lifted, false) + 2] += 0.01;  // held 1 cm above the table
+  twin->data()->qvel[adr(twin.get(), moving, true)] = 1e-6;         // moving, however slowly
+  twin->Step(1);
+  EXPECT_EQ(twin->SleepingObjects(), 1);  // the one standing alone
+  const double z_m = twin->data()->qpos[adr(twin.get(), lifted, false) + 2];
+  twin->Step(20);
+  EXPECT_LT(twin->data()->qpos[adr(twin.get(), lifted, false) + 2], z_m - 1e-4);  // awake: it falls
+
+  Layout two;
+  two.objects = {{"red", 0.0, 45.0}, {"blue", 8.0, 45.0}};
+  auto other = LoadLayoutScene(two, "a pose that is not one");
+  other->SetArmPose(HomePose(kinematics::PaperArm()));
+  other->data()->qpos[adr(other.get(), other->Objects()[1].name, false)] = std::numeric_limits<double>::quiet_NaN();
+  other->Step(1);  // MuJoCo resets the state after the bad pose; the settling saw it first
+  EXPECT_EQ(other->SleepingObjects(), 1);
 }
 
 TEST(ReducedStepping, WhileEverythingSleepsTheArmMovesAsInTheFullModel) {
