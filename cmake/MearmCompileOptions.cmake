@@ -11,6 +11,21 @@ if(MEARM_SANITIZE)
   target_link_options(mearm_warnings INTERFACE ${_mearm_san})
 endif()
 
+# mearm_glue_unoptimised(TARGET...): under the sanitizers, the command-line
+# glue and the test programs are compiled at -O0. Their run time is parsing
+# options and comparing files, while their compile time is most of the
+# sanitizer build (CLI11, nlohmann::json, GoogleTest instantiated in every
+# file; UBSan's checks on every inline function): -O0 halves it. The
+# libraries doing the work (kinematics, sim, vision, trial...) stay at the
+# build type's -O1, instrumented alike.
+function(mearm_glue_unoptimised)
+  if(MEARM_SANITIZE)
+    foreach(target IN LISTS ARGN)
+      target_compile_options(${target} PRIVATE -O0)
+    endforeach()
+  endif()
+endfunction()
+
 # MEARM_FUZZ: the libraries the fuzz targets reach are instrumented for
 # libFuzzer's coverage (and checked by ASan + UBSan) too.
 if(MEARM_FUZZ)

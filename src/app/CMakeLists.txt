@@ -31,6 +31,7 @@ endif()
 add_executable(mearm main.cc)
 target_link_libraries(mearm PRIVATE mearm::cli mearm::warnings)
 set_target_properties(mearm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+mearm_glue_unoptimised(mearm_cli mearm)
 
 # The window viewer: GLFW + the system's OpenGL, no OSMesa (see view_main.cc).
 find_package(glfw3 3.3 QUIET)
@@ -40,6 +41,7 @@ if(glfw3_FOUND AND OpenGL_FOUND)
   target_link_libraries(mearm-view PRIVATE mearm::sim CLI11::CLI11 glfw OpenGL::GL mearm::media mearm::io opencv_imgproc
                         mearm::warnings)
   set_target_properties(mearm-view PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  mearm_glue_unoptimised(mearm-view)
 endif()
 
 # The control panel: GLFW + Dear ImGui (Debian's libimgui-dev, its GLFW and
@@ -54,5 +56,6 @@ if(glfw3_FOUND AND OpenGL_FOUND AND IMGUI_FOUND)
   target_link_libraries(mearm-panel PRIVATE mearm::panel mearm::mujoco PkgConfig::IMGUI glfw OpenGL::GL CLI11::CLI11
                         nlohmann_json::nlohmann_json opencv_core opencv_imgproc mearm::media mearm::warnings)
   set_target_properties(mearm-panel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+  mearm_glue_unoptimised(mearm-panel)
   add_dependencies(mearm-panel mearm)  # the trial it starts
 endif()

@@ -130,7 +130,7 @@ TEST(Faults, ARandomSweepKilledMidPointAndResumedEqualsAnUninterruptedOne) {
   const std::string whole = Tmp("sweep_whole"), killed = Tmp("sweep_killed");
   const std::string sweep_of = "sweep --random 3 --param servos.profiles.paper.shoulder.deadband_deg=0.5:3 "
                                "--param camera.tilt_deg=-2:2 --trials 2 --jobs 2 --seed ";
-  const std::string sweep = sweep_of + "4";
+  const std::string sweep = sweep_of + "10";
   const CommandResult first = RunCommand(kMearm + " " + sweep + " --out " + whole);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   const pid_t pid = StartMearm(sweep + " --out " + killed);
@@ -140,7 +140,7 @@ TEST(Faults, ARandomSweepKilledMidPointAndResumedEqualsAnUninterruptedOne) {
   KillAndReap(pid, SIGKILL);
   EXPECT_TRUE(WaitFor([&] { return ProcessesWritingTo(killed) == 0; }, 5)) << "a worker outlived its sweep";
   EXPECT_FALSE(fs::exists(killed + "/points.csv"));
-  ExpectOneLineError(RunCommand(kMearm + " " + sweep_of + "5 --resume --out " + killed), 2, "--resume with other parameters");
+  ExpectOneLineError(RunCommand(kMearm + " " + sweep_of + "11 --resume --out " + killed), 2, "--resume with other parameters");
   const CommandResult resumed = RunCommand(kMearm + " " + sweep + " --resume --out " + killed);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   for (const char* f : {"sweep.json", "points.csv"}) EXPECT_EQ(ReadFile(killed + "/" + f), ReadFile(whole + "/" + f)) << f;

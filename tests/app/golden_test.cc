@@ -79,10 +79,10 @@ TEST(Golden, SortPaper12ThroughTheFirmware) {
   EXPECT_NEAR(t["sim_s"].get<double>(), 157.0, 0.5);  // the README's figure, on the MCU's clock
 }
 
-// The seed-3 campaign of golden/montecarlo_seed3 in one piece is held by
+// The seed-5 campaign of golden/montecarlo_seed5 in one piece is held by
 // MpiCampaign (`mpirun -n 3`) and Slices (three slices merged, one of them
 // with --jobs 2); here its first two trials with the firmware in the loop,
-// golden/montecarlo_hil_seed3 (`--backend hil --jobs 2`, Release): trial 1
+// golden/montecarlo_hil_seed5 (`--backend hil --jobs 2`, Release): trial 1
 // alone, in a slice, has the same files under AddressSanitizer, and the
 // seed and error draw of the sim campaign's trial 1 (the same seeding).
 TEST(Golden, HilCampaignTrialsAreTheFirmwaresAndSeededAsOnSim) {
@@ -91,12 +91,12 @@ TEST(Golden, HilCampaignTrialsAreTheFirmwaresAndSeededAsOnSim) {
 #endif
   const std::string out = Fresh("montecarlo_hil");
   const CommandResult r =
-      RunCommand(kMearm + " montecarlo --backend hil --trials 2 --seed 3 --trials-range 1:2 --out " + out);
+      RunCommand(kMearm + " montecarlo --backend hil --trials 2 --seed 5 --trials-range 1:2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("1 trials (1..1 of 2), seed 3, profile paper, area admitted, backend hil, 1 job"),
+  EXPECT_NE(r.err.find("1 trials (1..1 of 2), seed 5, profile paper, area admitted, backend hil, 1 job"),
             std::string::npos)
       << r.err;
-  const std::string golden = kGolden + "/montecarlo_hil_seed3", sim = kGolden + "/montecarlo_seed3";
+  const std::string golden = kGolden + "/montecarlo_hil_seed5", sim = kGolden + "/montecarlo_seed5";
   const auto rows_of_trial_1 = [](const std::string& csv) {
     std::istringstream in(csv);
     std::string line, kept;
@@ -124,7 +124,7 @@ TEST(Golden, HilCampaignTrialsAreTheFirmwaresAndSeededAsOnSim) {
 
   // The same folder resumed on the other backend, the real arm, a firmware
   // without hil: one line each, before any trial.
-  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 2 --seed 3 --trials-range 1:2 --resume --out " + out);
+  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 2 --seed 5 --trials-range 1:2 --resume --out " + out);
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_EQ(other.err, "mearm: montecarlo: --resume with backend \"sim\", but " + out +
                            "/campaign.json began with \"hil\": give the same --backend\n");

@@ -1,6 +1,6 @@
 // Campaigns over MPI ranks, as a user starts them: Open MPI's mpirun, the
-// real mearm binary on every rank. The reference is the 6-trial seed-3
-// campaign of tests/support/golden/montecarlo_seed3, written by `--jobs 2`
+// real mearm binary on every rank. The reference is the 6-trial seed-5
+// campaign of tests/support/golden/montecarlo_seed5, written by `--jobs 2`
 // without MPI (Slices holds it for slices merged): the same bytes from 3 ranks, from 1, and from a job whose rank was killed and that
 // --resume finished.
 #include <filesystem>
@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
-const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/montecarlo_seed3";
-const std::string kCampaign = " montecarlo --trials 6 --seed 3";
+const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/montecarlo_seed5";
+const std::string kCampaign = " montecarlo --trials 6 --seed 5";
 
 #ifdef MEARM_TEST_MPIEXEC
 // As root in a container: the flags VERIFIED.md names. A process that joins
@@ -62,7 +62,7 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   const std::string three = Fresh("three"), one = Fresh("one");
   const CommandResult r3 = RunCommand(kMpirun + " -n 3 " + kMearm + kCampaign + " --out " + three);
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
-  EXPECT_NE(r3.err.find("6 trials, seed 3, profile paper, area admitted, 3 MPI ranks"), std::string::npos) << r3.err;
+  EXPECT_NE(r3.err.find("6 trials, seed 5, profile paper, area admitted, 3 MPI ranks"), std::string::npos) << r3.err;
   EXPECT_EQ(Lines(r3.out), 0) << r3.out;  // the other ranks print nothing
   ExpectTheReferenceCampaign(three);
   EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
@@ -113,7 +113,7 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
   MEARM_NEEDS_MPI();
   const std::string golden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/sweep_2x2";
   const std::string sweep = " sweep --param servos.profiles.paper.shoulder.deadband_deg=0.5,3 "
-                            "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 2";
+                            "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 5";
   for (const std::string& ranks : {std::string("3")}) {
     const std::string out = Fresh("sweep_" + ranks);
     const CommandResult r = RunCommand((ranks == "1" ? kMpirunOne : kMpirun) + " -n " + ranks + " " + kMearm + sweep +
@@ -127,7 +127,7 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
       }
     }
     if (ranks == "3") {
-      EXPECT_NE(r.err.find("point 4 of 4, 1 trial, seed 2, 3 MPI ranks"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("point 4 of 4, 1 trial, seed 5, 3 MPI ranks"), std::string::npos) << r.err;
     }
   }
 }

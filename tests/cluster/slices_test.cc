@@ -1,6 +1,6 @@
 // A campaign in slices (`montecarlo --trials-range`, a cluster's job array)
 // joined by `mearm merge`: the files of the campaign in one piece (the
-// 6-trial seed-3 reference of golden/montecarlo_seed3, `--jobs 2`), and
+// 6-trial seed-5 reference of golden/montecarlo_seed5, `--jobs 2`), and
 // the slices of no one campaign refused with the trial numbers.
 #include <filesystem>
 #include <fstream>
@@ -16,13 +16,13 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
-const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/montecarlo_seed3";
+const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/montecarlo_seed5";
 
 std::string Slice(const std::string& range, const std::string& extra = "") {
   std::string dir = ::testing::TempDir() + "/slice_" + range;
   dir[dir.rfind(':')] = '_';
   fs::remove_all(dir);
-  const CommandResult r = RunCommand(kMearm + " montecarlo --trials 6 --seed 3 --trials-range " + range + extra +
+  const CommandResult r = RunCommand(kMearm + " montecarlo --trials 6 --seed 5 --trials-range " + range + extra +
                                      " --out " + dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return dir;
@@ -70,10 +70,10 @@ TEST(Slices, ThreeMergedAreTheCampaignInOnePieceAndGapsOverlapsAndOthersAreRefus
   // A slice of another campaign (its seed), and one cut short.
   fs::copy(c, bad + "_seed", fs::copy_options::recursive);
   const std::string json = ReadFile(c + "/campaign.json");
-  std::ofstream(bad + "_seed/campaign.json") << json.substr(0, json.find("\"seed\": 3")) << "\"seed\": 4"
-                                             << json.substr(json.find("\"seed\": 3") + 9);
+  std::ofstream(bad + "_seed/campaign.json") << json.substr(0, json.find("\"seed\": 5")) << "\"seed\": 4"
+                                             << json.substr(json.find("\"seed\": 5") + 9);
   ExpectOneLine(Merge(a + " " + b + " " + bad + "_seed", bad),
-                "merge: " + bad + "_seed has seed 4, " + a + " has seed 3: slices of different campaigns");
+                "merge: " + bad + "_seed has seed 4, " + a + " has seed 5: slices of different campaigns");
   fs::remove_all(bad + "_seed");
   fs::copy(c, bad + "_short", fs::copy_options::recursive);
   const std::string trials = ReadFile(c + "/trials.csv");
@@ -83,7 +83,7 @@ TEST(Slices, ThreeMergedAreTheCampaignInOnePieceAndGapsOverlapsAndOthersAreRefus
   EXPECT_NE(short_slice.err.find(bad + "_short holds 1 of its 2 trials whole"), std::string::npos) << short_slice.err;
   fs::remove_all(bad + "_short");
   // Resuming a slice with another range is refused before a trial runs.
-  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 6 --seed 3 --trials-range 2:5 --resume --out " + b);
+  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 6 --seed 5 --trials-range 2:5 --resume --out " + b);
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_NE(other.err.find("--resume with --trials-range 2:5 of 6, but " + b + "/campaign.json began with 2:4 of 6"),
             std::string::npos)
