@@ -85,12 +85,16 @@ void ObjectSleep::TouchableSleepers(const mjModel* m, const mjData* d, std::vect
   out->clear();
   if (!sleeper_bit_) return;
   constexpr double kReachInAStepM = 0.004;
+  awake_.clear();
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    if (!objects_[i].asleep) awake_.push_back(static_cast<int>(i));
+  }
   for (const Object& sleeper : objects_) {
     if (!sleeper.asleep) continue;
     bool touchable = false;
-    for (const Object& awake : objects_) {
-      if (awake.asleep || touchable) continue;
-      for (int g : awake.geoms) {
+    for (int a : awake_) {
+      if (touchable) break;
+      for (int g : objects_[a].geoms) {
         for (int h : sleeper.geoms) {
           touchable = touchable || Near(m, d, sleeper, g, kReachInAStepM + m->geom_margin[g] + m->geom_margin[h]);
         }
@@ -240,17 +244,22 @@ void ObjectSleep::BeforeStep(mjModel* m, mjData* d) {
   // held up by it. Without piles a sleeper holds nothing up, so whatever
   // sleeps near any awake object wakes, and whatever sleeps near those (a
   // pile wakes whole).
+  const auto wakes_others = [&](const Object& o) { return !o.asleep && (o.moving || !sleeper_bit_); };
+  wakers_.clear();
+  for (std::size_t i = 0; i < objects_.size(); ++i) {
+    if (wakes_others(objects_[i])) wakers_.push_back(static_cast<int>(i));
+  }
   for (bool changed = true; changed;) {
     changed = false;
-    for (Object& o : objects_) {
+    for (std::size_t i = 0; i < objects_.size(); ++i) {
+      Object& o = objects_[i];
       if (!o.asleep) continue;
       bool wake = false;
       for (int g : movers_) wake = wake || Near(m, d, o, g, options_.wake_margin_m);
-      for (const Object& other : objects_) {
-        const bool wakes_it = !other.asleep && (other.moving || !sleeper_bit_);
-        wake = wake || (wakes_it && NearObject(m, d, o, other));
-      }
-      if (wake) Wake(m, d, &o), changed = true;
+      for (std::size_t w = 0; w < wakers_.size() && !wake; ++w) wake = NearObject(m, d, o, objects_[wakers_[w]]);
+      if (!wake) continue;
+      Wake(m, d, &o), changed = true;
+      if (wakes_others(o)) wakers_.push_back(static_cast<int>(i));
     }
     if (sleeper_bit_) break;  // a woken sleeper is at rest: it wakes nobody before it moves
   }

@@ -121,6 +121,8 @@ class ObjectSleep {
   int free_bit_ = 0;     // a contact bit no geom of the model uses
   int sleeper_bit_ = 0;  // with piles, free_bit_: awake objects touch sleepers by it; else 0
   std::vector<char> ready_;
+  std::vector<int> wakers_;          // BeforeStep's, kept between steps: no allocation per step
+  mutable std::vector<int> awake_;  // TouchableSleepers', likewise
 };
 
 }  // namespace mearm::sim

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -81,6 +82,33 @@ std::string WithoutJoints(std::string x) {
       const std::size_t end = x.find("/>", at);
       if (end == std::string::npos) return "";
       x.erase(at, end + 2 - at);
+    }
+  }
+  return x;
+}
+
+// Room for what a reduced model holds, `held` bodies besides the scene's
+// own: the scene's <size> is for all its objects, and MuJoCo 2.2.2 clears an
+// njmax x njmax matrix (efc_AR) in every mjData it makes, the compiler's own
+// included (35 MB, most of a compile, at 36 objects).
+int RoomForContacts(int held) { return 50 + 12 * held; }
+int RoomForRows(int held) { return 200 + 40 * held; }
+
+// `x` with every <size>'s nconmax and njmax no larger than these.
+std::string WithRoomFor(std::string x, int nconmax, int njmax) {
+  for (std::size_t at = x.find("<size"); at != std::string::npos; at = x.find("<size", at + 1)) {
+    const std::size_t end = x.find('>', at);
+    if (end == std::string::npos) break;
+    for (const auto& [name, most] : {std::pair<std::string, int>{"nconmax", nconmax}, {"njmax", njmax}}) {
+      const std::size_t a = x.find(" " + name + "=\"", at);
+      if (a == std::string::npos || a > end) continue;
+      const std::size_t v = a + name.size() + 3, v_end = x.find('"', v);
+      if (v_end == std::string::npos || v_end > end) continue;
+      const std::string value = x.substr(v, v_end - v);
+      char* parsed_end = nullptr;
+      const long n = std::strtol(value.c_str(), &parsed_end, 10);
+      if (value.empty() || *parsed_end != '\0' || n <= most) continue;
+      x.replace(v, v_end - v, std::to_string(most));
     }
   }
   return x;
@@ -268,7 +296,14 @@ ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vect
   for (std::size_t i = 0; i < spans.size(); ++i) {
     if (spans[i].end > worldbody_end || (i > 0 && spans[i].end > spans[i - 1].begin)) return;
   }
-  for (const Span& s : spans) xml.erase(s.begin, s.end - s.begin);
+  // Each with the white space before it: the text left is then the same
+  // whatever the number of objects taken out, and the models compiled from
+  // it serve every layout of the cell (KeptByText).
+  for (const Span& s : spans) {
+    std::size_t begin = s.begin;
+    while (begin > 0 && IsSpace(xml[begin - 1])) --begin;
+    xml.erase(begin, s.end - begin);
+  }
   if (xml.rfind("</worldbody>") == std::string::npos) return;
   stripped_xml_ = std::move(xml);
 }
@@ -330,7 +365,7 @@ std::string ReducedStepping::ReducedXml(int k, int statics) const {
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
   for (int i = 0; i < statics; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
-  return xml;
+  return WithRoomFor(std::move(xml), RoomForContacts(k + statics), RoomForRows(k + statics));
 }
 
 // Compiles r.xml (or copies the compiled text into a kept model), maps it
@@ -402,11 +437,11 @@ bool ReducedStepping::Build(const mjModel* full, int k, int statics, Reduced* bu
   for (int u = 0; u < full->nu; ++u) {
     if (!SameName(full, m, mjOBJ_ACTUATOR, u, u)) return false;
   }
-  // Room for what this model holds (the scene's is sized for all its
-  // objects, and mj_makeData clears an njmax x njmax matrix: ~1 ms at 500).
+  // Room for what this model holds (its text asked for it too, WithRoomFor,
+  // where the scene's text has a <size>).
   const int held = k + statics;
-  r.m->nconmax = std::min(full->nconmax, 50 + 12 * held);
-  r.m->njmax = std::min(full->njmax, 200 + 40 * held);
+  r.m->nconmax = std::min(full->nconmax, RoomForContacts(held));
+  r.m->njmax = std::min(full->njmax, RoomForRows(held));
   const bool fits = r.d && r.data_sizes == std::array<int, 3>{r.m->nconmax, r.m->njmax, r.m->nstack};
   if (r.d && !fits) mj_deleteData(r.d), r.d = nullptr;
   if (r.d) {
