@@ -14,15 +14,18 @@ namespace fs = std::filesystem;
 namespace {
 
 // A name the command wrote: one of its own, its journal (NAME.partial) or a
-// temporary (.NAME.tmp-PID[.ext]).
+// temporary of either (.NAME.tmp-PID[.ext], .NAME.partial.tmp-PID: what a
+// writer killed mid-write leaves).
 bool IsOwn(const std::string& name, const OutputDirRules& rules) {
   auto matches = [&name](const std::string& pattern) { return fnmatch(pattern.c_str(), name.c_str(), 0) == 0; };
   for (const std::string& own : rules.own_names) {
     const fs::path p(own);
-    std::string temp = ".", temp_keeping_extension = ".";
-    temp.append(own).append(".tmp-*");
-    temp_keeping_extension.append(p.stem().string()).append(".tmp-*").append(p.extension().string());
-    if (matches(own) || matches(own + ".partial") || matches(temp) || matches(temp_keeping_extension)) return true;
+    const std::string temp = "." + own + ".tmp-*", journal_temp = "." + own + ".partial.tmp-*";
+    const std::string temp_keeping_extension = "." + p.stem().string() + ".tmp-*" + p.extension().string();
+    if (matches(own) || matches(own + ".partial") || matches(temp) || matches(journal_temp) ||
+        matches(temp_keeping_extension)) {
+      return true;
+    }
   }
   return false;
 }

@@ -1,6 +1,7 @@
 #include "sim/reduced_stepping.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cerrno>
@@ -73,6 +74,42 @@ std::string ProxyElement(const std::string& object_xml, int i) {
     out.insert(end, suffix);
   }
   return out;
+}
+
+// `x` without its attribute `name`="…" where one begins at or after `from`
+// and before `to`.
+std::string WithoutAttribute(std::string x, const std::string& name, std::size_t from, std::size_t to) {
+  for (std::size_t at = x.find(" " + name + "=\"", from); at != std::string::npos && at < to;
+       at = x.find(" " + name + "=\"", at)) {
+    const std::size_t end = x.find('"', at + name.size() + 3);
+    if (end == std::string::npos) break;
+    x.erase(at, end + 1 - at);
+    to -= std::min(to, end + 1 - at);
+  }
+  return x;
+}
+
+// An object's element as a stand-in for any object of its kind: its names
+// made "mearm_object<k>", its materials dropped (a reduced model is never
+// drawn) and its body's placement dropped (a free body's comes from its qpos,
+// a fixed stand-in's from AssignStatic). Random layouts differ in the first
+// object's name, place and colour: the reduced models of one cell then serve
+// every layout of it.
+std::string AnyObjectOfItsKind(std::string x) {
+  const std::string key = "name=\"";
+  int k = 0;
+  for (std::size_t at = x.find(key); at != std::string::npos; at = x.find(key, at + 1)) {
+    if (at > 0 && !IsSpace(x[at - 1])) continue;
+    const std::size_t end = x.find('"', at + key.size());
+    if (end == std::string::npos) break;
+    x.replace(at + key.size(), end - at - key.size(), "mearm_object" + std::to_string(k++));
+  }
+  x = WithoutAttribute(std::move(x), "material", 0, std::string::npos);
+  for (const char* placement : {"pos", "quat", "axisangle", "xyaxes", "zaxis", "euler"}) {
+    const std::size_t open_tag_end = x.find('>');
+    x = WithoutAttribute(std::move(x), placement, 0, open_tag_end);
+  }
+  return x;
 }
 
 // The element without its <joint …/> and <freejoint …/> children.
@@ -179,10 +216,13 @@ void CopyGeomContact(const mjModel* from, int g, mjModel* to, int h) {
   to->geom_conaffinity[h] = from->geom_conaffinity[g];
 }
 
+std::atomic<long> models_compiled{0};  // ModelsCompiled()
+
 // Reduced models compiled before in this process: a campaign's trials of one
 // scene compile each once (about 15 ms; a copy takes 0.02 ms), copied into
 // `into` when given (a kept model of the same text). Bounded; the map lives
 // as long as the process.
+
 mjModel* CompileCached(const std::string& xml, mjModel* into = nullptr) {
   static std::mutex mutex;
   static auto* cache = new std::map<std::string, mjModel*>();
@@ -193,6 +233,7 @@ mjModel* CompileCached(const std::string& xml, mjModel* into = nullptr) {
     mjModel* m = nullptr;
     try {
       m = CompileMjcfText(xml, &error);
+      ++models_compiled;
     } catch (...) {
       m = nullptr;
     }
@@ -288,7 +329,7 @@ ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vect
   }
   const std::size_t worldbody_end = xml.rfind("</worldbody>");
   if (spans.empty() || worldbody_end == std::string::npos) return;
-  proxy_template_ = xml.substr(spans.front().begin, spans.front().end - spans.front().begin);
+  proxy_template_ = AnyObjectOfItsKind(xml.substr(spans.front().begin, spans.front().end - spans.front().begin));
   static_template_ = WithoutJoints(proxy_template_);
   // Spans that overlap (a body element half inside a comment, say) mean the
   // text was not read as MuJoCo reads it: no reduced stepping.
@@ -307,6 +348,8 @@ ReducedStepping::ReducedStepping(std::string xml, const mjModel* full, std::vect
   if (xml.rfind("</worldbody>") == std::string::npos) return;
   stripped_xml_ = std::move(xml);
 }
+
+long ReducedStepping::ModelsCompiled() { return models_compiled.load(); }
 
 ReducedStepping::~ReducedStepping() {
   for (std::unique_ptr<Reduced>& r : reduced_) {

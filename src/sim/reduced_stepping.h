@@ -72,6 +72,10 @@ class ReducedStepping {
   /// Reduced steps taken, and steps refused, since construction.
   long steps_taken() const { return taken_; }
   long steps_refused() const { return refused_; }
+  /// Reduced models compiled from text in this process, by every twin: the
+  /// text is the cell's whatever the layout (its objects are cut out, its
+  /// <size> is for the model's own bodies), so twins of one cell share them.
+  static long ModelsCompiled();
 
  private:
   struct Reduced;
@@ -87,7 +91,7 @@ class ReducedStepping {
   bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);
 
   std::string stripped_xml_;       // the objects cut out; "" when they cannot be
-  std::string proxy_template_;     // the first object's body element
+  std::string proxy_template_;     // the first object's body element, as any of its kind (AnyObjectOfItsKind)
   std::string static_template_;    // the same without its joints
   std::vector<int> objects_;
   std::vector<std::unique_ptr<Reduced>> reduced_;  // by k and static size; compiled on first use

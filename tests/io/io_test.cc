@@ -159,7 +159,10 @@ TEST(OutputDir, NewEmptyOrOwnFoldersAreTakenOthersRefused) {
   const OutputDirRules rules{.option = "sort: --out", .own_names = {"routes.csv", "*.mp4"}};
   EXPECT_NO_THROW(CheckOutputDir(dir + "/new/deeper", rules));
   EXPECT_NO_THROW(CheckOutputDir(dir, rules));
-  for (const char* own : {"routes.csv", "routes.csv.partial", ".routes.csv.tmp-12", "trial.mp4", ".trial.tmp-3.mp4"}) {
+  // A campaign killed while its journal was rewritten leaves
+  // .routes.csv.partial.tmp-PID: --resume takes the folder (Faults.*).
+  for (const char* own : {"routes.csv", "routes.csv.partial", ".routes.csv.tmp-12", ".routes.csv.partial.tmp-7",
+                          "trial.mp4", ".trial.tmp-3.mp4"}) {
     std::ofstream(dir + "/" + own) << "x";
   }
   EXPECT_NO_THROW(CheckOutputDir(dir, rules));

@@ -12,6 +12,7 @@
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "sim/twin.h"
+#include "sim/workspace.h"
 
 namespace mearm::sim {
 namespace {
@@ -125,6 +126,29 @@ TEST(ReducedStepping, WhileEverythingSleepsTheArmMovesAsInTheFullModel) {
   EXPECT_EQ(p.reduced->ReducedSteps() - before, 1500);  // every step without the sleepers
   EXPECT_EQ(p.full->ReducedSteps(), 0);
   EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
+// Twins of one cell share their reduced models whatever their layouts: the
+// models compiled for a random layout of 6 serve another random layout, of
+// 36 (another object first, other places, more of them).
+TEST(ReducedStepping, LayoutsOfOneCellShareTheirReducedModels) {
+  const auto run = [](const Layout& layout) {
+    auto twin = LoadLayoutScene(layout, "shared models");
+    twin->SetArmPose(HomePose(kinematics::PaperArm()));
+    twin->Step(50);
+    EXPECT_EQ(twin->SleepingObjects(), static_cast<int>(layout.objects.size()));
+    EXPECT_GT(twin->ReducedSteps(), 0);
+    EXPECT_EQ(twin->FullSteps(), 0);
+  };
+  const Layout few = RandomLayout(21, kinematics::PaperArm(), {.per_color = 2});
+  const Layout many = RandomLayout(22, kinematics::PaperArm(), {.per_color = 12});
+  ASSERT_NE(few.objects.front().color + std::to_string(few.objects.front().x_cm),
+            many.objects.front().color + std::to_string(many.objects.front().x_cm));
+  run(few);
+  const long compiled = ReducedStepping::ModelsCompiled();
+  EXPECT_GT(compiled, 0);
+  run(many);
+  EXPECT_EQ(ReducedStepping::ModelsCompiled(), compiled);
 }
 
 // Three objects awake, one of them dropped
