@@ -221,8 +221,8 @@ std::atomic<long> models_compiled{0};  // ModelsCompiled()
 // Reduced models compiled before in this process: a campaign's trials of one
 // scene compile each once (about 15 ms; a copy takes 0.02 ms), copied into
 // `into` when given (a kept model of the same text). Bounded; the map lives
-// as long as the process.
-
+// as long as the process. Every compile counts in ModelsCompiled(), one that
+// fails too.
 mjModel* CompileCached(const std::string& xml, mjModel* into = nullptr) {
   static std::mutex mutex;
   static auto* cache = new std::map<std::string, mjModel*>();
