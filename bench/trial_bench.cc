@@ -41,19 +41,25 @@ struct CountingObserver : trial::TrialObserver {
   void OnRoute(const trial::RouteRecord&) override { ++routes; }
 };
 
+// A trial as a campaign's worker runs one: after a trial in the process
+// (untimed), which made what a process makes once — the GL context and
+// llvmpipe's shaders, the reduced models, the loaded libraries (~0.2 s).
+// BM_Trial_Paper12_Cold, the first trial of its process, times them too.
 void RunTrialPaper12(benchmark::State& state, const trial::TrialInputs& inputs, trial::TrialObserver* observer,
-                     bool merge_idle_steps = true) {
+                     bool merge_idle_steps = true, bool warm = true) {
+  trial::TrialInputs in = inputs;
+  in.merge_idle_steps = merge_idle_steps;
+  if (warm) trial::RunTrial(in, nullptr);
   trial::TrialResult r;
-  for (auto _ : state) {
-    trial::TrialInputs in = inputs;
-    in.merge_idle_steps = merge_idle_steps;
-    r = trial::RunTrial(in, observer);
-  }
+  for (auto _ : state) r = trial::RunTrial(in, observer);
   state.counters["placed"] = r.twin.placed;
   state.counters["sim_s"] = r.sim_s;
 }
 
 void BM_Trial_Paper12(benchmark::State& state) { RunTrialPaper12(state, Paper12Inputs(true), nullptr); }
+void BM_Trial_Paper12_Cold(benchmark::State& state) {
+  RunTrialPaper12(state, Paper12Inputs(true), nullptr, true, false);
+}
 // Before issue 16's cheaper trial: whole groups asleep, every step the full
 // model's (sleepers' degrees of freedom carried through every step).
 void BM_Trial_Paper12_FullModel(benchmark::State& state) {
@@ -74,6 +80,7 @@ void BM_Trial_Paper12_Observed(benchmark::State& state) {
   state.counters["iterations_seen"] = static_cast<double>(observer.iterations);
   state.counters["steps_seen"] = static_cast<double>(observer.steps);
 }
+BENCHMARK(BM_Trial_Paper12_Cold)->Unit(benchmark::kSecond)->Iterations(1);  // first: the process's first trial
 BENCHMARK(BM_Trial_Paper12)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Trial_Paper12_FullModel)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_Trial_Paper12_Observed)->Unit(benchmark::kSecond)->Iterations(1);

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <unistd.h>
@@ -62,10 +63,15 @@ Span BodyElement(const std::string& x, const std::string& name) {
   return {};
 }
 
-// The object's element as proxy `i`: every name in it made the proxy's own.
+// The object's element as proxy `i`: every name in it made the proxy's own,
+// and placed where it touches nothing, 2 + i m above the base: the
+// compiler's test step then makes no contacts (the text asks for little
+// room, SizedFor). A free proxy's place comes from its qpos, a fixed one's
+// from AssignStatic.
 std::string ProxyElement(const std::string& object_xml, int i) {
   const std::string suffix = "_mearm_proxy" + std::to_string(i);
   std::string out = object_xml;
+  if (out.compare(0, 5, "<body") == 0) out.insert(5, " pos=\"0 0 " + std::to_string(2 + i) + "\"");
   const std::string key = "name=\"";
   for (std::size_t at = out.find(key); at != std::string::npos; at = out.find(key, at + 1)) {
     if (at > 0 && !IsSpace(out[at - 1])) continue;
@@ -125,14 +131,26 @@ std::string WithoutJoints(std::string x) {
 }
 
 // Room for what a reduced model holds, `held` bodies besides the scene's
-// own: the scene's <size> is for all its objects, and MuJoCo 2.2.2 clears an
-// njmax x njmax matrix (efc_AR) in every mjData it makes, the compiler's own
-// included (35 MB, most of a compile, at 36 objects).
+// own: the scene's <size> is for all its objects.
 int RoomForContacts(int held) { return 50 + 12 * held; }
 int RoomForRows(int held) { return 200 + 40 * held; }
 
-// `x` with every <size>'s nconmax and njmax no larger than these.
+// The room a reduced model's text asks for. MuJoCo 2.2.2's compiler makes
+// an mjData of the text's sizes and clears it (its njmax x njmax efc_AR:
+// 6.8 MB at 920 rows, most of a compile), so the text asks for little and
+// the compiled model is given its room after (SizedFor). nconmax, njmax
+// and nstack only size the mjData made from a model (GiveRoom).
+constexpr int kCompileContacts = 100, kCompileRows = 100;
+
+// `x` asking for at most this room: a <size> first in its <mujoco>, for
+// sizes no <size> sets, and every <size>'s nconmax and njmax no larger.
 std::string WithRoomFor(std::string x, int nconmax, int njmax) {
+  const std::size_t root = x.find("<mujoco");
+  const std::size_t root_end = root == std::string::npos ? root : x.find('>', root);
+  if (root_end != std::string::npos && x[root_end - 1] != '/' &&
+      (IsSpace(x[root + 7]) || x[root + 7] == '>')) {
+    x.insert(root_end + 1, "<size nconmax=\"" + std::to_string(nconmax) + "\" njmax=\"" + std::to_string(njmax) + "\"/>");
+  }
   for (std::size_t at = x.find("<size"); at != std::string::npos; at = x.find("<size", at + 1)) {
     const std::size_t end = x.find('>', at);
     if (end == std::string::npos) break;
@@ -149,6 +167,12 @@ std::string WithRoomFor(std::string x, int nconmax, int njmax) {
     }
   }
   return x;
+}
+
+// `m`, compiled from a text asking for little room, given the room for
+// `held` bodies besides the scene's own (never more than `full` has).
+void SizedFor(const mjModel* full, int held, mjModel* m) {
+  GiveRoom(m, std::min(full->nconmax, RoomForContacts(held)), std::min(full->njmax, RoomForRows(held)));
 }
 
 int JointQposSize(int type) { return type == mjJNT_FREE ? 7 : type == mjJNT_BALL ? 4 : 1; }
@@ -408,7 +432,7 @@ std::string ReducedStepping::ReducedXml(int k, int statics) const {
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
   for (int i = 0; i < statics; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
-  return WithRoomFor(std::move(xml), RoomForContacts(k + statics), RoomForRows(k + statics));
+  return WithRoomFor(std::move(xml), kCompileContacts, kCompileRows);  // given its room after (SizedFor)
 }
 
 // Compiles r.xml (or copies the compiled text into a kept model), maps it
@@ -480,11 +504,8 @@ bool ReducedStepping::Build(const mjModel* full, int k, int statics, Reduced* bu
   for (int u = 0; u < full->nu; ++u) {
     if (!SameName(full, m, mjOBJ_ACTUATOR, u, u)) return false;
   }
-  // Room for what this model holds (its text asked for it too, WithRoomFor,
-  // where the scene's text has a <size>).
-  const int held = k + statics;
-  r.m->nconmax = std::min(full->nconmax, RoomForContacts(held));
-  r.m->njmax = std::min(full->njmax, RoomForRows(held));
+  // Room for what this model holds (its text asked for little).
+  SizedFor(full, k + statics, r.m);
   const bool fits = r.d && r.data_sizes == std::array<int, 3>{r.m->nconmax, r.m->njmax, r.m->nstack};
   if (r.d && !fits) mj_deleteData(r.d), r.d = nullptr;
   if (r.d) {
@@ -703,6 +724,17 @@ bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, con
   for (int k = 0; k < 3; ++k) qpos_out[k] = q[k] + change[k];
   for (int k = 3; k < 7; ++k) qpos_out[k] = change[k];
   return true;
+}
+
+void GiveRoom(mjModel* m, int nconmax, int njmax) {
+  m->nconmax = nconmax;
+  m->njmax = njmax;
+  // mjCModel::Compile's heuristic for a <size> that sets no nstack.
+  const long rows = static_cast<long>(njmax) + m->neq + m->nv;
+  const long counts = static_cast<long>(m->nq) + m->nv + m->nu + m->na + m->nbody + m->njnt + m->ngeom + m->nsite +
+                      m->neq + m->ntendon + m->nwrap;
+  const long stack = std::min<long>(std::max(1000L, 5 * rows * rows + 20 * counts), std::numeric_limits<int>::max());
+  m->nstack = std::max(m->nstack, static_cast<int>(stack));
 }
 
 }  // namespace mearm::sim

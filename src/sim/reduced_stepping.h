@@ -103,6 +103,14 @@ class ReducedStepping {
 /// `xml` with every relative file="…" made absolute against `dir`.
 std::string AbsoluteFilePaths(const std::string& xml, const std::string& dir);
 
+/// Gives `m` room for `nconmax` contacts and `njmax` constraint rows, and the
+/// stack MuJoCo 2.2.2's compiler gives those sizes (or the one it has, if
+/// larger): the model its text compiles to with them in its <size>. They
+/// only size the mjData made from it, so a text can be compiled asking for
+/// little (the compiler makes and clears an mjData of its sizes: 6.8 MB at
+/// 920 rows) when its compiler's test step makes few contacts.
+void GiveRoom(mjModel* m, int nconmax, int njmax);
+
 /// Compiles MJCF text whose file paths are absolute (written to a temporary
 /// folder, removed after); nullptr with MuJoCo's message in `error` when it
 /// cannot, or a model with its warning there. Throws io::WriteError when the

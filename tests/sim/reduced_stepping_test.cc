@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "kinematics/arm_model.h"
+#include "sim/reduced_stepping.h"
 #include "sim/scene.h"
 #include "sim/sim_backend.h"
 #include "sim/twin.h"
@@ -179,6 +180,37 @@ TEST(ReducedStepping, ProxiesStandInForTheAwakeObjects) {
   EXPECT_EQ(p.reduced->SleepingObjects(), 3);
   EXPECT_NEAR(p.reduced->Objects()[1].p_B_cm.z(), 0.5, 0.02);  // landed on the table
   EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
+// A model compiled from a text asking for little room and given its room
+// after (GiveRoom) is, byte for byte, the one its text compiles to with that
+// room in its <size>: the sizes only size the mjData made from it.
+TEST(ReducedStepping, AModelGivenItsRoomAfterCompilingIsTheOneCompiledWithIt) {
+  const Layout layout = RandomLayout(23, kinematics::PaperArm(), {.per_color = 2});
+  const std::string xml = SceneXml(layout);
+  const std::size_t size_at = xml.find("<size ");
+  ASSERT_NE(size_at, std::string::npos);
+  std::string small = xml;
+  small.replace(size_at, xml.find("/>", size_at) + 2 - size_at, "<size nconmax=\"60\" njmax=\"300\"/>");
+  std::string error;
+  mjModel* with_room = CompileMjcfText(xml, &error);
+  ASSERT_NE(with_room, nullptr) << error;
+  EXPECT_EQ(error, "");
+  mjModel* given_room = CompileMjcfText(small, &error);
+  ASSERT_NE(given_room, nullptr) << error;
+  EXPECT_EQ(error, "");
+  EXPECT_LT(given_room->njmax, with_room->njmax);
+  EXPECT_LT(given_room->nstack, with_room->nstack);
+  GiveRoom(given_room, with_room->nconmax, with_room->njmax);
+  EXPECT_EQ(given_room->nstack, with_room->nstack);
+  const auto bytes = [](const mjModel* m) {
+    std::vector<unsigned char> b(static_cast<std::size_t>(mj_sizeModel(m)));
+    mj_saveModel(m, nullptr, b.data(), static_cast<int>(b.size()));
+    return b;
+  };
+  EXPECT_TRUE(bytes(given_room) == bytes(with_room));
+  mj_deleteModel(with_room);
+  mj_deleteModel(given_room);
 }
 
 // With piles, a sleeper an awake object may touch is a fixed stand-in in
