@@ -137,7 +137,7 @@ int RoomForRows(int held) { return 200 + 40 * held; }
 
 // The room a reduced model's text asks for. MuJoCo 2.2.2's compiler makes
 // an mjData of the text's sizes and clears it (its njmax x njmax efc_AR:
-// 6.8 MB at 920 rows, most of a compile), so the text asks for little and
+// 10.8 MB at 1160 rows, most of a compile), so the text asks for little and
 // the compiled model is given its room after (SizedFor). nconmax, njmax
 // and nstack only size the mjData made from a model (GiveRoom).
 constexpr int kCompileContacts = 100, kCompileRows = 100;

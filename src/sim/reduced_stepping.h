@@ -37,7 +37,9 @@ class ReducedStepping {
   /// Stand-ins for awake objects (free bodies), and for sleepers an awake
   /// object may touch (bodies fixed where the sleeper sleeps, touched as it
   /// is: its contact parameters and its inverse weight for the solver).
-  static constexpr int kMaxProxies = 6;
+  /// Twelve: a pile a drop wakes in a bin (at 72 objects, six left those
+  /// steps to the full model, and the trial cost twice as much).
+  static constexpr int kMaxProxies = 12;
   static constexpr int kMaxStaticProxies = 12;
   /// Each k is compiled with as few fixed stand-ins as the touchable
   /// sleepers need, of these counts: a stand-in costs a body every step.
@@ -107,8 +109,8 @@ std::string AbsoluteFilePaths(const std::string& xml, const std::string& dir);
 /// stack MuJoCo 2.2.2's compiler gives those sizes (or the one it has, if
 /// larger): the model its text compiles to with them in its <size>. They
 /// only size the mjData made from it, so a text can be compiled asking for
-/// little (the compiler makes and clears an mjData of its sizes: 6.8 MB at
-/// 920 rows) when its compiler's test step makes few contacts.
+/// little (the compiler makes and clears an mjData of its sizes: 10.8 MB at
+/// 1160 rows) when its compiler's test step makes few contacts.
 void GiveRoom(mjModel* m, int nconmax, int njmax);
 
 /// Compiles MJCF text whose file paths are absolute (written to a temporary

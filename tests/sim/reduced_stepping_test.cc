@@ -52,7 +52,7 @@ std::unique_ptr<Twin> Paper12() { return Twin::LoadFile(ResolveScenePath("paper1
 // orientations), and woken there they stay at rest.
 TEST(ReducedStepping, ObjectsStandingOnTheTableSleepFromTheStartWhereTheyWouldSettle) {
   auto at_once = Paper12(), settled = Paper12();
-  settled->SetSleep({.start_resting = false});
+  settled->SetSleep({.step_without_sleepers = false, .start_resting = false});
   for (Twin* t : {at_once.get(), settled.get()}) t->SetArmPose(HomePose(kinematics::PaperArm()));
   at_once->Step(1);
   EXPECT_EQ(at_once->SleepingObjects(), 12);
@@ -60,7 +60,7 @@ TEST(ReducedStepping, ObjectsStandingOnTheTableSleepFromTheStartWhereTheyWouldSe
   at_once->Step(249);
   settled->Step(250);  // settle together, rest 0.2 s, sleep
   ASSERT_EQ(settled->SleepingObjects(), 12);
-  EXPECT_GE(settled->FullSteps(), 100);  // twelve awake: more than kMaxProxies, the full model
+  EXPECT_EQ(settled->FullSteps(), 250);  // the full model's
   const mjModel* m = at_once->model();
   double worst_m = 0, worst_quat = 0;
   for (int b = 0; b < m->nbody; ++b) {
@@ -179,6 +179,37 @@ TEST(ReducedStepping, ProxiesStandInForTheAwakeObjects) {
   p.ExpectSame(1e-7, "after the drop");
   EXPECT_EQ(p.reduced->SleepingObjects(), 3);
   EXPECT_NEAR(p.reduced->Objects()[1].p_B_cm.z(), 0.5, 0.02);  // landed on the table
+  EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
+// A bin's worth awake at once: twelve objects, each lifted 2 cm and
+// dropped together, fall and sleep in the reduced model (twelve stand-ins,
+// kMaxProxies) where the full model has them.
+TEST(ReducedStepping, TwelveAwakeAreTwelveStandIns) {
+  Layout layout;
+  for (int i = 0; i < 12; ++i) layout.objects.push_back({"red", -10.0 + 4.0 * (i % 6), 38.0 + 6.0 * (i / 6)});
+  Pair p([&] { return LoadLayoutScene(layout, "twelve awake"); });
+  p.Step(250);
+  ASSERT_EQ(p.reduced->SleepingObjects(), 12);
+  for (Twin* t : {p.reduced.get(), p.full.get()}) {
+    t->SetSleep({.step_without_sleepers = t == p.reduced.get()});  // wakes all twelve
+    mjData* d = t->data();
+    const mjModel* m = t->model();
+    for (int j = 0; j < m->njnt; ++j) {
+      if (m->jnt_type[j] == mjJNT_FREE) d->qpos[m->jnt_qposadr[j] + 2] += 0.02;
+    }
+    mj_forward(m, d);
+  }
+  const long full_before = p.reduced->FullSteps();
+  int most_awake = 0;
+  for (int k = 0; k < 1000; ++k) {
+    most_awake = std::max(most_awake, 12 - p.reduced->SleepingObjects());
+    p.Step(1);
+  }
+  EXPECT_EQ(most_awake, 12);
+  EXPECT_EQ(p.reduced->FullSteps(), full_before);  // every step with twelve awake a reduced one
+  p.ExpectSame(1e-7, "after the drop");
+  EXPECT_EQ(p.reduced->SleepingObjects(), 12);
   EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
 }
 
