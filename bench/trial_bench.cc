@@ -2,8 +2,9 @@
 // through trial::RunTrial, as users run it: in three like-for-like variants —
 // resting objects asleep with two idle steps taken as one (the default),
 // asleep with every step the base one, and MuJoCo's own stepping (every
-// object in the solver all the time) —, with the paper's error model, and
-// with an observer that receives every event (its cost); and the physics
+// object in the solver all the time) —, with the paper's error model, with
+// an observer that receives every event (its cost), and as the process's
+// first trial, its start-up included (_Cold); and the physics
 // alone, as real-time factors, with and without sleeping; the cell without
 // objects stepped through the trial's own commands (the yardstick of issue
 // 16's "twice as cheap"), and the cost per route over 4 to 72 objects.

@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <unistd.h>
 
 #include "io/atomic_file.h"
@@ -415,24 +416,29 @@ ReducedStepping::Reduced* ReducedStepping::ModelFor(const mjModel* full, int k, 
   while (kStaticSizes[size] < touchable) ++size;  // touchable <= kMaxStaticProxies
   std::unique_ptr<Reduced>& slot = reduced_[static_cast<std::size_t>(k) * std::size(kStaticSizes) + size];
   if (slot) return slot->ok ? slot.get() : nullptr;
-  const std::string xml = ReducedXml(k, kStaticSizes[size]);
-  slot = TakeKept(xml);
-  if (!slot) slot = std::make_unique<Reduced>();
-  slot->xml = xml;
-  try {
-    return Build(full, k, kStaticSizes[size], slot.get()) ? slot.get() : nullptr;
-  } catch (const std::exception&) {
-    slot->ok = false;  // a text this cannot read: the full model steps
-    return nullptr;
+  // Asking for little room first; a scene whose own bodies touch at their
+  // first pose fills it in the compiler's test step (a warning: no model),
+  // and is compiled with the full model's room.
+  for (const auto [nconmax, njmax] : {std::pair{kCompileContacts, kCompileRows}, std::pair{full->nconmax, full->njmax}}) {
+    const std::string xml = ReducedXml(k, kStaticSizes[size], nconmax, njmax);
+    slot = TakeKept(xml);
+    if (!slot) slot = std::make_unique<Reduced>();
+    slot->xml = xml;
+    try {
+      if (Build(full, k, kStaticSizes[size], slot.get())) return slot.get();
+    } catch (const std::exception&) {
+      slot->ok = false;  // a text this cannot read: the full model steps
+    }
   }
+  return nullptr;
 }
 
-std::string ReducedStepping::ReducedXml(int k, int statics) const {
+std::string ReducedStepping::ReducedXml(int k, int statics, int nconmax, int njmax) const {
   std::string xml = stripped_xml_, proxies;
   for (int i = 0; i < k; ++i) proxies += ProxyElement(proxy_template_, i) + "\n";
   for (int i = 0; i < statics; ++i) proxies += ProxyElement(static_template_, kMaxProxies + i) + "\n";
   xml.insert(xml.rfind("</worldbody>"), proxies);
-  return WithRoomFor(std::move(xml), kCompileContacts, kCompileRows);  // given its room after (SizedFor)
+  return WithRoomFor(std::move(xml), nconmax, njmax);  // its room after compiling: SizedFor
 }
 
 // Compiles r.xml (or copies the compiled text into a kept model), maps it
@@ -598,6 +604,41 @@ bool ReducedStepping::AssignStatic(const mjModel* full, const mjData* d, Reduced
   return true;
 }
 
+namespace {
+
+// Runs `step` on `rd` and says whether it filled rd's contact or constraint
+// room. MuJoCo prints a warning the first time an mjData counts it: counted
+// once before, a filled room is found without a message (and the counts
+// are left as the step made them).
+template <class F>
+bool FillsItsRoom(mjData* rd, const F& step) {
+  int* const counts[] = {&rd->warning[mjWARN_CONTACTFULL].number, &rd->warning[mjWARN_CNSTRFULL].number};
+  for (int* n : counts) ++*n;
+  step();
+  const bool filled = *counts[0] > 1 || *counts[1] > 1;
+  for (int* n : counts) --*n;
+  return filled;
+}
+
+}  // namespace
+
+// The full model's room for `r` and a new mjData of it; false (nothing
+// changed) when it has that room already or there is no memory for it.
+bool ReducedStepping::GrowToFullRoom(const mjModel* full, Reduced* r) {
+  mjModel* m = r->m;
+  if (m->nconmax >= full->nconmax && m->njmax >= full->njmax) return false;
+  GiveRoom(m, full->nconmax, full->njmax);
+  mjData* grown = mj_makeData(m);
+  if (!grown) {
+    m->nconmax = r->data_sizes[0], m->njmax = r->data_sizes[1], m->nstack = r->data_sizes[2];
+    return false;
+  }
+  mj_deleteData(r->d);
+  r->d = grown;
+  r->data_sizes = {m->nconmax, m->njmax, m->nstack};
+  return true;
+}
+
 bool ReducedStepping::Step(const mjModel* full, mjData* d, const std::vector<int>& awake,
                            const std::vector<int>& touchable) {
   const int k = static_cast<int>(awake.size());
@@ -617,16 +658,24 @@ bool ReducedStepping::Step(const mjModel* full, mjData* d, const std::vector<int
     CopyRow(full->cam_pos0, m->cam_pos0, f, i, 3), CopyRow(full->cam_mat0, m->cam_mat0, f, i, 9);
     m->cam_fovy[i] = full->cam_fovy[f];
   }
-  rd->time = d->time;
-  CopyRuns(r->qpos_runs, d->qpos, rd->qpos, 1);
-  CopyRuns(r->dof_runs, d->qvel, rd->qvel, 1);
-  CopyRuns(r->dof_runs, d->qacc_warmstart, rd->qacc_warmstart, 1);
-  CopyRuns(r->dof_runs, d->qfrc_applied, rd->qfrc_applied, 1);
-  CopyRuns(r->body_runs, d->xfrc_applied, rd->xfrc_applied, 6);
-  std::copy(d->ctrl, d->ctrl + full->nu, rd->ctrl);
-  std::copy(d->act, d->act + full->na, rd->act);
-
-  mj_step(m, rd);
+  const auto step = [&] {
+    rd->time = d->time;
+    CopyRuns(r->qpos_runs, d->qpos, rd->qpos, 1);
+    CopyRuns(r->dof_runs, d->qvel, rd->qvel, 1);
+    CopyRuns(r->dof_runs, d->qacc_warmstart, rd->qacc_warmstart, 1);
+    CopyRuns(r->dof_runs, d->qfrc_applied, rd->qfrc_applied, 1);
+    CopyRuns(r->body_runs, d->xfrc_applied, rd->xfrc_applied, 6);
+    std::copy(d->ctrl, d->ctrl + full->nu, rd->ctrl);
+    std::copy(d->act, d->act + full->na, rd->act);
+    mj_step(m, rd);
+  };
+  // Its room filled (a scene's own bodies in many contacts, a pile bigger
+  // than RoomFor's allowance): the step again with the full model's room,
+  // so no contact the full model keeps is dropped.
+  if (FillsItsRoom(rd, step) && GrowToFullRoom(full, r)) {
+    rd = r->d;
+    step();
+  }
 
   d->time = rd->time;
   CopyRunsBack(r->qpos_runs, rd->qpos, d->qpos, 1);
@@ -695,21 +744,29 @@ bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, con
     if (!r || !Assign(full, r, {body})) return false;
     mjModel* m = r->m;
     m->opt = full->opt;
-    mjData* sd = mj_makeData(m);
-    if (!sd) return false;
-    sd->time = d->time;
-    for (auto [f, i] : r->qpos) sd->qpos[i] = d->qpos[f];
-    for (auto [f, i] : r->dof) sd->qvel[i] = d->qvel[f], sd->qfrc_applied[i] = d->qfrc_applied[f];
-    std::copy(d->ctrl, d->ctrl + full->nu, sd->ctrl);
-    std::copy(d->act, d->act + full->na, sd->act);
     const int pj = m->body_jntadr[r->first_proxy_body], pq = m->jnt_qposadr[pj], pv = m->jnt_dofadr[pj];
-    for (int v = 0; v < 6; ++v) sd->qvel[pv + v] = 0.0;
     const double dt = m->opt.timestep;
     const long most = dt > 0.0 ? std::lround(kLongestSettleS / dt) : 0;
+    mjData* sd = nullptr;
     double rested_s = 0.0;
-    for (long n = 0; n < most && !(rested_s >= rest.rest_time_s); ++n) {
-      mj_step(m, sd);
-      rested_s = AtRest(sd->qvel + pv, rest) ? rested_s + dt : 0.0;
+    const auto settle = [&] {
+      sd->time = d->time;
+      for (auto [f, i] : r->qpos) sd->qpos[i] = d->qpos[f];
+      for (auto [f, i] : r->dof) sd->qvel[i] = d->qvel[f], sd->qfrc_applied[i] = d->qfrc_applied[f];
+      std::copy(d->ctrl, d->ctrl + full->nu, sd->ctrl);
+      std::copy(d->act, d->act + full->na, sd->act);
+      for (int v = 0; v < 6; ++v) sd->qvel[pv + v] = 0.0;
+      rested_s = 0.0;
+      for (long n = 0; n < most && !(rested_s >= rest.rest_time_s); ++n) {
+        mj_step(m, sd);
+        rested_s = AtRest(sd->qvel + pv, rest) ? rested_s + dt : 0.0;
+      }
+    };
+    if (!(sd = mj_makeData(m))) return false;
+    if (FillsItsRoom(sd, settle) && GrowToFullRoom(full, r)) {  // as Step does
+      mj_deleteData(sd);
+      if (!(sd = mj_makeData(m))) return false;
+      settle();
     }
     std::array<mjtNum, 7> change{};
     for (int k = 0; k < 3; ++k) change[k] = sd->qpos[pq + k] - q[k];
@@ -727,14 +784,20 @@ bool ReducedStepping::Settle(const mjModel* full, const mjData* d, int body, con
 }
 
 void GiveRoom(mjModel* m, int nconmax, int njmax) {
+  if (nconmax < 0 || njmax < 0) {
+    throw std::invalid_argument("GiveRoom: nconmax " + std::to_string(nconmax) + " and njmax " +
+                                std::to_string(njmax) + " must be 0 or more");
+  }
   m->nconmax = nconmax;
   m->njmax = njmax;
-  // mjCModel::Compile's heuristic for a <size> that sets no nstack.
-  const long rows = static_cast<long>(njmax) + m->neq + m->nv;
-  const long counts = static_cast<long>(m->nq) + m->nv + m->nu + m->na + m->nbody + m->njnt + m->ngeom + m->nsite +
-                      m->neq + m->ntendon + m->nwrap;
-  const long stack = std::min<long>(std::max(1000L, 5 * rows * rows + 20 * counts), std::numeric_limits<int>::max());
-  m->nstack = std::max(m->nstack, static_cast<int>(stack));
+  // mjCModel::Compile's heuristic for a <size> that sets no nstack (in
+  // doubles, exact here, where its int arithmetic would overflow).
+  const double rows = static_cast<double>(njmax) + m->neq + m->nv;
+  const double counts = static_cast<double>(m->nq) + m->nv + m->nu + m->na + m->nbody + m->njnt + m->ngeom +
+                        m->nsite + m->neq + m->ntendon + m->nwrap;
+  const double stack = std::max(1000.0, 5 * rows * rows + 20 * counts);
+  const int most = std::numeric_limits<int>::max();
+  m->nstack = std::max(m->nstack, stack >= most ? most : static_cast<int>(stack));
 }
 
 }  // namespace mearm::sim

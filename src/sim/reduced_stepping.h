@@ -76,19 +76,23 @@ class ReducedStepping {
   long steps_refused() const { return refused_; }
   /// Reduced models compiled from text in this process, by every twin: the
   /// text is the cell's whatever the layout (its objects are cut out, its
-  /// <size> is for the model's own bodies), so twins of one cell share them.
+  /// stand-ins any object of their kind, its room given after compiling),
+  /// so twins of one cell share them.
   static long ModelsCompiled();
 
  private:
   struct Reduced;
   Reduced* ModelFor(const mjModel* full, int k, int touchable);  // the fewest fixed stand-ins that hold `touchable`
   bool Build(const mjModel* full, int k, int statics, Reduced* r);
-  std::string ReducedXml(int k, int statics) const;  // the scene's text with k proxies and `statics` fixed ones
+  // The scene's text with k proxies and `statics` fixed ones, asking for
+  // at most this room (a model is given its room after compiling).
+  std::string ReducedXml(int k, int statics, int nconmax, int njmax) const;
   // Reduced models of ended twins, by their text, for the next twin of the
   // scene in this process (its mjData kept: making one costs ~1 ms).
   static std::unique_ptr<Reduced> TakeKept(const std::string& xml);
   static void Keep(std::unique_ptr<Reduced> r);
   static std::map<std::string, std::vector<std::unique_ptr<Reduced>>>& KeptByText();
+  bool GrowToFullRoom(const mjModel* full, Reduced* r);
   bool Assign(const mjModel* full, Reduced* r, const std::vector<int>& awake);
   bool AssignStatic(const mjModel* full, const mjData* d, Reduced* r, const std::vector<int>& touchable);
 
@@ -110,7 +114,8 @@ std::string AbsoluteFilePaths(const std::string& xml, const std::string& dir);
 /// larger): the model its text compiles to with them in its <size>. They
 /// only size the mjData made from it, so a text can be compiled asking for
 /// little (the compiler makes and clears an mjData of its sizes: 10.8 MB at
-/// 1160 rows) when its compiler's test step makes few contacts.
+/// 1160 rows) when its compiler's test step makes few contacts. A stack
+/// past INT_MAX is INT_MAX; a negative size throws std::invalid_argument.
 void GiveRoom(mjModel* m, int nconmax, int njmax);
 
 /// Compiles MJCF text whose file paths are absolute (written to a temporary

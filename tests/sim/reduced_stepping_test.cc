@@ -213,6 +213,37 @@ TEST(ReducedStepping, TwelveAwakeAreTwelveStandIns) {
   EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
 }
 
+// A scene whose own bodies touch at their first pose (forty free blocks,
+// not objects, standing on the table: 160 contacts) fills the little room
+// a reduced model's text asks for (the compiler's test step) and the room
+// a reduced model is given (RoomForContacts): it is compiled, and steps,
+// with the full model's room, silently, as the full model moves it.
+TEST(ReducedStepping, AScenesOwnBodiesInManyContactsStepReducedWithTheFullModelsRoom) {
+  Layout layout;
+  layout.objects = {{"red", 0.0, 45.0}};
+  std::string xml = SceneXml(layout);
+  const std::size_t size_at = xml.find("<size ");
+  ASSERT_NE(size_at, std::string::npos);
+  xml.replace(size_at, xml.find("/>", size_at) + 2 - size_at, "<size nconmax=\"400\" njmax=\"2000\"/>");
+  std::string blocks;
+  for (int i = 0; i < 40; ++i) {
+    blocks += "<body name=\"block" + std::to_string(i) + "\" pos=\"" + std::to_string(0.30 + 0.03 * (i % 8)) + " " +
+              std::to_string(0.10 + 0.03 * (i / 8)) +
+              " 0.005\"><freejoint/><geom type=\"box\" size=\"0.005 0.005 0.005\"/></body>\n";
+  }
+  xml.insert(xml.rfind("</worldbody>"), blocks);
+  testing::internal::CaptureStdout();
+  Pair p([&] { return Twin::LoadText(xml, "blocks"); });
+  p.Step(200);
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(printed.find("WARNING"), std::string::npos) << printed;
+  EXPECT_EQ(p.reduced->FullSteps(), 0);
+  EXPECT_GT(p.reduced->ReducedSteps(), 150);
+  EXPECT_GT(p.full->data()->ncon, 150);  // the blocks' contacts, in the full model
+  p.ExpectSame(1e-7, "after 200 steps");
+  EXPECT_EQ(p.reduced->WarningCount(), 0) << p.reduced->WarningSummary();
+}
+
 // A model compiled from a text asking for little room and given its room
 // after (GiveRoom) is, byte for byte, the one its text compiles to with that
 // room in its <size>: the sizes only size the mjData made from it.
@@ -240,6 +271,10 @@ TEST(ReducedStepping, AModelGivenItsRoomAfterCompilingIsTheOneCompiledWithIt) {
     return b;
   };
   EXPECT_TRUE(bytes(given_room) == bytes(with_room));
+  GiveRoom(given_room, 100, std::numeric_limits<int>::max());  // no overflow: the stack at its most
+  EXPECT_EQ(given_room->nstack, std::numeric_limits<int>::max());
+  EXPECT_THROW(GiveRoom(given_room, -1, 100), std::invalid_argument);
+  EXPECT_THROW(GiveRoom(given_room, 100, -1), std::invalid_argument);
   mj_deleteModel(with_room);
   mj_deleteModel(given_room);
 }
