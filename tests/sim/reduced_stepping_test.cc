@@ -29,6 +29,15 @@ struct Pair {
     reduced->Step(n);
     full->Step(n);
   }
+  // Wakes every object of both (the reduced twin stepping without its
+  // sleepers, the full one not), then `move`s each twin's state.
+  void WakeAndMove(const std::function<void(const mjModel*, mjData*)>& move) {
+    for (Twin* t : {reduced.get(), full.get()}) {
+      t->SetSleep({.step_without_sleepers = t == reduced.get()});
+      move(t->model(), t->data());
+      mj_forward(t->model(), t->data());
+    }
+  }
   // Both at the same time, the arm and every object within tol_m of each other.
   void ExpectSame(double tol_m, const std::string& when) const {
     ASSERT_EQ(reduced->time_s(), full->time_s()) << when;
@@ -43,6 +52,15 @@ struct Pair {
     EXPECT_EQ(reduced->SleepingObjects(), full->SleepingObjects()) << when;
   }
 };
+
+// `xml` (a layout's scene) with its <size> asking for this room.
+std::string WithSize(std::string xml, int nconmax, int njmax) {
+  const std::size_t at = xml.find("<size ");
+  EXPECT_NE(at, std::string::npos);
+  if (at == std::string::npos) return xml;
+  return xml.replace(at, xml.find("/>", at) + 2 - at,
+                     "<size nconmax=\"" + std::to_string(nconmax) + "\" njmax=\"" + std::to_string(njmax) + "\"/>");
+}
 
 std::unique_ptr<Twin> Paper12() { return Twin::LoadFile(ResolveScenePath("paper12")); }
 
@@ -160,14 +178,9 @@ TEST(ReducedStepping, ProxiesStandInForTheAwakeObjects) {
   Pair p([&] { return LoadLayoutScene(layout, "proxy test"); });
   p.Step(250);
   ASSERT_EQ(p.reduced->SleepingObjects(), 3);
-  for (Twin* t : {p.reduced.get(), p.full.get()}) {
-    t->SetSleep({.step_without_sleepers = t == p.reduced.get()});  // wakes all three
-    mjData* d = t->data();
-    const mjModel* m = t->model();
-    const int blue = m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]];
-    d->qpos[blue + 2] += 0.02;
-    mj_forward(m, d);
-  }
+  p.WakeAndMove([](const mjModel* m, mjData* d) {  // all three awake, the blue one 2 cm up
+    d->qpos[m->jnt_qposadr[m->body_jntadr[mj_name2id(m, mjOBJ_BODY, "obj01_blue")]] + 2] += 0.02;
+  });
   int most_awake_reduced = 0;
   for (int k = 0; k < 1000; ++k) {
     const long r = p.reduced->ReducedSteps();
@@ -191,15 +204,11 @@ TEST(ReducedStepping, TwelveAwakeAreTwelveStandIns) {
   Pair p([&] { return LoadLayoutScene(layout, "twelve awake"); });
   p.Step(250);
   ASSERT_EQ(p.reduced->SleepingObjects(), 12);
-  for (Twin* t : {p.reduced.get(), p.full.get()}) {
-    t->SetSleep({.step_without_sleepers = t == p.reduced.get()});  // wakes all twelve
-    mjData* d = t->data();
-    const mjModel* m = t->model();
+  p.WakeAndMove([](const mjModel* m, mjData* d) {  // all twelve awake and 2 cm up
     for (int j = 0; j < m->njnt; ++j) {
       if (m->jnt_type[j] == mjJNT_FREE) d->qpos[m->jnt_qposadr[j] + 2] += 0.02;
     }
-    mj_forward(m, d);
-  }
+  });
   const long full_before = p.reduced->FullSteps();
   int most_awake = 0;
   for (int k = 0; k < 1000; ++k) {
@@ -221,10 +230,7 @@ TEST(ReducedStepping, TwelveAwakeAreTwelveStandIns) {
 TEST(ReducedStepping, AScenesOwnBodiesInManyContactsStepReducedWithTheFullModelsRoom) {
   Layout layout;
   layout.objects = {{"red", 0.0, 45.0}};
-  std::string xml = SceneXml(layout);
-  const std::size_t size_at = xml.find("<size ");
-  ASSERT_NE(size_at, std::string::npos);
-  xml.replace(size_at, xml.find("/>", size_at) + 2 - size_at, "<size nconmax=\"400\" njmax=\"2000\"/>");
+  std::string xml = WithSize(SceneXml(layout), 400, 2000);
   std::string blocks;
   for (int i = 0; i < 40; ++i) {
     blocks += "<body name=\"block" + std::to_string(i) + "\" pos=\"" + std::to_string(0.30 + 0.03 * (i % 8)) + " " +
@@ -249,11 +255,8 @@ TEST(ReducedStepping, AScenesOwnBodiesInManyContactsStepReducedWithTheFullModels
 // room in its <size>: the sizes only size the mjData made from it.
 TEST(ReducedStepping, AModelGivenItsRoomAfterCompilingIsTheOneCompiledWithIt) {
   const Layout layout = RandomLayout(23, kinematics::PaperArm(), {.per_color = 2});
-  const std::string xml = SceneXml(layout);
-  const std::size_t size_at = xml.find("<size ");
-  ASSERT_NE(size_at, std::string::npos);
-  std::string small = xml;
-  small.replace(size_at, xml.find("/>", size_at) + 2 - size_at, "<size nconmax=\"60\" njmax=\"300\"/>");
+  const std::string xml = SceneXml(layout), small = WithSize(xml, 60, 300);
+  ASSERT_NE(small, xml);
   std::string error;
   mjModel* with_room = CompileMjcfText(xml, &error);
   ASSERT_NE(with_room, nullptr) << error;
