@@ -14,6 +14,7 @@ mearm_add_library(cli
     cmd_calibrate_camera.cc
     cmd_montecarlo.cc
     cmd_sweep.cc
+    cmd_calibrate_errors.cc
     cmd_pickmap.cc
     cmd_panel.cc
     progress.cc

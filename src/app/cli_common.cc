@@ -29,6 +29,7 @@ void RegisterCommands(CLI::App& app, const GlobalOptions& global, CommandBody* s
   RegisterSortCommands(app, global, selected);
   RegisterMonteCarloCommands(app, global, selected);
   RegisterSweepCommands(app, global, selected);
+  RegisterCalibrateErrorsCommands(app, global, selected);
   RegisterPickmapCommands(app, global, selected);
   RegisterCalibrateCommands(app, global, selected);
   RegisterCameraCalibrationCommands(app, global, selected);

@@ -84,6 +84,9 @@ struct CampaignBackendArgs {
 /// sweep.
 void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
 
+/// calibrate-errors.
+void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global, CommandBody* selected);
+
 /// Parses argv and runs the chosen subcommand; returns the exit code.
 int RunCli(int argc, const char* const* argv);
 

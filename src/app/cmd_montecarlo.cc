@@ -158,6 +158,7 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
                  "Where the random layouts draw: admitted (default: the whole admitted area, README: the workspace) "
                  "or paper (the box [-11, 17] x [32, 57] cm of earlier campaigns, for comparison)");
   mc->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
+  mc->add_option("--servos", c.servo_file, "Servo model file (default models/mearm/servos.yaml)");
   mc->add_option("--detection", c.detection, "Detection profile: default, paper, or a YAML file (recorded)");
   mc->add_option("--camera-mount", c.camera_mount,
                  "Hang the overhead camera as this YAML says (position_cm, fovy_deg, yaw/tilt/roll_deg; default: "

@@ -75,6 +75,7 @@ void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBo
   sw->add_option("--profile", c.profile, "Error-model profile (default paper)");
   sw->add_option("--area", c.area, "Where the random layouts draw: admitted (default) or paper");
   sw->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
+  sw->add_option("--servos", c.servo_file, "Servo model file (default models/mearm/servos.yaml)");
   sw->add_option("--detection", c.detection, "Detection profile every point starts from: default, paper, or a YAML file");
   sw->add_option("--camera-mount", c.camera_mount, "Camera mount YAML every point starts from (default: the scene's)");
   sw->add_option("--out", c.out, "Folder for points.csv, report.html and the points' campaigns (default sweep_out)");

@@ -51,7 +51,10 @@ std::vector<std::string> ScalarLeafPaths(const YAML::Node& root) {
   return out;
 }
 
-void SetScalarAt(YAML::Node root, const std::string& path, const std::string& value) {
+namespace {
+
+// The node at `path`, a scalar leaf of `root` (else std::invalid_argument).
+YAML::Node LeafAt(YAML::Node root, const std::string& path) {
   const std::vector<std::string> steps = Steps(path);
   const std::vector<std::string> leaves = ScalarLeafPaths(root);
   bool leaf = false;
@@ -65,8 +68,14 @@ void SetScalarAt(YAML::Node root, const std::string& path, const std::string& va
       n.reset(n[s]);
     }
   }
-  n = value;
+  return n;
 }
+
+}  // namespace
+
+void SetScalarAt(YAML::Node root, const std::string& path, const std::string& value) { LeafAt(root, path) = value; }
+
+std::string ScalarAt(const YAML::Node& root, const std::string& path) { return LeafAt(YAML::Clone(root), path).Scalar(); }
 
 std::string EmitYaml(const YAML::Node& root) {
   YAML::Emitter out;

@@ -20,6 +20,10 @@ std::vector<std::string> ScalarLeafPaths(const YAML::Node& root);
 /// Throws std::invalid_argument when `path` is not a scalar leaf of `root`.
 void SetScalarAt(YAML::Node root, const std::string& path, const std::string& value);
 
+/// The scalar at `path` as text. Throws std::invalid_argument when `path`
+/// is not a scalar leaf of `root`.
+std::string ScalarAt(const YAML::Node& root, const std::string& path);
+
 /// The document as YAML text (comments are not kept).
 std::string EmitYaml(const YAML::Node& root);
 

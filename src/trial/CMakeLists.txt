@@ -26,6 +26,7 @@ mearm_add_library(trial
     merge.cc
     sweep.cc
     targets.cc
+    calibrate.cc
     pickmap.cc
     workers.cc
     event_stream.cc

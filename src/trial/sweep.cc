@@ -230,20 +230,20 @@ std::string PointDir(const std::string& out, int k) {
   return out + name;
 }
 
-// Point k's campaign: the sweep's, reading copies of the files it edits.
-CampaignConfig PointCampaign(const SweepConfig& s, const std::vector<ModelFile>& files, const std::vector<Param>& params,
-                             const std::vector<std::string>& values, int k) {
-  CampaignConfig c = s.campaign;
-  c.out = PointDir(s.campaign.out, k);
+// `base` reading copies of the files `params` edit, set to `values`, in `dir`.
+CampaignConfig WithValues(const CampaignConfig& base, const std::vector<ModelFile>& files,
+                          const std::vector<Param>& params, const std::vector<std::string>& values,
+                          const std::string& dir) {
+  CampaignConfig c = base;
   std::map<std::size_t, YAML::Node> edited;
   for (std::size_t i = 0; i < params.size(); ++i) {
     const Param& p = params[i];
     if (!edited.count(p.file)) edited[p.file] = YAML::Clone(LoadModel(files[p.file]));
     config::SetScalarAt(edited[p.file], p.path, values[i]);
   }
-  fs::create_directories(c.out + "/inputs");
+  fs::create_directories(dir);
   for (const auto& [file, root] : edited) {
-    const std::string path = c.out + "/inputs/" + files[file].prefix + ".yaml";
+    const std::string path = dir + "/" + files[file].prefix + ".yaml";
     io::WriteFileAtomically(path, config::EmitYaml(root));
     if (files[file].prefix == "errors") c.errors_file = path;
     if (files[file].prefix == "servos") c.servo_file = path;
@@ -251,6 +251,14 @@ CampaignConfig PointCampaign(const SweepConfig& s, const std::vector<ModelFile>&
     if (files[file].prefix == "detection") c.detection = path;
     if (files[file].prefix == "camera") c.camera_mount = path;
   }
+  return c;
+}
+
+// Point k's campaign: the sweep's, reading copies of the files it edits.
+CampaignConfig PointCampaign(const SweepConfig& s, const std::vector<ModelFile>& files, const std::vector<Param>& params,
+                             const std::vector<std::string>& values, int k) {
+  CampaignConfig c = WithValues(s.campaign, files, params, values, PointDir(s.campaign.out, k) + "/inputs");
+  c.out = PointDir(s.campaign.out, k);
   return c;
 }
 
@@ -478,6 +486,34 @@ std::vector<std::string> SweepParamNames(const CampaignConfig& campaign) {
     for (const std::string& n : NumericNames(f)) names.push_back(n);
   }
   return names;
+}
+
+CampaignConfig CampaignWithValues(const CampaignConfig& base, const std::vector<std::string>& values,
+                                  const std::string& dir) {
+  SweepConfig s;
+  s.params = values;
+  s.campaign = base;
+  const std::vector<ModelFile> files = ModelFiles(base);
+  const std::vector<Param> params = ParseParams(s, files);
+  std::vector<std::string> texts;
+  for (const Param& p : params) texts.push_back(p.values.at(0));
+  CampaignConfig c = WithValues(base, files, params, texts, dir);
+  CheckPointInputs(c);
+  return c;
+}
+
+std::string ModelValue(const CampaignConfig& base, const std::string& name) {
+  const std::vector<ModelFile> files = ModelFiles(base);
+  std::vector<std::string> names;
+  for (const ModelFile& f : files) {
+    for (const std::string& n : NumericNames(f)) names.push_back(n);
+  }
+  if (std::find(names.begin(), names.end(), name) == names.end()) RefuseName(name, names);
+  const std::size_t dot = name.find('.');
+  for (const ModelFile& f : files) {
+    if (f.prefix == name.substr(0, dot)) return config::ScalarAt(LoadModel(f), name.substr(dot + 1));
+  }
+  RefuseName(name, names);
 }
 
 SweepOutcome RunSweep(const SweepConfig& s, const SweepProgress& progress, const JoinRanks& join) {

@@ -44,6 +44,18 @@ struct SweepConfig {
 /// Every name a sweep takes, with the campaign's files (its errors file and arm config).
 std::vector<std::string> SweepParamNames(const CampaignConfig& campaign);
 
+/// A campaign like `base` that reads copies of its model files with
+/// `values` set ("NAME=VALUE" each, NAME as SweepParamNames gives it): the
+/// copies of the files a value is set in, written into `dir`
+/// (errors.yaml, servos.yaml, arm.yaml, detection.yaml, camera.yaml) and
+/// checked by their loaders. Throws TrialError naming a bad name or value.
+CampaignConfig CampaignWithValues(const CampaignConfig& base, const std::vector<std::string>& values,
+                                  const std::string& dir);
+
+/// The value NAME holds in the campaign's model files, as written there.
+/// Throws TrialError for a name that is not one (with the valid names).
+std::string ModelValue(const CampaignConfig& base, const std::string& name);
+
 struct SweepOutcome {
   int points = 0;
   std::vector<std::string> incomplete;  ///< points whose report is incomplete, in words

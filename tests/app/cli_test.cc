@@ -533,7 +533,8 @@ TEST(Cli, EveryNumberOptionRefusesNonFiniteAndOutOfRangeValues) {
       {"UINT", {"-1", "18446744073709551616"}},
       {"INT", {"nan", "99999999999999999999"}}};
   int checked = 0;
-  for (const char* cmd : {"fk", "ik", "render", "detect", "sort", "montecarlo", "calibrate", "calibrate-camera", "board"}) {
+  for (const char* cmd : {"fk", "ik", "render", "detect", "sort", "montecarlo", "calibrate", "calibrate-camera", "board",
+                          "calibrate-errors"}) {
     std::istringstream help(Mearm(std::string(cmd) + " --help").out);
     for (std::string line; std::getline(help, line);) {
       std::smatch m;

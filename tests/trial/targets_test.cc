@@ -2,6 +2,8 @@
 // bad file is refused by entry and field, and the table marks each figure.
 #include "trial/targets.h"
 
+#include "trial/calibrate.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -110,6 +112,27 @@ TEST(Targets, TheTableMarksEachFigureAndCountsTheMet) {
         << e.what();
   }
   EXPECT_TRUE(std::isnan(FigureOf(bad, "weibull", "bad")));
+}
+
+// The calibration's loss of one figure: 1 at a band's edge, quadratic in
+// the miss, nothing above a floor, 25 where the campaign gave no figure.
+TEST(Targets, TheCalibrationsLossIsOneAtTheBandsEdge) {
+  const Targets t = LoadTargets(config::ShippedPaperTargetsPath());
+  const Target& mean = t.targets[0];     // 0.624 ± 10%
+  const Target& z_mean = t.targets[9];   // 0 ± 0.1
+  const Target& places = t.targets[11];  // at least 0.99
+  ASSERT_EQ(places.kind, Target::Kind::kAtLeast);
+  EXPECT_DOUBLE_EQ(TargetLoss(mean, 0.624), 0.0);
+  EXPECT_NEAR(TargetLoss(mean, 0.624 * 1.1), 1.0, 1e-12);
+  EXPECT_NEAR(TargetLoss(mean, 0.624 * 0.8), 4.0, 1e-12);
+  EXPECT_NEAR(TargetLoss(z_mean, -0.1), 1.0, 1e-12);
+  EXPECT_NEAR(TargetLoss(z_mean, 0.3), 9.0, 1e-12);
+  EXPECT_DOUBLE_EQ(TargetLoss(places, 0.99), 0.0);
+  EXPECT_DOUBLE_EQ(TargetLoss(places, 1.0), 0.0);
+  EXPECT_NEAR(TargetLoss(places, 0.98), 1.0, 1e-9);   // a floor's shortfall in units of 1 - floor
+  EXPECT_NEAR(TargetLoss(places, 0.95), 16.0, 1e-9);
+  EXPECT_DOUBLE_EQ(TargetLoss(mean, std::nan("")), 25.0);
+  EXPECT_DOUBLE_EQ(TargetLoss(places, std::nan("")), 25.0);
 }
 
 }  // namespace
