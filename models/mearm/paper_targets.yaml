@@ -2,7 +2,9 @@
 # arm (issue 17): the paper's hardware campaign, 100 trials and 2400 routes
 # (../shared/paper: Table 8, the Weibull fit of Fig. 17, Table 9), with the
 # tolerance a held-out campaign of 100 trials must land within. `figure` is
-# a path in summary.json. Read by `mearm targets` (src/trial/targets.h).
+# a path in summary.json. Read by `mearm targets` (src/trial/targets.h) and
+# by `mearm calibrate-errors`, whose loss weighs each target by `weight`
+# (default 1; 0: checked, not fitted).
 targets:
   - {name: xyz error mean (cm), figure: error_cm.xyz.mean, value: 0.624, within_pct: 10}
   - {name: xyz error std (cm), figure: error_cm.xyz.std, value: 0.323, within_pct: 15}
@@ -15,7 +17,12 @@ targets:
   - {name: y error mean (cm), figure: error_cm.y.mean, value: 0, within: 0.1}
   - {name: z error mean (cm), figure: error_cm.z.mean, value: 0, within: 0.1}
   - {name: first-attempt picks, figure: pick_success.total, value: 0.9425, within: 0.03}
+  # Table 9 by colour: 400 first picks each, so a wider band than the total's.
+  - {name: first-attempt picks (red), figure: pick_success.red, value: 0.96, within: 0.04}
+  - {name: first-attempt picks (green), figure: pick_success.green, value: 0.94, within: 0.04}
+  - {name: first-attempt picks (blue), figure: pick_success.blue, value: 0.9275, within: 0.04}
   - {name: places, figure: place_success.total, at_least: 0.99}
   - {name: first picks under 1.2 cm lifted, figure: first_picks_by_error.below_1_2cm.rate, at_least: 0.98}
-  # Ours, not the paper's (it reports every place succeeding):
-  - {name: trials sorted 12/12, figure: trials_sorted_all, at_least: 0.95}
+  # Ours, not the paper's (it reports every place succeeding). The gripper's
+# figure (issue 17 point 5), not the error model's: checked, not fitted.
+  - {name: trials sorted 12/12, figure: trials_sorted_all, at_least: 0.95, weight: 0}

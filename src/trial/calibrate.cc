@@ -235,7 +235,7 @@ class Search {
       for (std::size_t i = 0; i < summaries.size(); ++i) {
         const double v = FigureOf(summaries[i], t.figure, "seed " + std::to_string(c_.seeds[i]));
         s.figure += v;  // NaN stays NaN
-        s.loss += TargetLoss(t, v);
+        s.loss += t.weight * TargetLoss(t, v);
       }
       s.figure /= static_cast<double>(summaries.size());
       s.loss /= static_cast<double>(summaries.size());

@@ -10,6 +10,7 @@
 /// every candidate on the same seeds and trials (common random numbers: the
 /// same layouts and draws, so a difference between candidates is the
 /// values'). Its loss is the sum over targets of the mean over seeds of
+/// the target's weight (1 unless the file says) times
 ///
 ///   within_pct, within:  ((figure - value) / half-band)^2  (1 at the band's edge)
 ///   at_least:            ((floor - figure) / (1 - floor))^2 below the floor, else 0
@@ -57,7 +58,7 @@ struct CalibrationConfig {
 struct TargetScore {
   std::string name;
   double figure = 0.0;  ///< the mean over seeds (NaN where a campaign gave none)
-  double loss = 0.0;    ///< the mean over seeds
+  double loss = 0.0;    ///< the mean over seeds, weighted
 };
 
 struct Candidate {
@@ -87,7 +88,7 @@ using CalibrationProgress = std::function<void(const Candidate& scored, int eval
 CalibrationOutcome RunCalibration(const CalibrationConfig& config, const CalibrationProgress& progress = {},
                                   const JoinRanks& join = {});
 
-/// The loss of one figure against its target (the formula above).
+/// The loss of one figure against its target (the formula above, unweighted).
 double TargetLoss(const Target& target, double figure);
 
 }  // namespace mearm::trial

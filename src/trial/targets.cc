@@ -35,10 +35,10 @@ double NumberField(const YAML::Node& entry, const std::string& key, const std::s
 
 Target ReadTarget(const YAML::Node& entry, const std::string& where) {
   if (!entry.IsMap()) throw TrialError(where + ": must be a map {name, figure, value, within_pct | within | at_least}");
-  static const std::set<std::string> kKnown = {"name", "figure", "value", "within_pct", "within", "at_least"};
+  static const std::set<std::string> kKnown = {"name", "figure", "value", "within_pct", "within", "at_least", "weight"};
   for (const auto& kv : entry) {
     const std::string key = kv.first.as<std::string>();
-    if (!kKnown.count(key)) throw TrialError(where + "." + key + ": unknown field (have: name, figure, value, within_pct, within, at_least)");
+    if (!kKnown.count(key)) throw TrialError(where + "." + key + ": unknown field (have: name, figure, value, within_pct, within, at_least, weight)");
   }
   Target t;
   for (const char* key : {"name", "figure"}) {
@@ -46,6 +46,10 @@ Target ReadTarget(const YAML::Node& entry, const std::string& where) {
   }
   t.name = entry["name"].Scalar();
   t.figure = entry["figure"].Scalar();
+  if (entry["weight"]) {
+    t.weight = NumberField(entry, "weight", where);
+    if (t.weight < 0) throw TrialError(where + ".weight: " + Num(t.weight) + " must be 0 or more");
+  }
   const int kinds = (entry["within_pct"] ? 1 : 0) + (entry["within"] ? 1 : 0) + (entry["at_least"] ? 1 : 0);
   if (kinds != 1) throw TrialError(where + ": give exactly one of within_pct, within, at_least");
   if (entry["at_least"]) {

@@ -20,6 +20,7 @@ struct Target {
   Kind kind = Kind::kWithin;
   double value = 0.0;      ///< the target (the floor, for at_least)
   double tolerance = 0.0;  ///< percent of `value` (within_pct) or absolute (within); 0 for at_least
+  double weight = 1.0;     ///< its weight in a calibration's loss (0: checked, not fitted)
   double Lo() const;
   double Hi() const;  ///< +inf for at_least
   bool Met(double v) const { return v >= Lo() && v <= Hi(); }

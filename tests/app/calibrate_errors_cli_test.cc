@@ -66,7 +66,7 @@ TEST(CliCalibrateErrors, AShortSearchLowersItsLossAndWritesAProfileThatLoads) {
     double sum = 0;
     for (const Json& t : k["targets"]) sum += t["loss"].get<double>();
     EXPECT_NEAR(sum, k["loss"].get<double>(), 1e-9 * sum);
-    EXPECT_EQ(k["targets"].size(), 14u);
+    EXPECT_EQ(k["targets"].size(), 17u);
   }
   EXPECT_EQ(cal["start"], 0);
   EXPECT_EQ(cal["best"], 2);

@@ -32,7 +32,7 @@ std::string ErrorOf(const std::string& text) {
 
 TEST(Targets, ThePapersLoadWithTheIssuesBands) {
   const Targets t = LoadTargets(config::ShippedPaperTargetsPath());
-  ASSERT_EQ(t.targets.size(), 14u);
+  ASSERT_EQ(t.targets.size(), 17u);
   const Target& mean = t.targets[0];
   EXPECT_EQ(mean.figure, "error_cm.xyz.mean");
   EXPECT_DOUBLE_EQ(mean.Lo(), 0.624 * 0.9);
@@ -71,6 +71,8 @@ TEST(Targets, ABadFileIsRefusedByEntryAndField) {
   EXPECT_NE(with("value: 0.624, within_pct: 10", "value: 1, at_least: 0.99").find("drop value"), std::string::npos);
   EXPECT_NE(ErrorOf(ok + "  - {name: n, figure: error_cm.xyz.mean, value: 1, within: 1}\n").find("has a target already"),
             std::string::npos);
+  EXPECT_NE(with("within_pct: 10", "within_pct: 10, weight: -1").find("targets[0].weight: -1 must be 0 or more"), std::string::npos);
+  EXPECT_NE(with("within_pct: 10", "within_pct: 10, weight: .inf").find("targets[0].weight"), std::string::npos);
   EXPECT_NE(ErrorOf("targets: []\n").find("a list of targets is required"), std::string::npos);
   EXPECT_NE(ErrorOf("targets: [\n").find("not YAML"), std::string::npos);
   EXPECT_NE(ErrorOf("").find("a list of targets is required"), std::string::npos);
@@ -120,7 +122,7 @@ TEST(Targets, TheCalibrationsLossIsOneAtTheBandsEdge) {
   const Targets t = LoadTargets(config::ShippedPaperTargetsPath());
   const Target& mean = t.targets[0];     // 0.624 ± 10%
   const Target& z_mean = t.targets[9];   // 0 ± 0.1
-  const Target& places = t.targets[11];  // at least 0.99
+  const Target& places = t.targets[14];  // at least 0.99
   ASSERT_EQ(places.kind, Target::Kind::kAtLeast);
   EXPECT_DOUBLE_EQ(TargetLoss(mean, 0.624), 0.0);
   EXPECT_NEAR(TargetLoss(mean, 0.624 * 1.1), 1.0, 1e-12);
@@ -131,6 +133,8 @@ TEST(Targets, TheCalibrationsLossIsOneAtTheBandsEdge) {
   EXPECT_DOUBLE_EQ(TargetLoss(places, 1.0), 0.0);
   EXPECT_NEAR(TargetLoss(places, 0.98), 1.0, 1e-9);   // a floor's shortfall in units of 1 - floor
   EXPECT_NEAR(TargetLoss(places, 0.95), 16.0, 1e-9);
+  EXPECT_DOUBLE_EQ(mean.weight, 1.0);
+  EXPECT_DOUBLE_EQ(t.targets.back().weight, 0.0);  // trials sorted 12/12: the gripper's, checked, not fitted
   EXPECT_DOUBLE_EQ(TargetLoss(mean, std::nan("")), 25.0);
   EXPECT_DOUBLE_EQ(TargetLoss(places, std::nan("")), 25.0);
 }
