@@ -59,17 +59,6 @@ std::vector<std::uint64_t> ParseSeeds(const std::string& list) {
   return seeds;
 }
 
-void PrintLossTable(const trial::CalibrationOutcome& o) {
-  const trial::Candidate& start = o.candidates[static_cast<std::size_t>(o.start)];
-  const trial::Candidate& best = o.candidates[static_cast<std::size_t>(o.best)];
-  std::printf("| target | start figure | start loss | fitted figure | fitted loss |\n|---|---|---|---|---|\n");
-  for (std::size_t i = 0; i < best.scores.size(); ++i) {
-    std::printf("| %s | %.4g | %.3f | %.4g | %.3f |\n", best.scores[i].name.c_str(), start.scores[i].figure,
-                start.scores[i].loss, best.scores[i].figure, best.scores[i].loss);
-  }
-  std::printf("| loss | | %.3f | | %.3f |\n", start.loss, best.loss);
-}
-
 ExitCode RunCalibrateErrors(const GlobalOptions& global, CalibrateErrorsArgs a) {
   trial::CalibrationConfig& c = a.calibration;
   c.campaign.arm_config = global.config_path;
@@ -90,16 +79,13 @@ ExitCode RunCalibrateErrors(const GlobalOptions& global, CalibrateErrorsArgs a) 
       },
       [place] { return cluster::JoinMpiJob(place); });
   if (o.rank_share_only) return ExitCode::kOk;
-  PrintLossTable(o);
-  const trial::Candidate& best = o.candidates[static_cast<std::size_t>(o.best)];
-  std::printf("\nfitted (candidate %d):", best.index);
-  for (std::size_t i = 0; i < c.params.size(); ++i) {
-    std::printf(" %s=%s", c.params[i].substr(0, c.params[i].find('=')).c_str(), best.values[i].c_str());
-  }
-  std::printf("\n%zu candidates, %d trials, %.0f s\n", o.candidates.size(), o.trials_run, o.wall_s);
+  std::vector<std::string> names;
+  for (const std::string& p : c.params) names.push_back(p.substr(0, p.find('=')));
+  std::cout << trial::LossTable(o, names);
+  std::fprintf(stderr, "mearm calibrate-errors: %.0f s\n", o.wall_s);
   const std::string& out = c.campaign.out;
   std::cerr << "results: " << out << "/calibration.json, " << out << "/evaluations.csv, " << out
-            << "/profile/ (the model files with the fitted values)\n";
+            << "/loss.md, " << out << "/profile/ (the model files with the fitted values)\n";
   return ExitCode::kOk;
 }
 
@@ -110,7 +96,6 @@ void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global,
   trial::CalibrationConfig& s = a->calibration;
   trial::CampaignConfig& c = s.campaign;
   c.out = "calibration_out";
-  c.jobs = 2;
   CLI::App* cmd = app.add_subcommand(
       "calibrate-errors",
       "Fit values of the model files (errors.*, servos.*, ...) to targets (models/mearm/paper_targets.yaml) by a "
@@ -126,7 +111,7 @@ void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global,
   cmd->add_option("--stages", s.stages, "Stages of the search (default 2)");
   cmd->add_option("--max-evaluations", s.max_evaluations, "Candidates scored at most, all stages (default 60)");
   cmd->add_option("--min-step", s.min_step, "A stage ends when the step is below this fraction of each range (default 1/16)");
-  cmd->add_option("--jobs", c.jobs, "Worker processes a campaign (default 2); the results do not depend on it");
+  cmd->add_option("--jobs", c.jobs, "Worker processes a campaign (default 1); the results do not depend on it");
   cmd->add_option("--profile", c.profile, "Error-model profile the campaigns run (default paper)");
   cmd->add_option("--area", c.area, "Where the random layouts draw: admitted (default) or paper");
   cmd->add_option("--errors-file", c.errors_file, "Error-model file to start from (default models/mearm/errors.yaml)");

@@ -228,19 +228,20 @@ class Search {
     if (c_.campaign.rank > 0) fs::remove_all(dir);
   }
 
+  // Each target's loss on its figure's mean over the seeds (the seeds' own
+  // noise averages out; a seed that gave no figure is left out of the mean).
   void Judge(const std::vector<Json>& summaries, Candidate* k) const {
     k->loss = 0.0;
     for (const Target& t : targets_.targets) {
-      TargetScore s{.name = t.name, .figure = 0.0, .loss = 0.0};
+      double sum = 0.0;
+      int given = 0;
       for (std::size_t i = 0; i < summaries.size(); ++i) {
         const double v = FigureOf(summaries[i], t.figure, "seed " + std::to_string(c_.seeds[i]));
-        s.figure += v;  // NaN stays NaN
-        s.loss += t.weight * TargetLoss(t, v);
+        if (std::isfinite(v)) sum += v, ++given;
       }
-      s.figure /= static_cast<double>(summaries.size());
-      s.loss /= static_cast<double>(summaries.size());
-      k->loss += s.loss;
-      k->scores.push_back(s);
+      const double figure = given > 0 ? sum / given : std::numeric_limits<double>::quiet_NaN();
+      k->scores.push_back({.name = t.name, .figure = figure, .loss = t.weight * TargetLoss(t, figure)});
+      k->loss += k->scores.back().loss;
     }
   }
 
@@ -283,6 +284,11 @@ class Search {
   void Finish() {
     done_ = true;
     WriteFiles();
+    if (c_.campaign.rank == 0) {
+      std::vector<std::string> names;
+      for (const FitParam& p : params_) names.push_back(p.name);
+      io::WriteFileAtomically(c_.campaign.out + "/loss.md", LossTable(outcome_, names));
+    }
     if (!rank_dir_.empty()) fs::remove_all(rank_dir_);
   }
 
@@ -326,6 +332,24 @@ std::vector<double> SearchStage(Search& search, std::vector<double> u, int stage
 
 }  // namespace
 
+std::string LossTable(const CalibrationOutcome& o, const std::vector<std::string>& param_names) {
+  const Candidate& start = o.candidates.at(static_cast<std::size_t>(o.start));
+  const Candidate& best = o.candidates.at(static_cast<std::size_t>(o.best));
+  std::string t = "| target | start figure | start loss | fitted figure | fitted loss |\n|---|---|---|---|---|\n";
+  char row[256];
+  for (std::size_t i = 0; i < best.scores.size(); ++i) {
+    std::snprintf(row, sizeof row, "| %s | %.4g | %.3f | %.4g | %.3f |\n", best.scores[i].name.c_str(), start.scores[i].figure,
+                  start.scores[i].loss, best.scores[i].figure, best.scores[i].loss);
+    t += row;
+  }
+  std::snprintf(row, sizeof row, "| loss | | %.3f | | %.3f |\n\nfitted (candidate %d, %d trials a seed):", start.loss,
+                best.loss, best.index, best.trials);
+  t += row;
+  for (std::size_t i = 0; i < param_names.size() && i < best.values.size(); ++i) t += " " + param_names[i] + "=" + best.values[i];
+  std::snprintf(row, sizeof row, "\n%zu candidates, %d trials\n", o.candidates.size(), o.trials_run);
+  return t + row;
+}
+
 double TargetLoss(const Target& t, double figure) {
   if (!std::isfinite(figure)) return kLossOfAMissingFigure;
   if (t.kind == Target::Kind::kAtLeast) {
@@ -351,7 +375,7 @@ CalibrationOutcome RunCalibration(const CalibrationConfig& config, const Calibra
   const CampaignConfig& out = config.campaign;
   if (out.rank == 0) {
     io::CheckOutputDir(out.out, {.option = "calibrate-errors: --out",
-                                 .own_names = {"calibration.json", "evaluations.csv", "eval_*", "profile"},
+                                 .own_names = {"calibration.json", "evaluations.csv", "loss.md", "eval_*", "profile"},
                                  .force = out.force || out.resume});
     const std::string path = out.out + "/calibration.json";
     if (out.resume && fs::exists(path)) {

@@ -9,12 +9,12 @@
 /// A candidate is a point of the box; it is scored by one campaign per seed,
 /// every candidate on the same seeds and trials (common random numbers: the
 /// same layouts and draws, so a difference between candidates is the
-/// values'). Its loss is the sum over targets of the mean over seeds of
-/// the target's weight (1 unless the file says) times
+/// values'). Its loss is the sum over targets of the target's weight (1
+/// unless the file says) times the loss of the figure's mean over the seeds
 ///
 ///   within_pct, within:  ((figure - value) / half-band)^2  (1 at the band's edge)
 ///   at_least:            ((floor - figure) / (1 - floor))^2 below the floor, else 0
-///   a figure the campaign could not give (a fit that failed): 25
+///   no seed gave the figure (a fit that failed everywhere): 25
 ///
 /// The search: from the files' values, each value in turn is moved by
 /// +step, then -step (a fraction of its range, clamped into it); the first
@@ -28,6 +28,7 @@
 ///                         and loss per target), the start and the best
 ///   DIR/evaluations.csv   one row a candidate: stage, trials, values, loss
 ///   DIR/eval_NNN/         a candidate's inputs and its campaign per seed
+///   DIR/loss.md           the loss per target, at the start and fitted (LossTable)
 ///   DIR/profile/          the model files with the best values set: the
 ///                         fitted profile (files nothing was fitted in are
 ///                         not there)
@@ -57,8 +58,8 @@ struct CalibrationConfig {
 
 struct TargetScore {
   std::string name;
-  double figure = 0.0;  ///< the mean over seeds (NaN where a campaign gave none)
-  double loss = 0.0;    ///< the mean over seeds, weighted
+  double figure = 0.0;  ///< the mean over the seeds that gave it (NaN: none did)
+  double loss = 0.0;    ///< its weight times TargetLoss of `figure`
 };
 
 struct Candidate {
@@ -87,6 +88,11 @@ using CalibrationProgress = std::function<void(const Candidate& scored, int eval
 /// the job, joined once; rank 0 writes and tells every rank each loss.
 CalibrationOutcome RunCalibration(const CalibrationConfig& config, const CalibrationProgress& progress = {},
                                   const JoinRanks& join = {});
+
+/// A Markdown table: each target's figure and loss at the files' values and
+/// at the fitted ones (the last stage's), the total, then the fitted values
+/// and the cost (candidates, trials, wall time).
+std::string LossTable(const CalibrationOutcome& outcome, const std::vector<std::string>& param_names);
 
 /// The loss of one figure against its target (the formula above, unweighted).
 double TargetLoss(const Target& target, double figure);

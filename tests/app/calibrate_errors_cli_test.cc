@@ -80,6 +80,8 @@ TEST(CliCalibrateErrors, AShortSearchLowersItsLossAndWritesAProfileThatLoads) {
   // The same layouts for every candidate (common random numbers).
   EXPECT_EQ(ReadCsv(out + "/eval_000/seed_1/trials.csv").Str(0, "seed"), ReadCsv(out + "/eval_002/seed_1/trials.csv").Str(0, "seed"));
   EXPECT_NE(r.out.find("| loss |"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out, ReadFile(out + "/loss.md"));
+  EXPECT_NE(r.out.find("3 candidates, 6 trials"), std::string::npos) << r.out;
 
   // The profile: both files, the fitted values set, and a campaign runs on it.
   EXPECT_NE(ReadFile(out + "/profile/errors.yaml").find("joint_offset_deg: [0, 1, 0, 0, 0]"), std::string::npos);

@@ -132,6 +132,24 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
   }
 }
 
+// A calibration over 2 ranks (each candidate's campaigns spread over the
+// job, rank 0 telling every rank each loss so that all take the same
+// steps) scores the candidates a single machine scores.
+TEST(MpiCalibration, TwoRanksScoreTheCandidatesOfOneMachine) {
+  MEARM_NEEDS_MPI();
+  const std::string calibrate = " calibrate-errors --seeds 1-2 --trials 1 --stages 1 --max-evaluations 2 "
+                                "--param servos.profiles.paper.shoulder.deadband_deg=0:4";
+  const std::string one = Fresh("calibrate_one"), two = Fresh("calibrate_two");
+  const CommandResult r1 = RunCommand(kMearm + calibrate + " --jobs 2 --out " + one);
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  const CommandResult r2 = RunCommand(kMpirun + " -n 2 " + kMearm + calibrate + " --out " + two);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_EQ(ReadFile(two + "/evaluations.csv"), ReadFile(one + "/evaluations.csv"));
+  EXPECT_EQ(ReadFile(two + "/loss.md"), ReadFile(one + "/loss.md"));
+  EXPECT_EQ(ReadFile(two + "/eval_001/seed_2/trials.csv"), ReadFile(one + "/eval_001/seed_2/trials.csv"));
+  EXPECT_EQ(r2.out, r1.out);  // rank 0 alone prints the table
+}
+
 // What a rank is given is checked before any trial: one line, exit 2.
 TEST(MpiCampaign, JobsUnderSeveralRanksAndABrokenEnvironmentAreRefused) {
   MEARM_NEEDS_MPI();
