@@ -31,11 +31,12 @@ profiles:
   # beats gear friction and load, a band of degrees for the shoulder. Those
   # bands and the play are the route-level sources that spread the paper's
   # arm's errors (one arm: its horns and camera are fixed), fitted by
-  # `mearm sweep` on seeds 2 and 3; the gripper's as `sourced`.
+  # `mearm calibrate-errors --seeds 1-5` (bench/calibration/paper/); the
+  # gripper's as `sourced`.
   paper:
-    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.2, backlash_deg: 0.2}
-    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 2.2, backlash_deg: 1.0}
-    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.5, backlash_deg: 0.5}
+    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.5, backlash_deg: 0.2}
+    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.65, backlash_deg: 1.25}
+    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.312, backlash_deg: 0.5}
     gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
     gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
   # The paper's setup from its sources alone, no campaign consulted: the

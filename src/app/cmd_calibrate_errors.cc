@@ -64,6 +64,7 @@ ExitCode RunCalibrateErrors(const GlobalOptions& global, CalibrateErrorsArgs a) 
   c.campaign.arm_config = global.config_path;
   a.backend.Apply("calibrate-errors", &c.campaign);
   c.seeds = ParseSeeds(a.seeds);
+  if (c.params.empty() && c.campaign.profile == "paper") c.params = trial::PaperFitParams();
   const cluster::JobPlace place = PlaceInJob("calibrate-errors");
   c.campaign.rank = place.rank;
   c.campaign.ranks = place.ranks;
@@ -106,10 +107,11 @@ void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global,
   cmd->add_option("--param", s.params,
                   "NAME=LO:HI, a value to fit and the range to search (repeat; the search starts at the files' "
                   "value). Names as mearm sweep --list-params gives them, e.g. "
-                  "servos.profiles.paper.shoulder.deadband_deg=0:4");
-  cmd->add_option("--trials", s.trials, "Trials a seed in the first stage (default 20; doubled each stage)");
+                  "servos.profiles.paper.shoulder.deadband_deg=0:4. Default, for --profile paper: its servos' "
+                  "deadbands (base 0:2.4, shoulder 0:4.4, elbow 0:3) and the shoulder's backlash (0:2)");
+  cmd->add_option("--trials", s.trials, "Trials a seed in the first stage (default 12; doubled each stage)");
   cmd->add_option("--stages", s.stages, "Stages of the search (default 2)");
-  cmd->add_option("--max-evaluations", s.max_evaluations, "Candidates scored at most, all stages (default 60)");
+  cmd->add_option("--max-evaluations", s.max_evaluations, "Candidates scored at most, all stages (default 50)");
   cmd->add_option("--min-step", s.min_step, "A stage ends when the step is below this fraction of each range (default 1/16)");
   cmd->add_option("--jobs", c.jobs, "Worker processes a campaign (default 1); the results do not depend on it");
   cmd->add_option("--profile", c.profile, "Error-model profile the campaigns run (default paper)");

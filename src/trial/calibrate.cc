@@ -53,7 +53,10 @@ bool ParseNumber(const std::string& text, double* v) {
 }
 
 std::vector<FitParam> ParseFitParams(const CalibrationConfig& c) {
-  if (c.params.empty()) throw TrialError("calibrate-errors: give at least one --param NAME=LO:HI (names: mearm sweep --list-params)");
+  if (c.params.empty()) {
+    throw TrialError("calibrate-errors: give at least one --param NAME=LO:HI (names: mearm sweep --list-params); "
+                     "without one only --profile paper has values to fit");
+  }
   if (c.params.size() > 32) throw TrialError("calibrate-errors: " + std::to_string(c.params.size()) + " --param: fit at most 32 values at once");
   std::vector<FitParam> out;
   for (const std::string& text : c.params) {
@@ -133,7 +136,7 @@ std::string EvalDir(const std::string& out, int k) {
 Json SettingsJson(const CalibrationConfig& c, const std::vector<FitParam>& params, const std::string& targets) {
   Json p = Json::array();
   for (const FitParam& q : params) p.push_back({{"name", q.name}, {"range", {q.lo, q.hi}}, {"start", q.start}});
-  return {{"targets", targets},         {"seeds", c.seeds},
+  return {{"targets", fs::weakly_canonical(targets).string()},  {"seeds", c.seeds},
           {"params", p},                {"trials", c.trials},
           {"stages", c.stages},         {"max_evaluations", c.max_evaluations},
           {"min_step", c.min_step},     {"profile", c.campaign.profile},
@@ -332,6 +335,11 @@ std::vector<double> SearchStage(Search& search, std::vector<double> u, int stage
 
 }  // namespace
 
+std::vector<std::string> PaperFitParams() {
+  return {"servos.profiles.paper.base.deadband_deg=0:2.4", "servos.profiles.paper.shoulder.deadband_deg=0:4.4",
+          "servos.profiles.paper.elbow.deadband_deg=0:3", "servos.profiles.paper.shoulder.backlash_deg=0:2"};
+}
+
 std::string LossTable(const CalibrationOutcome& o, const std::vector<std::string>& param_names) {
   const Candidate& start = o.candidates.at(static_cast<std::size_t>(o.start));
   const Candidate& best = o.candidates.at(static_cast<std::size_t>(o.best));
@@ -378,6 +386,10 @@ CalibrationOutcome RunCalibration(const CalibrationConfig& config, const Calibra
                                  .own_names = {"calibration.json", "evaluations.csv", "loss.md", "eval_*", "profile"},
                                  .force = out.force || out.resume});
     const std::string path = out.out + "/calibration.json";
+    if (!out.resume && !out.force && fs::exists(path)) {
+      throw TrialError("calibrate-errors: --out " + out.out + " holds a calibration: add --resume to finish it, or --force "
+                       "to start it again");
+    }
     if (out.resume && fs::exists(path)) {
       const Json before = Json::parse(ReadFileBytes(path, "calibrate-errors:"), nullptr, false);
       if (before.is_discarded() || !before.contains("settings") ||

@@ -43,13 +43,19 @@
 
 namespace mearm::trial {
 
+/// What the `paper` profile's calibration fits when no --param is given:
+/// the route-level sizes that spread one arm's errors (ERRORS.md), the
+/// deadbands of the base, shoulder and elbow and the shoulder's play, each
+/// over a range twice what the datasheet-to-load reasoning allows.
+std::vector<std::string> PaperFitParams();
+
 struct CalibrationConfig {
   std::string targets;                ///< "": models/mearm/paper_targets.yaml
   std::vector<std::uint64_t> seeds;   ///< a campaign each, for every candidate
   std::vector<std::string> params;    ///< "NAME=LO:HI" each; the search starts at the files' value
-  int trials = 20;                    ///< trials a seed in the first stage
+  int trials = 12;                    ///< trials a seed in the first stage
   int stages = 2;                     ///< stage s: trials·2^s a seed
-  int max_evaluations = 60;           ///< candidates scored, all stages together
+  int max_evaluations = 50;           ///< candidates scored, all stages together
   double min_step = 1.0 / 16;         ///< a stage ends below this step (a fraction of each range)
   CampaignConfig campaign;            ///< every campaign's settings; `out` is the calibration's folder
   static constexpr int kMaxSeeds = 1000;

@@ -59,7 +59,7 @@ TEST(CliCalibrateErrors, AShortSearchLowersItsLossAndWritesAProfileThatLoads) {
   const Json& candidates = cal["candidates"];
   ASSERT_EQ(candidates.size(), 3u);  // the start, the offset +2°, then -2° (a quarter of its range)
   EXPECT_EQ(candidates[0]["values"][kOffset], "3");
-  EXPECT_EQ(candidates[0]["values"][kDeadband], "2.2");  // the shipped value, as the file writes it
+  EXPECT_EQ(candidates[0]["values"][kDeadband], "1.65");  // the shipped value, as the file writes it
   EXPECT_EQ(candidates[1]["values"][kOffset], "4");
   EXPECT_EQ(candidates[2]["values"][kOffset], "1");
   for (const Json& k : candidates) {  // the loss is the sum of the targets' losses
@@ -85,7 +85,7 @@ TEST(CliCalibrateErrors, AShortSearchLowersItsLossAndWritesAProfileThatLoads) {
 
   // The profile: both files, the fitted values set, and a campaign runs on it.
   EXPECT_NE(ReadFile(out + "/profile/errors.yaml").find("joint_offset_deg: [0, 1, 0, 0, 0]"), std::string::npos);
-  EXPECT_NE(ReadFile(out + "/profile/servos.yaml").find("deadband_deg: 2.2"), std::string::npos);
+  EXPECT_NE(ReadFile(out + "/profile/servos.yaml").find("deadband_deg: 1.65"), std::string::npos);
   const CommandResult mc = RunCommand(kMearm + " montecarlo --trials 1 --seed 1 --errors-file " + out + "/profile/errors.yaml --servos " +
                                       out + "/profile/servos.yaml --out " + dir + "/on_profile");
   ASSERT_EQ(mc.exit_code, 0) << mc.err;
@@ -97,6 +97,11 @@ TEST(CliCalibrateErrors, AShortSearchLowersItsLossAndWritesAProfileThatLoads) {
   const std::string before = ReadFile(out + "/evaluations.csv");
   const CommandResult again = RunCommand(Calibrate(errors, out, "--resume"));
   ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(ReadFile(out + "/evaluations.csv"), before);
+  // Run again without --resume or --force: refused, nothing touched.
+  const CommandResult plain = RunCommand(Calibrate(errors, out));
+  EXPECT_EQ(plain.exit_code, 2);
+  EXPECT_NE(plain.err.find("holds a calibration: add --resume"), std::string::npos) << plain.err;
   EXPECT_EQ(ReadFile(out + "/evaluations.csv"), before);
   // Resumed with other settings: refused, nothing touched.
   const CommandResult other = RunCommand(Calibrate(errors, out, "--resume --min-step 0.125"));
@@ -120,7 +125,7 @@ TEST(CliCalibrateErrors, BadSettingsAreOneLineNamingThemAndWriteNothing) {
       {"--param " + kDeadband + "=3:4 --out " + out, "outside the range"},
       {"--param " + kDeadband + "x=0:4 --out " + out, "deadband_deg"},
       {"--param " + kDeadband + "=0:4 --param " + kDeadband + "=0:3 --out " + out, "twice"},
-      {"--out " + out, "--param"},
+      {"--profile sourced --out " + out, "--param"},
       {"--stages 9" + ok, "--stages"},
       {"--trials 1000000" + ok, "--trials"},
       {"--max-evaluations 0" + ok, "--max-evaluations"},

@@ -28,8 +28,8 @@ const std::string kCampaigns = kSource + "/bench/campaigns";
 // The command the README names for its table, and its columns.
 const std::string kTableCommand =
     "/usr/bin/python3 " + kSource + "/tools/twin_vs_paper.py " + kCampaigns +
-    "/paper_seed2='`paper`, seed 2 (its first 40 trials tuned on)' " + kCampaigns +
-    "/paper_seed1='`paper`, seed 1 (held out)' " + kCampaigns + "/paper_seed99='`paper`, seed 99 (held out)' " +
+    "/paper_seed1='`paper`, seed 1 (its first 24 trials fitted on)' " + kCampaigns +
+    "/paper_seed99='`paper`, seed 99 (held out)' " +
     kCampaigns + "/paper_seed1_paperbox='`paper`, seed 1, the paper box (held out)' " + kCampaigns +
     "/paper_arms10_seed1='`paper`, 10 arms × 10 trials, seed 1 (arms built alike)' " + kCampaigns +
     "/sourced_seed1='`sourced`, seed 1 (nothing set to match)' " + kCampaigns +
@@ -57,6 +57,39 @@ TEST(ReadmeFigures, TheHeldOutTargetsTableIsTheCommandsOutput) {
   EXPECT_NE(ReadFile(kSource + "/README.md").find(r.out), std::string::npos)
       << "README.md does not hold this table (regenerate it with mearm targets):\n"
       << r.out;
+}
+
+// The calibration the README shows is the kept run of `mearm
+// calibrate-errors` (its loss.md verbatim), and the shipped `paper` servo
+// profile holds the values that run fitted: the profile is its output.
+TEST(ReadmeFigures, TheCalibrationTableIsTheKeptRunsAndTheShippedProfileItsOutput) {
+  const std::string kept = kSource + "/bench/calibration/paper";
+  const std::string table = ReadFile(kept + "/loss.md");
+  ASSERT_GT(table.size(), 500u);
+  EXPECT_NE(ReadFile(kSource + "/README.md").find(table), std::string::npos)
+      << "README.md does not hold the kept calibration's loss.md:\n" << table;
+  const Json cal = Json::parse(ReadFile(kept + "/calibration.json"));
+  const Json& fitted = cal["candidates"][cal["best"].get<std::size_t>()]["values"];
+  ASSERT_GE(fitted.size(), 1u);
+  const std::string servos = ReadFile(kSource + "/models/mearm/servos.yaml");
+  const std::size_t paper = servos.find("\n  paper:\n");
+  ASSERT_NE(paper, std::string::npos);
+  for (const auto& [name, value] : fitted.items()) {
+    // servos.profiles.paper.JOINT.FIELD: JOINT's line of the shipped profile holds FIELD: VALUE
+    const std::string prefix = "servos.profiles.paper.";
+    ASSERT_EQ(name.rfind(prefix, 0), 0u) << name << ": this test reads servo values only";
+    const std::string joint = name.substr(prefix.size(), name.find('.', prefix.size()) - prefix.size());
+    const std::string field = name.substr(name.rfind('.') + 1);
+    const std::size_t line = servos.find("\n    " + joint + ":", paper);
+    ASSERT_NE(line, std::string::npos) << joint;
+    const std::string text = servos.substr(line, servos.find('\n', line + 1) - line);
+    const std::string want = field + ": " + value.get<std::string>();
+    EXPECT_TRUE(text.find(want + ",") != std::string::npos || text.find(want + "}") != std::string::npos)
+        << name << ": the shipped profile's line is" << text << ", the calibration fitted " << value;
+  }
+  const std::string cost = std::to_string(cal["candidates"].size()) + " candidates, " +
+                           std::to_string(cal["trials_run"].get<int>()) + " trials";
+  EXPECT_NE(table.find(cost), std::string::npos) << cost;
 }
 
 // The README's intervals for the held-out campaign of seed 99 are its kept
