@@ -126,6 +126,33 @@ TEST(Faults, ACampaignKilledAtRandomMomentsAndResumedEqualsAnUninterruptedOne) {
 // A sweep of K random points killed while a point's campaign runs, then
 // resumed, ends with the files of the same sweep run whole: the points (drawn
 // from the seed, so the same again), every point's campaign and points.csv.
+// A calibration SIGKILLed inside a candidate's campaigns, resumed, gives
+// the candidates, the loss table and every campaign of one run whole (the
+// search replays itself; finished campaigns are read back, the stopped one
+// resumes).
+TEST(Faults, ACalibrationKilledMidCandidateAndResumedEqualsAnUninterruptedOne) {
+  const std::string whole = Tmp("calibrate_whole"), killed = Tmp("calibrate_killed");
+  const std::string calibrate = "calibrate-errors --seeds 1-2 --trials 1 --stages 1 --max-evaluations 2 "
+                                "--param servos.profiles.paper.shoulder.deadband_deg=0:4 --jobs 2";
+  const CommandResult first = RunCommand(kMearm + " " + calibrate + " --out " + whole);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const pid_t pid = StartMearm(calibrate + " --out " + killed);
+  ASSERT_TRUE(WaitFor([&] { return fs::exists(killed + "/eval_001/seed_2") || waitpid(pid, nullptr, WNOHANG) == pid; }, 120));
+  std::mt19937 kill_at(31);
+  std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 800)(kill_at)));
+  KillAndReap(pid, SIGKILL);
+  EXPECT_TRUE(WaitFor([&] { return ProcessesWritingTo(killed) == 0; }, 5)) << "a worker outlived its calibration";
+  const CommandResult resumed = RunCommand(kMearm + " " + calibrate + " --resume --out " + killed);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  for (const char* f : {"evaluations.csv", "loss.md", "profile/servos.yaml"}) {
+    EXPECT_EQ(ReadFile(killed + "/" + f), ReadFile(whole + "/" + f)) << f;
+  }
+  for (const char* c : {"/eval_000/seed_1/", "/eval_001/seed_1/", "/eval_001/seed_2/"}) {
+    for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) EXPECT_EQ(ReadFile(killed + c + f), ReadFile(whole + c + f)) << c << f;
+  }
+  EXPECT_EQ(resumed.out, first.out);
+}
+
 TEST(Faults, ARandomSweepKilledMidPointAndResumedEqualsAnUninterruptedOne) {
   const std::string whole = Tmp("sweep_whole"), killed = Tmp("sweep_killed");
   const std::string sweep_of = "sweep --random 3 --param servos.profiles.paper.shoulder.deadband_deg=0.5:3 "

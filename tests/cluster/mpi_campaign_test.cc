@@ -79,15 +79,17 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   EXPECT_EQ(ReadFile(three + "/plots/plots.gp").find(".tmp-"), std::string::npos);
 }
 
-// Rank 2 killed once rank 0 has merged two trials: Open MPI ends the job,
-// rank 0's journals keep what it received, and --resume on 2 ranks finishes
-// it with no trial lost or run twice.
+// Rank 2 killed once rank 0 has merged its first trial (rank 2 is then in
+// its first or second trial of two: ranks 1 and 2 can finish theirs while
+// rank 0 runs its own second, so waiting for two merged trials raced them):
+// Open MPI ends the job, rank 0's journals keep what it merged, and
+// --resume on 2 ranks finishes it with no trial lost or run twice.
 TEST(MpiCampaign, AKilledRankLosesNoTrialOnceResumed) {
   MEARM_NEEDS_MPI();
   const std::string dir = Fresh("killed");
   const std::string script =
       kMpirun + " -n 3 " + kMearm + kCampaign + " --out " + dir + " > " + dir + ".log 2>&1 & job=$!\n" +
-      "for i in $(seq 1200); do [ \"$(cat " + dir + "/trials.csv.partial 2>/dev/null | wc -l)\" -ge 3 ] && break; "
+      "for i in $(seq 1200); do [ \"$(cat " + dir + "/trials.csv.partial 2>/dev/null | wc -l)\" -ge 2 ] && break; "
       "sleep 0.1; done\n"
       "for p in $(pgrep -f -- '--out " + dir + "$'); do\n"
       "  tr '\\0' '\\n' < /proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=2 && kill -9 $p && echo killed\n"
@@ -97,7 +99,7 @@ TEST(MpiCampaign, AKilledRankLosesNoTrialOnceResumed) {
   ASSERT_NE(killed.out.find("killed"), std::string::npos) << killed.out << ReadFile(dir + ".log");
   EXPECT_EQ(killed.out.find("mpirun 0"), std::string::npos) << killed.out;
   const int kept = Lines(ReadFile(dir + "/trials.csv.partial")) - 1;
-  EXPECT_GE(kept, 2);
+  EXPECT_GE(kept, 1);
   EXPECT_LT(kept, 6);
   const CommandResult resumed = RunCommand(kMpirun + " -n 2 " + kMearm + kCampaign + " --resume --out " + dir);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
