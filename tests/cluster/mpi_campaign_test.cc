@@ -139,7 +139,7 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
 // steps) scores the candidates a single machine scores.
 TEST(MpiCalibration, TwoRanksScoreTheCandidatesOfOneMachine) {
   MEARM_NEEDS_MPI();
-  const std::string calibrate = " calibrate-errors --seeds 1-2 --trials 1 --stages 1 --max-evaluations 2 "
+  const std::string calibrate = " calibrate-errors --seeds 3 --trials 2 --stages 1 --max-evaluations 2 "
                                 "--param servos.profiles.paper.shoulder.deadband_deg=0:4";
   const std::string one = Fresh("calibrate_one"), two = Fresh("calibrate_two");
   const CommandResult r1 = RunCommand(kMearm + calibrate + " --jobs 2 --out " + one);
@@ -148,7 +148,8 @@ TEST(MpiCalibration, TwoRanksScoreTheCandidatesOfOneMachine) {
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_EQ(ReadFile(two + "/evaluations.csv"), ReadFile(one + "/evaluations.csv"));
   EXPECT_EQ(ReadFile(two + "/loss.md"), ReadFile(one + "/loss.md"));
-  EXPECT_EQ(ReadFile(two + "/eval_001/seed_2/trials.csv"), ReadFile(one + "/eval_001/seed_2/trials.csv"));
+  EXPECT_EQ(ReadFile(two + "/eval_001/seed_3/trials.csv"), ReadFile(one + "/eval_001/seed_3/trials.csv"));
+  EXPECT_EQ(ReadFile(two + "/eval_001/seed_3/routes.csv"), ReadFile(one + "/eval_001/seed_3/routes.csv"));
   EXPECT_EQ(r2.out, r1.out);  // rank 0 alone prints the table
 }
 
