@@ -111,7 +111,7 @@ void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global,
                   "deadbands (base 0:2.4, shoulder 0:4.4, elbow 0:3) and the shoulder's backlash (0:2)");
   cmd->add_option("--trials", s.trials, "Trials a seed in the first stage (default 12; doubled each stage)");
   cmd->add_option("--stages", s.stages, "Stages of the search (default 2)");
-  cmd->add_option("--max-evaluations", s.max_evaluations, "Candidates scored at most, all stages (default 50)");
+  cmd->add_option("--max-evaluations", s.max_evaluations, "Candidates the search scores at most, all stages (default 50; then the files' values on the last stage's trials, to compare)");
   cmd->add_option("--min-step", s.min_step, "A stage ends when the step is below this fraction of each range (default 1/16)");
   cmd->add_option("--jobs", c.jobs, "Worker processes a campaign (default 1); the results do not depend on it");
   cmd->add_option("--profile", c.profile, "Error-model profile the campaigns run (default paper)");

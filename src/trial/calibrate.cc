@@ -42,7 +42,8 @@ std::string Fixed(double v) {
 struct FitParam {
   std::string name;
   double lo = 0.0, hi = 0.0;
-  double start = 0.0;  ///< the files' value
+  double start = 0.0;       ///< the files' value
+  std::string start_text;   ///< as the files write it
 };
 
 bool ParseNumber(const std::string& text, double* v) {
@@ -80,6 +81,7 @@ std::vector<FitParam> ParseFitParams(const CalibrationConfig& c) {
       const std::string why = e.what();
       throw TrialError("calibrate-errors: " + (why.rfind("sweep: ", 0) == 0 ? why.substr(7) : why));
     }
+    p.start_text = start;
     if (!ParseNumber(start, &p.start)) {
       throw TrialError("calibrate-errors: --param " + p.name + ": its value in the files, '" + start + "', is not a finite number to start from");
     }
@@ -195,14 +197,19 @@ class Search {
   // DIR/profile/: the model files with the best candidate's values.
   void WriteProfile() {
     if (c_.campaign.rank > 0) return;
-    const std::string dir = c_.campaign.out + "/profile";
-    fs::remove_all(dir);
-    (void)CampaignWithValues(c_.campaign, Assignments(outcome_.candidates[outcome_.best].values), dir);
+    // Written beside, then renamed: a kill leaves the old profile or the new one, never half of one.
+    const std::string dir = c_.campaign.out + "/profile", fresh = dir + ".tmp", old = dir + ".old";
+    fs::remove_all(fresh);
+    (void)CampaignWithValues(c_.campaign, Assignments(outcome_.candidates[outcome_.best].values), fresh);
+    fs::remove_all(old);
+    if (fs::exists(dir)) fs::rename(dir, old);
+    fs::rename(fresh, dir);
+    fs::remove_all(old);
   }
 
  private:
   // The files' own text for a value the search has not moved (no rounding).
-  std::string StartText(std::size_t i) const { return ModelValue(c_.campaign, params_[i].name); }
+  const std::string& StartText(std::size_t i) const { return params_[i].start_text; }
 
   std::vector<std::string> Assignments(const std::vector<std::string>& values) const {
     std::vector<std::string> a;
@@ -383,7 +390,7 @@ CalibrationOutcome RunCalibration(const CalibrationConfig& config, const Calibra
   const CampaignConfig& out = config.campaign;
   if (out.rank == 0) {
     io::CheckOutputDir(out.out, {.option = "calibrate-errors: --out",
-                                 .own_names = {"calibration.json", "evaluations.csv", "loss.md", "eval_*", "profile"},
+                                 .own_names = {"calibration.json", "evaluations.csv", "loss.md", "eval_*", "profile", "profile.tmp", "profile.old"},
                                  .force = out.force || out.resume});
     const std::string path = out.out + "/calibration.json";
     if (!out.resume && !out.force && fs::exists(path)) {

@@ -23,6 +23,9 @@
 /// trials a seed and starts with step 0.25 / 2^s from the best of the stage
 /// before (small campaigns first). Only candidates of one stage are
 /// compared. A candidate already scored in its stage is not run again.
+/// `max_evaluations` ends the search; the files' values are then scored on
+/// the last stage's trials (one candidate beyond it, unless scored already),
+/// so the loss it began with and the fitted loss compare like with like.
 ///
 ///   DIR/calibration.json  the settings, every candidate (values, figures
 ///                         and loss per target), the start and the best
