@@ -231,13 +231,15 @@ std::string Journalled(const std::string& path) {
   return fs::exists(io::PartialPath(path)) ? io::PartialPath(path) : path;
 }
 
-// The journals of a new campaign.
+// The journals of a new campaign: its configuration first, so that a kill
+// at any moment leaves no trials journal without the campaign.json that
+// --resume checks it against (a kill between them resumed as "missing").
 int StartCampaign(const Files& f, const Json& campaign, Journals* j) {
   fs::remove_all(f.workers);
+  io::WriteFileAtomically(io::PartialPath(f.campaign), campaign.dump(2) + "\n");
   j->routes = std::make_unique<io::Journal>(f.routes, RoutesCsvHeader(Backend::kSim));
   j->timing = std::make_unique<io::Journal>(f.timing, "trial,wall_s\n");
   j->trials = std::make_unique<io::Journal>(f.trials, TrialsCsvHeader());
-  io::WriteFileAtomically(io::PartialPath(f.campaign), campaign.dump(2) + "\n");
   return 0;
 }
 
@@ -278,7 +280,12 @@ void MergeTrial(const std::string& worker_file, Journals* j) {
 
 // Puts a trial another rank sent beside the workers' files, so that it is
 // on disk at once (and merged in its turn, or kept for --resume).
+// A resumed campaign merges the trials a stopped run had received but not
+// merged (kept here) while the ranks, dealt trials from the resume point,
+// run them again: one already merged that arrives again is that trial,
+// seeded alike, and is dropped.
 void KeepRankTrial(const RankTrial& t, const CampaignConfig& c, const Files& f, int done, CampaignRanks* ranks) {
+  if (t.trial >= c.First() && t.trial < done && c.resume) return;
   if (t.trial < done || t.trial >= c.End()) {
     ranks->Abort("mearm montecarlo: rank 0 received trial " + std::to_string(t.trial) + ", which is not among trials " +
                      std::to_string(done) + ".." + std::to_string(c.End() - 1) + " still to merge: stopped",
