@@ -11,7 +11,7 @@
 #include <string>
 
 #include <benchmark/benchmark.h>
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 namespace {
 

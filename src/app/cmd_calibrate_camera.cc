@@ -7,7 +7,7 @@
 #include <iostream>
 #include <memory>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "app/cli_common.h"
 #include "io/output_dir.h"

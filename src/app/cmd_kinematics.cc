@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "app/cli_common.h"
 #include "io/atomic_file.h"

@@ -8,7 +8,7 @@
 #include <optional>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "app/cli_common.h"
 #include "core/json_text.h"

@@ -18,7 +18,7 @@
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 

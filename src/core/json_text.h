@@ -10,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 namespace mearm::core {
 

@@ -11,7 +11,7 @@
 #include <random>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "kinematics/target_check.h"
 

@@ -13,7 +13,7 @@
 #include <memory>
 #include <set>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "config/paths.h"
 #include "io/atomic_file.h"

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "config/paths.h"
 #include "io/atomic_file.h"

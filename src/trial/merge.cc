@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "io/atomic_file.h"
 #include "io/journal.h"

@@ -13,7 +13,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "io/atomic_file.h"
 #include "io/output_dir.h"

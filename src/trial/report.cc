@@ -9,7 +9,7 @@
 #include <vector>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "io/atomic_file.h"
 #include "trial/campaign.h"
@@ -54,6 +54,16 @@ std::string Within(const Json& interval, double scale = 1.0, int digits = 4) {
   if (!interval.is_array()) return "";
   return " <small>(" + Fmt(scale * interval[0].get<double>(), digits) + " – " + Fmt(scale * interval[1].get<double>(), digits) +
          ")</small>";
+}
+
+// j[key], or null where j has no such key: the intervals hold some figures
+// only for some campaigns (arms, a Weibull fit), and a const json's
+// operator[] on a missing key is a broken precondition (core/json.h).
+const Json& Opt(const Json& j, const std::string& key) {
+  static const Json kNone;
+  if (!j.is_object()) return kNone;
+  const auto it = j.find(key);
+  return it == j.end() ? kNone : *it;
 }
 
 // "92.78% of 1122" from {"picks", "lifted", "rate"}.
@@ -209,22 +219,22 @@ void WriteHtml(const std::string& dir, const Json& s) {
     << s["seed"] << ", profile <code>" << s["profile"].get<std::string>() << "</code>.</p>\n"
     << "<h2>Final error, cm (paper Table 8)</h2>\n<table><tr><th></th><th colspan=4>twin</th><th colspan=4>paper</th></tr>\n"
     << "<tr><th></th><th>mean</th><th>std</th><th>max</th><th>min</th><th>mean</th><th>std</th><th>max</th><th>min</th></tr>\n";
-  const Json& ci = s["intervals"];
+  const Json& ci = Opt(s, "intervals");
   for (const PaperRow& p : kPaperTable8) {
     const Json& t = s["error_cm"][p.axis];
     h << "<tr><th>" << p.axis << "</th>";
     for (const char* k : {"mean", "std", "max", "min"}) {
       h << "<td>" << (t.is_object() ? Fmt(t[k].get<double>()) : "–");
-      if (t.is_object() && ci["error_cm"][p.axis].contains(k)) h << Within(ci["error_cm"][p.axis][k]);
+      if (t.is_object() && Opt(Opt(ci, "error_cm"), p.axis).contains(k)) h << Within(Opt(Opt(ci, "error_cm"), p.axis)[k]);
       h << "</td>";
     }
     h << "<td>" << p.mean << "</td><td>" << p.std << "</td><td>" << p.max << "</td><td>" << p.min << "</td></tr>\n";
   }
   if (ci.value("unit", "trial") == "arm") {
-    h << "</table>\n<p>In brackets: 95% intervals, a bootstrap over the " << ci["arms"] << " arms with all their "
-      << ci["trials"] << " trials (the arm is the unit: its trials share its horns, links and camera).</p>\n";
+    h << "</table>\n<p>In brackets: 95% intervals, a bootstrap over the " << Opt(ci, "arms") << " arms with all their "
+      << Opt(ci, "trials") << " trials (the arm is the unit: its trials share its horns, links and camera).</p>\n";
   } else {
-    h << "</table>\n<p>In brackets: 95% intervals, a bootstrap over the " << ci["trials"]
+    h << "</table>\n<p>In brackets: 95% intervals, a bootstrap over the " << Opt(ci, "trials")
       << " trials (the trial is the unit: its routes share a layout and the light).</p>\n";
   }
   h
@@ -232,10 +242,10 @@ void WriteHtml(const std::string& dir, const Json& s) {
        "<th>95% interval, routes independent</th><th>paper</th></tr>\n";
   const Json& w = s["weibull"];
   if (w.is_object()) {
-    h << "<tr><th>shape</th><td>" << Fmt(w["shape"].get<double>(), 3) << "</td><td>" << Within(ci["weibull"]["shape"], 1, 3)
+    h << "<tr><th>shape</th><td>" << Fmt(w["shape"].get<double>(), 3) << "</td><td>" << Within(Opt(Opt(ci, "weibull"), "shape"), 1, 3)
       << "</td><td>" << Fmt(w["shape_ci"][0].get<double>(), 3) << " – " << Fmt(w["shape_ci"][1].get<double>(), 3)
       << "</td><td>" << kPaperShape << "</td></tr>\n"
-      << "<tr><th>scale (cm)</th><td>" << Fmt(w["scale"].get<double>(), 3) << "</td><td>" << Within(ci["weibull"]["scale"], 1, 3)
+      << "<tr><th>scale (cm)</th><td>" << Fmt(w["scale"].get<double>(), 3) << "</td><td>" << Within(Opt(Opt(ci, "weibull"), "scale"), 1, 3)
       << "</td><td>" << Fmt(w["scale_ci"][0].get<double>(), 3) << " – " << Fmt(w["scale_ci"][1].get<double>(), 3)
       << "</td><td>" << kPaperScale << "</td></tr>\n";
   } else {
@@ -246,26 +256,26 @@ void WriteHtml(const std::string& dir, const Json& s) {
        "<th>paper</th><th>places, twin</th><th>paper</th></tr>\n";
   for (const std::string& c : SummaryColors()) {
     const auto paper = kPaperPicks.find(c);
-    h << "<tr><th>" << c << "</th><td>" << Pct(s["pick_success"][c]) << Within(ci["pick_success"][c], 100, 2) << "</td><td>"
+    h << "<tr><th>" << c << "</th><td>" << Pct(Opt(Opt(s, "pick_success"), c)) << Within(Opt(Opt(ci, "pick_success"), c), 100, 2) << "</td><td>"
       << (paper == kPaperPicks.end() ? std::string("–") : Fmt(100 * paper->second, 2) + "%") << "</td><td>"
-      << Pct(s["place_success"][c]) << Within(ci["place_success"][c], 100, 2) << "</td><td>100%</td></tr>\n";
+      << Pct(Opt(Opt(s, "place_success"), c)) << Within(Opt(Opt(ci, "place_success"), c), 100, 2) << "</td><td>100%</td></tr>\n";
   }
   h << "</table>\n<p>First picks with an xyz error under 1.2 cm that lifted their object: twin "
-    << FirstPicks(s["first_picks_by_error"]["below_1_2cm"]) << Within(ci["first_picks_by_error"]["below_1_2cm"], 100, 2)
+    << FirstPicks(s["first_picks_by_error"]["below_1_2cm"]) << Within(Opt(Opt(ci, "first_picks_by_error"), "below_1_2cm"), 100, 2)
     << ", paper 100%; at or above 1.2 cm: twin " << FirstPicks(s["first_picks_by_error"]["at_or_above_1_2cm"])
-    << Within(ci["first_picks_by_error"]["at_or_above_1_2cm"], 100, 2) << ", paper 48.12% of 133.</p>\n";
-  h << "<p>P(xyz error &lt; 1.2 cm): twin " << Pct(s["p_error_below_1_2cm"]) << Within(ci["p_error_below_1_2cm"], 100, 2)
+    << Within(Opt(Opt(ci, "first_picks_by_error"), "at_or_above_1_2cm"), 100, 2) << ", paper 48.12% of 133.</p>\n";
+  h << "<p>P(xyz error &lt; 1.2 cm): twin " << Pct(s["p_error_below_1_2cm"]) << Within(Opt(ci, "p_error_below_1_2cm"), 100, 2)
     << ", paper 94.8% (from its Weibull fit). Trials that sorted every object: " << Pct(s["trials_sorted_all"])
-    << Within(ci["trials_sorted_all"], 100, 2) << ".</p>\n";
-  if (ci["trials_for_first_picks_within_1_point"].is_number()) {
+    << Within(Opt(ci, "trials_sorted_all"), 100, 2) << ".</p>\n";
+  if (Opt(ci, "trials_for_first_picks_within_1_point").is_number()) {
     h << "<p>A 95% interval of ±1 point on first-attempt picks takes about "
-      << ci["trials_for_first_picks_within_1_point"].get<long>() << " trials (this campaign's interval, "
-      << ci["trials"] << " trials, narrowed as 1/√trials).</p>\n";
+      << Opt(ci, "trials_for_first_picks_within_1_point").get<long>() << " trials (this campaign's interval, "
+      << Opt(ci, "trials") << " trials, narrowed as 1/√trials).</p>\n";
   }
-  if (ci["arms_for_first_picks_within_1_point"].is_number()) {
+  if (Opt(ci, "arms_for_first_picks_within_1_point").is_number()) {
     h << "<p>A 95% interval of ±1 point on first-attempt picks over arms built alike takes about "
-      << ci["arms_for_first_picks_within_1_point"].get<long>() << " arms of " << ci["trials"].get<long>() / ci["arms"].get<long>()
-      << " trials each (this campaign's interval, " << ci["arms"] << " arms, narrowed as 1/√arms).</p>\n";
+      << Opt(ci, "arms_for_first_picks_within_1_point").get<long>() << " arms of " << Opt(ci, "trials").get<long>() / Opt(ci, "arms").get<long>()
+      << " trials each (this campaign's interval, " << Opt(ci, "arms") << " arms, narrowed as 1/√arms).</p>\n";
   }
   const char* captions[] = {"Error PDF with the Weibull curves (paper Fig. 17)", "Pick success against error (Fig. 18)",
                             "One route: error against iteration", "One route: the trajectory of s in 3D",

@@ -10,7 +10,7 @@
 #include <random>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 #include <yaml-cpp/yaml.h>
 
 #include "config/paths.h"

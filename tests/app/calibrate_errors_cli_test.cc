@@ -9,7 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "../support/csv.h"
 #include "../support/run_command.h"

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 #include <opencv2/imgcodecs.hpp>
 
 #include <gtest/gtest.h>

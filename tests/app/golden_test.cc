@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 function(mearm_add_fuzz name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   add_executable(${name}_fuzz ${name}_fuzz.cc)
-  target_link_libraries(${name}_fuzz PRIVATE ${ARG_DEPS})
+  target_link_libraries(${name}_fuzz PRIVATE ${ARG_DEPS} mearm::warnings)
   target_compile_options(${name}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
   target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
   add_test(NAME fuzz.${name}

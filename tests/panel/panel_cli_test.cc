@@ -7,7 +7,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
+#include "core/json.h"
 
 #include "kinematics/arm_model.h"
 #include "sim/workspace.h"
