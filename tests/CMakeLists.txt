@@ -28,6 +28,7 @@ function(mearm_add_test name)
                                   ${ARG_PROPERTIES})
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(kinematics)
 add_subdirectory(config)
 add_subdirectory(app)
@@ -51,8 +52,8 @@ endif()
 add_test(NAME layering.includes COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_includes.sh)
 
 # The adversary corpus (tests/adversary/): bad inputs and faults against the
-# built commands, a fixed sixteenth of its fast cases here (a subset of the eighth it ran
-# before the CI neared its 30 minutes) (the whole corpus: run
+# built commands, a fixed sixteenth of its fast cases here (a subset of the
+# eighth it ran before CI neared its 30 minutes; the whole corpus: run
 # run_corpus.py by hand). Cases still open are listed in known_open.txt; any
 # other case that is not a clear error or accepted fails the test, and so
 # does a listed case that now holds. Needs root (tmpfs full disks) and xvfb-run.

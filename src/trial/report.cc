@@ -272,10 +272,11 @@ void WriteHtml(const std::string& dir, const Json& s) {
       << Opt(ci, "trials_for_first_picks_within_1_point").get<long>() << " trials (this campaign's interval, "
       << Opt(ci, "trials") << " trials, narrowed as 1/√trials).</p>\n";
   }
-  if (Opt(ci, "arms_for_first_picks_within_1_point").is_number()) {
+  const long arms = Opt(ci, "arms").is_number_integer() ? Opt(ci, "arms").get<long>() : 0;
+  if (Opt(ci, "arms_for_first_picks_within_1_point").is_number() && arms > 0) {
     h << "<p>A 95% interval of ±1 point on first-attempt picks over arms built alike takes about "
-      << Opt(ci, "arms_for_first_picks_within_1_point").get<long>() << " arms of " << Opt(ci, "trials").get<long>() / Opt(ci, "arms").get<long>()
-      << " trials each (this campaign's interval, " << Opt(ci, "arms") << " arms, narrowed as 1/√arms).</p>\n";
+      << Opt(ci, "arms_for_first_picks_within_1_point").get<long>() << " arms of " << Opt(ci, "trials").get<long>() / arms
+      << " trials each (this campaign's interval, " << arms << " arms, narrowed as 1/√arms).</p>\n";
   }
   const char* captions[] = {"Error PDF with the Weibull curves (paper Fig. 17)", "Pick success against error (Fig. 18)",
                             "One route: error against iteration", "One route: the trajectory of s in 3D",
