@@ -77,5 +77,7 @@
     <exclude body1="finger_right" body2="world"/>
     <pair geom1="pad_left" geom2="table" condim="3" friction="0.4 0.4 0.005 0.0001 0.0001"/>
     <pair geom1="pad_right" geom2="table" condim="3" friction="0.4 0.4 0.005 0.0001 0.0001"/>
+    <pair geom1="tip_left" geom2="table" condim="3" friction="0.4 0.4 0.005 0.0001 0.0001"/>
+    <pair geom1="tip_right" geom2="table" condim="3" friction="0.4 0.4 0.005 0.0001 0.0001"/>
   </contact>
 </mujoco>

@@ -46,6 +46,10 @@ controller:
   pitch_grip_deg: -60       # servo 4 at the pick and the place
   gripper_open_deg: 60      # the paper's open (1.6 cm half gap)
   gripper_closed_deg: 30    # 0.7 cm half gap: 3 mm inside the 2 cm object
+  gripper_closed_retry_deg: 22  # a retried pick: 0.46 cm half gap, holds an object stood on its 1 cm edge
+  retry_lower_cm: 0.4       # a retried pick aims this far below pick_height_cm
+  gripper_open_wide_deg: 75 # 2.05 cm half gap where no other object is within wide_open_clear_cm
+  wide_open_clear_cm: 4.0   # across and along the jaws (the outer faces then 1.45 cm from its rim)
   gripper_open_beside_bins_deg: 48  # 1.24 cm half gap: the pads clear a bin's walls
   pitch_move_s: 0.5         # wait for the gripper arm to swing
   grip_move_s: 0.4          # wait for the fingers

@@ -64,28 +64,35 @@
                 <!-- Finger pads: 0.5 cm plates (the paper's gripper tip) that stand upright at the
                      gripping angle (-60 deg), 1.6 cm long (1 cm behind G toward the base, 0.6 cm
                      ahead: longer ahead, they sweep onto neighbours while the gripper arm swings
-                     down), 1.25 cm tall, from 0.05 to 1.3 cm below G: at the pick height their
-                     lower edge is 0.2 cm above the table (models/README.md: the gripper's
-                     rework). Their edges meet the table through their own contact pair
+                     down), 1.25 cm tall, from 0.05 to 1.3 cm below G. Under each a fingertip, 0.2 cm
+                     tall, from 1 cm behind G to G: at the pick height its lower edge is at the
+                     table, as a claw's fingertips (shorter ahead than the pad, it does not sweep
+                     onto a neighbour as the gripper arm swings down; models/README.md: the claw
+                     opens wide). Pads and tips meet the table through their own contact pairs
                      (scenes/table.xml). Open (servo 5 at 60 deg: 1.6 cm half gap) their outer
-                     faces are 2.1 cm from G. Closed on an object at servo 5 = 30 deg (0.7 cm
-                     half gap, 2 N a pad), the capture range (tests/sim/grasp_capture_test.cc) is
-                     about +-0.9 cm across the jaws, -0.6..+0.9 cm along the pads, -1.2..+0.6 cm
-                     in height. Torsional friction 0.02 m (a 1 cm contact patch at friction 1.5):
-                     at 0.005 an object held off-centre turned about the jaws' axis and fell out
+                     faces are 2.1 cm from G; opened wide (75 deg: 2.05 cm), 2.55 cm. Closed on an
+                     object at servo 5 = 30 deg (0.7 cm half gap, 2 N a pad), the capture range
+                     (tests/sim/grasp_capture_test.cc) is about +-0.9 cm across the jaws (+-1.6
+                     opened wide), -0.6..+1.2 cm along the pads, -1.2..+0.9 cm in height. The
+                     fingers' inertia sits between pad and tip. Torsional friction 0.02 m (a 1 cm
+                     contact patch at friction 1.5): at 0.005 an object held off-centre turned about the jaws' axis and fell out
                      during the carry. Priority 1, as the objects': a pad's contact with an
                      object is condim 6 (models/README.md). -->
                 <body name="finger_left" pos="0.10 0 0">
                   <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.025"/>
-                  <inertial pos="0.00485 0.0025 -0.00511" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
+                  <inertial pos="0.00572 0.0025 -0.00561" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
                   <geom class="pad" name="pad_left" pos="0.00485 0.0025 -0.00511" euler="0 -1.0471976 0"
                         size="0.0080 0.0025 0.0063"/>
+                  <geom class="pad" name="tip_left" pos="0.00962 0.0025 -0.01133" euler="0 -1.0471976 0"
+                        size="0.0050 0.0025 0.0010"/>
                 </body>
                 <body name="finger_right" pos="0.10 0 0">
                   <joint name="finger_right" type="slide" axis="0 -1 0" range="0 0.025"/>
-                  <inertial pos="0.00485 -0.0025 -0.00511" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
+                  <inertial pos="0.00572 -0.0025 -0.00561" mass="0.005" diaginertia="1e-7 1e-7 1e-7"/>
                   <geom class="pad" name="pad_right" pos="0.00485 -0.0025 -0.00511" euler="0 -1.0471976 0"
                         size="0.0080 0.0025 0.0063"/>
+                  <geom class="pad" name="tip_right" pos="0.00962 -0.0025 -0.01133" euler="0 -1.0471976 0"
+                        size="0.0050 0.0025 0.0010"/>
                 </body>
               </body>
             </body>

@@ -10,7 +10,7 @@ profiles:
     shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
     elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
     gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
+    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
   # An Uno with Arduino's Servo library: Servo.write sends whole degrees
   # (about 10 us per degree); hobby-servo deadband is typically 3-5 us (0.4 deg);
   # gear backlash about 0.5 deg (an assumption until measured). Speeds: MG996R
@@ -21,7 +21,7 @@ profiles:
     shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
     elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
     gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
+    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
   # The paper's arm as fitted (issue 17; models/mearm/ERRORS.md): MATLAB's
   # Arduino support package sets servos with writePosition(s, 0..1), sent as
   # microseconds: about 0.1 deg steps (not Servo.write's whole degrees). The
@@ -38,7 +38,7 @@ profiles:
     shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.65, backlash_deg: 1.25}
     elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 1.312, backlash_deg: 0.5}
     gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
+    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
   # The paper's setup from its sources alone, no campaign consulted: the
   # 0.1 deg steps above, the datasheet's deadband of 3 us (0.3 deg, the
   # RDS3135's class; 3-5 us for the MG996R gripper servos), coreless RDS3135
@@ -48,4 +48,4 @@ profiles:
     shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
     elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
     gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
+    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}

@@ -82,7 +82,9 @@ struct IkFile {
 // The sorting controller's numbers a user may change (control/sorting_controller.h).
 struct ControllerFile {
   std::optional<double> control_period_s, pick_height_cm, pitch_travel_deg, pitch_grip_deg, gripper_open_deg,
-      gripper_closed_deg, gripper_open_beside_bins_deg, pitch_move_s, grip_move_s, descent_settle_s, descent_step_cm, approach_cm;
+      gripper_closed_deg, gripper_closed_retry_deg, retry_lower_cm, gripper_open_wide_deg, wide_open_clear_cm,
+      gripper_open_beside_bins_deg, pitch_move_s, grip_move_s,
+      descent_settle_s, descent_step_cm, approach_cm;
   std::optional<int> max_attempts, max_routes;
   template <typename A>
   void Serialize(A* a) {
@@ -92,6 +94,10 @@ struct ControllerFile {
     a->Visit(MEARM_NVP(pitch_grip_deg));
     a->Visit(MEARM_NVP(gripper_open_deg));
     a->Visit(MEARM_NVP(gripper_closed_deg));
+    a->Visit(MEARM_NVP(gripper_closed_retry_deg));
+    a->Visit(MEARM_NVP(retry_lower_cm));
+    a->Visit(MEARM_NVP(gripper_open_wide_deg));
+    a->Visit(MEARM_NVP(wide_open_clear_cm));
     a->Visit(MEARM_NVP(gripper_open_beside_bins_deg));
     a->Visit(MEARM_NVP(pitch_move_s));
     a->Visit(MEARM_NVP(grip_move_s));
@@ -184,6 +190,10 @@ void ApplyController(const ControllerFile& f, control::SortingOptions* o) {
   Take(f.pitch_grip_deg, &o->pitch_grip_deg);
   Take(f.gripper_open_deg, &o->gripper_open_deg);
   Take(f.gripper_closed_deg, &o->gripper_closed_deg);
+  Take(f.gripper_closed_retry_deg, &o->gripper_closed_retry_deg);
+  Take(f.retry_lower_cm, &o->retry_lower_cm);
+  Take(f.gripper_open_wide_deg, &o->gripper_open_wide_deg);
+  Take(f.wide_open_clear_cm, &o->wide_open_clear_cm);
   Take(f.gripper_open_beside_bins_deg, &o->gripper_open_beside_bins_deg);
   Take(f.pitch_move_s, &o->pitch_move_s);
   Take(f.grip_move_s, &o->grip_move_s);
@@ -211,6 +221,12 @@ void ValidateController(const control::SortingOptions& o) {
   InRange("gripper_open_deg", o.gripper_open_deg, o.gripper_min_deg, o.gripper_max_deg, " degrees (servo 5's travel)");
   InRange("gripper_closed_deg", o.gripper_closed_deg, o.gripper_min_deg, o.gripper_open_deg,
           " degrees (servo 5's travel, below gripper_open_deg)");
+  InRange("gripper_closed_retry_deg", o.gripper_closed_retry_deg, o.gripper_min_deg, o.gripper_closed_deg,
+          " degrees (servo 5's travel, at most gripper_closed_deg)");
+  InRange("retry_lower_cm", o.retry_lower_cm, 0.0, 2.0, " cm");
+  InRange("gripper_open_wide_deg", o.gripper_open_wide_deg, o.gripper_open_deg, o.gripper_max_deg,
+          " degrees (servo 5's travel, at least gripper_open_deg)");
+  InRange("wide_open_clear_cm", o.wide_open_clear_cm, 0.0, 20.0, " cm");
   InRange("gripper_open_beside_bins_deg", o.gripper_open_beside_bins_deg, o.gripper_closed_deg, o.gripper_open_deg,
           " degrees (between gripper_closed_deg and gripper_open_deg)");
   InRange("pitch_move_s", o.pitch_move_s, 0.0, 10.0, " s");

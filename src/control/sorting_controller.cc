@@ -105,7 +105,9 @@ void SortingController::SortObjects() {
       Skipped({color, next.xy_cm, "still on the table after " + std::to_string(options_.max_attempts) + " picks"});
       continue;
     }
-    if (PickAndPlace(next, bin->second) == Handled::kRedetect) --tried->second;  // not an attempt
+    if (PickAndPlace(next, bin->second, tried->second, RoomAcross(next.xy_cm, found)) == Handled::kRedetect) {
+      --tried->second;  // not an attempt
+    }
   }
 }
 
@@ -140,7 +142,24 @@ SortingController::Target SortingController::SelectNext(const std::vector<vision
   return {};
 }
 
-SortingController::Handled SortingController::PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm) {
+bool SortingController::RoomAcross(const Eigen::Vector2d& xy_cm, const std::vector<vision::Detection>& found) const {
+  const double radius_cm = xy_cm.norm();
+  if (radius_cm <= 0) return false;
+  const Eigen::Vector2d along = xy_cm / radius_cm, across(-along.y(), along.x());
+  return std::none_of(found.begin(), found.end(), [&](const vision::Detection& d) {
+    Eigen::Vector2d other;
+    if (!projector_(d.u_px, d.v_px, &other)) return false;
+    const Eigen::Vector2d rel = other - xy_cm;
+    if (rel.norm() < kSameObjectCm) return false;  // the object itself
+    return std::abs(rel.dot(across)) < options_.wide_open_clear_cm && std::abs(rel.dot(along)) < options_.wide_open_clear_cm;
+  });
+}
+
+SortingController::Handled SortingController::PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm, int attempt,
+                                                           bool room_across) {
+  // A retry: the last pick left the object here, often on its edge or where the servos stop high.
+  const bool retry = attempt > 1;
+  const double closed_deg = retry ? options_.gripper_closed_retry_deg : options_.gripper_closed_deg;
   Route pick;
   pick.object = object_;
   pick.color = next.detection->color;
@@ -151,12 +170,15 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
                     options_.wall_gap_cm)});
     return Handled::kSkipped;
   }
-  const Eigen::Vector3d grip_cm{next.xy_cm.x(), next.xy_cm.y(), options_.pick_height_cm};
+  const Eigen::Vector3d grip_cm{next.xy_cm.x(), next.xy_cm.y(),
+                                options_.pick_height_cm - (retry ? options_.retry_lower_cm : 0.0)};
   const kinematics::IkResult at_grip = kinematics::SolveIk(model_, grip_cm, q_, ik_);
   // Beside a bin, above the pick first: the gripper arm swings down clear of its walls.
   const double approach_cm = ApproachCm(next.xy_cm);
   pick.target_cm = grip_cm + Eigen::Vector3d(0, 0, approach_cm);
-  const double open_deg = approach_cm > 0 ? options_.gripper_open_beside_bins_deg : options_.gripper_open_deg;
+  const double open_deg = approach_cm > 0 ? options_.gripper_open_beside_bins_deg
+                         : room_across    ? options_.gripper_open_wide_deg
+                                          : options_.gripper_open_deg;
   gripper_deg_ = open_deg;
   if (at_grip.ok() && !Move(&pick)) return Handled::kRedetect;  // the arm was jogged: look again
   if (!at_grip.ok() || pick.status != kinematics::IkStatus::kConverged) {
@@ -173,23 +195,23 @@ SortingController::Handled SortingController::PickAndPlace(const Target& next, c
   result_.routes.push_back(pick);
   if (observer_) observer_->OnRouteEnd(pick);
   if (approach_cm == 0) Hold(options_.pitch_grip_deg, open_deg, options_.pitch_move_s);
-  Hold(options_.pitch_grip_deg, options_.gripper_closed_deg, options_.grip_move_s);
+  Hold(options_.pitch_grip_deg, closed_deg, options_.grip_move_s);
   if (approach_cm > 0) {
     Route rise = pick;
     Straight(&rise, approach_cm);
   }
-  Hold(options_.pitch_travel_deg, options_.gripper_closed_deg, options_.pitch_move_s);
+  Hold(options_.pitch_travel_deg, closed_deg, options_.pitch_move_s);
   if (observer_) observer_->OnGripperDone(pick);
   Route place;
   place.object = object_;
   place.color = pick.color;
   place.step = Step::kPlace;
   place.target_cm = bin_cm;
-  gripper_deg_ = options_.gripper_closed_deg;
+  gripper_deg_ = closed_deg;
   MoveReplanning(&place);
   result_.routes.push_back(place);
   if (observer_) observer_->OnRouteEnd(place);
-  LowerSetLift(options_.gripper_closed_deg, options_.gripper_open_deg);
+  LowerSetLift(closed_deg, options_.gripper_open_deg);
   if (observer_) observer_->OnGripperDone(place);
   ++object_;
   return Handled::kDone;

@@ -47,6 +47,20 @@ struct SortingOptions {
   /// Fully closed (0°) it stalls at 10 N, and an object held off-centre is
   /// thrown out of its bin by the grip's release.
   double gripper_open_deg = 60, gripper_closed_deg = 30;
+  /// Open wide where the pads have room: 75° (2.05 cm half gap, the outer
+  /// faces 2.55 cm from the grip point) where no other object's centre lies
+  /// within `wide_open_clear_cm` across the jaws and along them; elsewhere
+  /// gripper_open_deg. The wider jaws capture an object further off across
+  /// them (models/README.md: the gripper).
+  double gripper_open_wide_deg = 75;
+  double wide_open_clear_cm = 4.0;
+  /// A retried pick (the object still where the last pick left it) closes
+  /// to 22° (0.46 cm half gap) and aims retry_lower_cm below the pick
+  /// height: a missed pick often stands the object on its edge, 1 cm across
+  /// the jaws, which 30° never touches; or the servos, coming the same way,
+  /// stop the grip point too high again (models/README.md: the retry).
+  double gripper_closed_retry_deg = 22;
+  double retry_lower_cm = 0.4;
   /// Open beside a bin (where `s` descends straight, approach_cm): 48° (1.24
   /// cm half gap), so that the wall-side pad sits midway between an admitted
   /// object and the wall (fully open the pads reach 2.1 cm from the grip
@@ -79,7 +93,7 @@ struct SortingOptions {
   int max_attempts = 3;              ///< picks of one object before it is skipped
   /// Travel of servos 4 and 5 (models/mearm/mearm.xml): jogs beyond are refused.
   double pitch_min_deg = -70, pitch_max_deg = 40;
-  double gripper_min_deg = 0, gripper_max_deg = 60;
+  double gripper_min_deg = 0, gripper_max_deg = 90;
   double jog_settle_s = 0.3;         ///< a servo jog's wait for the servo to get there
 };
 
@@ -185,7 +199,12 @@ class SortingController {
   double FromTheBinsCm(const Eigen::Vector2d& xy_cm) const;
   /// How high above the pick at xy the gripper arm swings: approach_cm beside a bin, else 0.
   double ApproachCm(const Eigen::Vector2d& xy_cm) const;
-  Handled PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm);
+  /// `attempt`: 1 for the first pick of the object, 2 and up for its retries.
+  Handled PickAndPlace(const Target& next, const Eigen::Vector3d& bin_cm, int attempt, bool room_across);
+  /// True when no other detection's centre lies within wide_open_clear_cm of
+  /// the pick at xy both across the jaws and along them (the jaws close across
+  /// the base's radial direction).
+  bool RoomAcross(const Eigen::Vector2d& xy_cm, const std::vector<vision::Detection>& found) const;
   /// Streams the PD-PIJ path to route->target_cm, one iteration a control
   /// period; false when a jog while paused cut it short (the arm moved).
   bool Move(Route* route);

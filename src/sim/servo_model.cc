@@ -65,7 +65,8 @@ std::array<ServoParams, backend::kServoCount> NominalServos(const kinematics::Ar
     s[i].max_speed_deg_s = 400.0;  // RDS3135: about 0.15 s per 60° at 6 V
   }
   s[backend::Index(backend::Servo::kGripperPitch)] = {-70.0, 40.0, 353.0, 0.0, 0.0, 0.0};  // MG996R: 0.17 s per 60°
-  s[backend::Index(backend::Servo::kGripper)] = {0.0, 60.0, 353.0, 0.0, 0.0, 0.0};
+  // The claw through its linkage: 60° the paper's open, 90° the pads' whole travel (sim::GripperDegToHalfGapM).
+  s[backend::Index(backend::Servo::kGripper)] = {0.0, 90.0, 353.0, 0.0, 0.0, 0.0};
   return s;
 }
 

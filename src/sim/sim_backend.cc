@@ -10,11 +10,11 @@ namespace mearm::sim {
 namespace {
 // The claw's linkage: the pads meet at servo 5 = kMeetDeg and stand
 // kOpenHalfGapM apart at kOpenDeg, linear between (models/README.md: the gripper).
-constexpr double kOpenHalfGapM = 0.016, kOpenDeg = 60.0, kMeetDeg = 20.0 / 3.0;  // 30° → 0.7 cm
+constexpr double kOpenHalfGapM = 0.016, kOpenDeg = 60.0, kMeetDeg = 20.0 / 3.0, kMaxDeg = 90.0;  // 30° → 0.7 cm
 }  // namespace
 
 double GripperDegToHalfGapM(double deg) {
-  return kOpenHalfGapM * std::max(0.0, std::clamp(deg, 0.0, kOpenDeg) - kMeetDeg) / (kOpenDeg - kMeetDeg);
+  return kOpenHalfGapM * std::max(0.0, std::clamp(deg, 0.0, kMaxDeg) - kMeetDeg) / (kOpenDeg - kMeetDeg);
 }
 double GripperHalfGapMToDeg(double half_gap_m) { return kMeetDeg + (kOpenDeg - kMeetDeg) * half_gap_m / kOpenHalfGapM; }
 

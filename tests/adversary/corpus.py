@@ -859,7 +859,7 @@ SERVO_BAD = [
                               "resolution_deg: -1, deadband_deg: 0, backlash_deg: 0}\n    elbow")], "resolution_deg"),
     ("deadband-nan", [("deadband_deg: 0, backlash_deg: 0}\n    gripper_pitch", "deadband_deg: .nan, backlash_deg: 0}\n    gripper_pitch")], "deadband_deg"),
     ("backlash-1e309", [("backlash_deg: 0}\n    gripper:", "backlash_deg: 1e309}\n    gripper:")], "backlash_deg"),
-    ("missing-joint", [("    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n", "")], "gripper"),
+    ("missing-joint", [("    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n", "")], "gripper"),
     ("unknown-field", [("backlash_deg: 0}\n    shoulder", "backlash_deg: 0, torque_nm: 3}\n    shoulder")], "torque_nm"),
     ("unknown-joint", [("  nominal:\n", "  nominal:\n    wrist:         {min_deg: 0, max_deg: 10, max_speed_deg_s: 100, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n")], "wrist"),
     ("speed-word", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder",

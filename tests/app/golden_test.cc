@@ -59,10 +59,10 @@ TEST(Golden, SortPaper12) {
 }
 
 TEST(Golden, SortRandomSeed5WithThePaperErrors) {
-  // Every object picked; one place fails with the calibrated profile's
-  // servos (issue 17: 12 of 12 with the hand-fitted ones), so exit 1.
-  const Json t = SortAsBefore("--scene random --seed 5 --errors paper", "sort_random5_paper", 1);
-  EXPECT_EQ(t["placed"], 11);
+  // Every object picked and placed with issue 17's claw (the calibrated
+  // servos with the jaws before it: 11 of 12, exit 1).
+  const Json t = SortAsBefore("--scene random --seed 5 --errors paper", "sort_random5_paper", 0);
+  EXPECT_EQ(t["placed"], 12);
   EXPECT_EQ(t["picked"], 12);
 }
 

@@ -57,6 +57,10 @@ TEST(ArmConfig, ShippedFileEqualsBuiltInDefaults) {
   EXPECT_DOUBLE_EQ(shipped.sorting.pitch_grip_deg, s.pitch_grip_deg);
   EXPECT_DOUBLE_EQ(shipped.sorting.gripper_open_deg, s.gripper_open_deg);
   EXPECT_DOUBLE_EQ(shipped.sorting.gripper_closed_deg, s.gripper_closed_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.gripper_closed_retry_deg, s.gripper_closed_retry_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.retry_lower_cm, s.retry_lower_cm);
+  EXPECT_DOUBLE_EQ(shipped.sorting.gripper_open_wide_deg, s.gripper_open_wide_deg);
+  EXPECT_DOUBLE_EQ(shipped.sorting.wide_open_clear_cm, s.wide_open_clear_cm);
   EXPECT_DOUBLE_EQ(shipped.sorting.gripper_open_beside_bins_deg, s.gripper_open_beside_bins_deg);
   EXPECT_DOUBLE_EQ(shipped.sorting.pitch_move_s, s.pitch_move_s);
   EXPECT_DOUBLE_EQ(shipped.sorting.grip_move_s, s.grip_move_s);
@@ -80,6 +84,20 @@ TEST(ArmConfig, TheControllerSectionIsReadAndEveryValueOutOfRangeIsNamed) {
             std::string::npos);
   EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {gripper_closed_deg: 61}\n")
                 .find("controller.gripper_closed_deg 61 must be in [0, 60] degrees (servo 5's travel, below gripper_open_deg)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {gripper_closed_retry_deg: 31}\n")
+                .find("controller.gripper_closed_retry_deg 31 must be in [0, 30] degrees (servo 5's travel, at most "
+                      "gripper_closed_deg)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {retry_lower_cm: -0.1}\n").find("controller.retry_lower_cm -0.1 must be in [0, 2] cm"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {gripper_open_wide_deg: 59}\n")
+                .find("controller.gripper_open_wide_deg 59 must be in [60, 90] degrees (servo 5's travel, at least "
+                      "gripper_open_deg)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {gripper_open_wide_deg: 91}\n").find("must be in [60, 90] degrees"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {wide_open_clear_cm: -1}\n").find("controller.wide_open_clear_cm -1 must be in [0, 20] cm"),
             std::string::npos);
   EXPECT_NE(ErrorOf(std::string(kDh) + "controller: {gripper_open_beside_bins_deg: 29}\n")
                 .find("controller.gripper_open_beside_bins_deg 29 must be in [30, 60] degrees (between gripper_closed_deg "

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <future>
 #include <thread>
 
@@ -18,6 +19,7 @@ struct FakeObject {
   std::string color;
   Eigen::Vector2d xy_cm;
   bool on_table = true;
+  int misses = 0;  // closes on it that miss before one holds it
 };
 
 // Records commands; "picks" the object under the gripper when it closes at
@@ -44,6 +46,11 @@ class RecordingBackend : public backend::ArmBackend {
       const Eigen::Vector3d s = kinematics::EndEffectorPosition(kinematics::PaperArm(), q);
       for (FakeObject& o : *world_) {
         if (o.on_table && (o.xy_cm - s.head<2>()).norm() < 0.5) {
+          if (o.misses > 0) {
+            --o.misses;
+            log.push_back("miss " + o.color);
+            continue;
+          }
           o.on_table = false;
           log.push_back("grab " + o.color);
         }
@@ -184,10 +191,10 @@ TEST(SortingController, StreamsOneIkIterationPerControlPeriod) {
   const Route& pick = r.routes[0];
   EXPECT_GT(pick.iterations, 40);
   EXPECT_NEAR(pick.end_s - pick.start_s, pick.iterations * 0.05, 1e-9);
-  // During the route the gripper arm stays up and the gripper open.
+  // During the route the gripper arm stays up and the gripper open (wide: nothing beside the object).
   for (int k = 0; k < pick.iterations; ++k) {
     EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripperPitch], 30);
-    EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripper], 60);
+    EXPECT_EQ(rig.backend.sends[k][backend::Servo::kGripper], o.gripper_open_wide_deg);
   }
   // Then: lower, close, lift.
   EXPECT_EQ(rig.backend.sends[pick.iterations][backend::Servo::kGripperPitch], -60);
@@ -231,6 +238,65 @@ TEST(SortingController, BesideABinThePickDescendsStraightFromAbove) {
   EXPECT_EQ(rig.backend.sends[n + 7][backend::Servo::kGripper], 30);
   for (int k = 1; k <= 5; ++k) EXPECT_NEAR(s_cm(n + 7 + k).z(), o.pick_height_cm + k, 0.05) << k;
   EXPECT_EQ(rig.backend.sends[n + 13][backend::Servo::kGripperPitch], 30);
+}
+
+// The gripper at each pick's close, in order: {the open it closed from, the close}.
+std::vector<std::pair<double, double>> GripsAtPicks(const Rig& rig) {
+  std::vector<std::pair<double, double>> grips;
+  const auto& sends = rig.backend.sends;
+  for (std::size_t k = 1; k < sends.size(); ++k) {
+    const double g = sends[k][backend::Servo::kGripper], before = sends[k - 1][backend::Servo::kGripper];
+    if (g < before && sends[k][backend::Servo::kGripperPitch] < -50 && before >= 45) grips.push_back({before, g});
+  }
+  return grips;
+}
+
+// A retried pick (the object still where the last one left it) closes
+// tighter and aims lower; the first pick of the next object is a first again.
+TEST(SortingController, ARetriedPickClosesTighterAndAimsLower) {
+  Rig rig;
+  rig.world = {{"red", {4, 46}, true, 2}, {"green", {-4, 40}}};
+  const SortingOptions o;
+  const SortingResult r = rig.Run(o);
+  ASSERT_EQ(r.routes.size(), 8u);  // three picks of red, one of green, each with its place
+  EXPECT_EQ(std::count(rig.backend.log.begin(), rig.backend.log.end(), "miss red"), 2);
+  EXPECT_FALSE(rig.world[0].on_table);
+  const double picks_z[] = {r.routes[0].target_cm.z(), r.routes[2].target_cm.z(), r.routes[4].target_cm.z(),
+                            r.routes[6].target_cm.z()};
+  EXPECT_DOUBLE_EQ(picks_z[0], o.pick_height_cm);
+  EXPECT_DOUBLE_EQ(picks_z[1], o.pick_height_cm - o.retry_lower_cm);
+  EXPECT_DOUBLE_EQ(picks_z[2], o.pick_height_cm - o.retry_lower_cm);
+  EXPECT_DOUBLE_EQ(picks_z[3], o.pick_height_cm);  // green: a first pick
+  EXPECT_DOUBLE_EQ(o.retry_lower_cm, 0.4);
+  // The gripper's closes, in order: the first pick's, the two retries', green's.
+  std::vector<double> closes;
+  for (const auto& [open, close] : GripsAtPicks(rig)) closes.push_back(close);
+  EXPECT_EQ(closes, (std::vector<double>{30, 22, 22, 30}));
+}
+
+// The claw opens wide (gripper_open_wide_deg) where no other object stands
+// within wide_open_clear_cm across and along its jaws, and at gripper_open_deg
+// where one does: red has green 3 cm across its jaws (the arm points along +y
+// there); once red is gone, green and the far blue have room.
+TEST(SortingController, TheClawOpensWideOnlyWhereNoNeighbourStandsBesideItsJaws) {
+  Rig rig;
+  rig.world = {{"red", {0, 45}}, {"green", {3, 45}}, {"blue", {-10, 52}}};
+  const SortingOptions o;
+  const SortingResult r = rig.Run(o);
+  ASSERT_EQ(r.routes.size(), 6u);
+  const auto opens = [](const Rig& done) {
+    std::vector<double> v;
+    for (const auto& [open, close] : GripsAtPicks(done)) v.push_back(open);
+    return v;
+  };
+  EXPECT_EQ(opens(rig), (std::vector<double>{o.gripper_open_deg, o.gripper_open_wide_deg, o.gripper_open_wide_deg}));
+  EXPECT_DOUBLE_EQ(o.gripper_open_deg, 60);
+  EXPECT_DOUBLE_EQ(o.gripper_open_wide_deg, 75);
+  // Green 4.5 cm across red's jaws leaves room: wide open for both.
+  Rig apart;
+  apart.world = {{"red", {0, 45}}, {"green", {4.5, 45}}};
+  apart.Run(o);
+  EXPECT_EQ(opens(apart), (std::vector<double>{o.gripper_open_wide_deg, o.gripper_open_wide_deg}));
 }
 
 TEST(SortingController, SkipsAnUnreachableObjectWithItsReason) {

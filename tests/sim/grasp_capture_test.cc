@@ -1,6 +1,7 @@
 // The gripper's capture range: how far off an object the grip point may come
 // down and still lift it and drop it into its bin (what the error model's
 // pick success rests on; models/mearm/ERRORS.md).
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,14 +21,30 @@ using kinematics::RadToDeg;
 
 struct Result { bool lifted; double land_x, land_y, land_z; };
 
-// The controller's closed gripper (SortingOptions::gripper_closed_deg).
-constexpr double kClosedDeg = 30.0;
+// The controller's closed gripper (SortingOptions::gripper_closed_deg), and
+// its retry's (gripper_closed_retry_deg).
+constexpr double kClosedDeg = 30.0, kRetryClosedDeg = 22.0;
+// Its open gripper (gripper_open_deg) and where no neighbour is near, wide
+// open (gripper_open_wide_deg).
+constexpr double kOpenDeg = 60.0, kWideOpenDeg = 75.0;
 
-Result PickPlace(double dx, double dy, double dz) {
-  const double c = kClosedDeg;
+// The object stood on its edge, its faces toward the jaws (1 cm across them,
+// 2 cm tall): what a pad landing on its rim leaves (models/README.md).
+void StandOnEdgeFacingTheJaws(Twin* twin) {
+  const mjModel* m = twin->model();
+  const int body = twin->Objects()[0].body_id;
+  double* q = twin->data()->qpos + m->jnt_qposadr[m->body_jntadr[body]];
+  const double h = std::sqrt(0.5);
+  q[2] = 0.01;                                   // its centre 1 cm up (its radius)
+  q[3] = h, q[4] = 0, q[5] = h, q[6] = 0;        // 90° about y: its axis along x
+  mj_forward(m, twin->data());
+}
+
+Result PickPlace(double dx, double dy, double dz, double c = kClosedDeg, bool on_edge = false, double open = kOpenDeg) {
   Layout layout;
   layout.objects = {{"red", 0.0, 45.0}};
   const auto twin = LoadLayoutScene(layout, "sweep");
+  if (on_edge) StandOnEdgeFacingTheJaws(twin.get());
   const kinematics::ArmModel arm = kinematics::PaperArm();
   const kinematics::IkOptions o;
   auto solve = [&](Eigen::Vector3d p, const Eigen::Vector3d& seed) { return kinematics::SolveAnalytic(arm, p, seed, o).q_rad; };
@@ -41,9 +58,9 @@ Result PickPlace(double dx, double dy, double dz) {
   twin->SetArmPose(up);
   SimBackend b(twin.get(), NominalServos(arm));
   b.Connect();
-  b.Arm(deg(q_pick, 30, 60));
+  b.Arm(deg(q_pick, 30, open));
   b.Wait(0.5);
-  b.Send(deg(q_pick, -60, 60)); b.Wait(0.6);
+  b.Send(deg(q_pick, -60, open)); b.Wait(0.6);
   b.Send(deg(q_pick, -60, c)); b.Wait(0.6);
   b.Send(deg(q_pick, 30, c)); b.Wait(0.6);
   Result r{};
@@ -62,27 +79,60 @@ bool InGreenBin(const Result& r) { return std::abs(r.land_x + 20.0) < 4.5 && std
 
 // The arm points along +y, so x is across the jaws (1.6 cm half gap open:
 // 0.6 cm clear of the object each side), y along the 1.6 cm pads (1 cm behind
-// the grip point, 0.6 cm ahead), z down the 1.25 cm pads (their lower edge
-// 0.2 cm above the table at the pick height; lower, the arm's compliance and
-// the pads' sliding on the table take it up).
+// the grip point, 0.6 cm ahead), z down the pads and their tips (the tips'
+// lower edge at the table at the pick height; lower, the arm's compliance and
+// the tips' sliding on the table take it up).
 // Closed is 30° (0.7 cm half gap, 3 mm inside the object: about 2 N a pad).
-// Within 0.9 cm across, −0.6…+0.9 cm along and −1.2…+0.6 cm in height the
-// object is lifted and dropped into its bin (before issue 17's claw: 0.6 cm
-// across and 0.6 cm up); 0.9 cm short of it along the pads (the object beyond
-// their tips) it is lifted by the tips and falls out during the carry.
+// Within 0.9 cm across, −0.6…+1.2 cm along and −1.2…+0.9 cm in height the
+// object is lifted and dropped into its bin (the pads ending 0.2 cm above the
+// table: +0.6 cm in height; before issue 17's claw: 0.6 cm across and 0.6 cm
+// up); 1.2 cm short of it along the pads (the object beyond their tips) it is
+// lifted by the tips and falls out during the carry.
 TEST(Grasp, CapturesAnObjectWithinItsToleranceAndDropsItInTheBin) {
-  const double within[][3] = {{-0.9, 0, 0}, {0.9, 0, 0}, {0, -0.6, 0}, {0, 0.9, 0}, {0, 0, -1.2}, {0, 0, 0.6}};
+  const double within[][3] = {{-0.9, 0, 0}, {0.9, 0, 0}, {0, -0.6, 0}, {0, 1.2, 0}, {0, 0, -1.2}, {0, 0, 0.9}};
   for (const auto& d : within) {
     const Result r = PickPlace(d[0], d[1], d[2]);
     EXPECT_TRUE(r.lifted) << d[0] << " " << d[1] << " " << d[2];
     EXPECT_TRUE(InGreenBin(r)) << d[0] << " " << d[1] << " " << d[2] << ": landed at " << r.land_x << ", " << r.land_y;
   }
-  const Result short_of_it = PickPlace(0, -0.9, 0);
+  const Result short_of_it = PickPlace(0, -1.2, 0);
   EXPECT_TRUE(short_of_it.lifted);
   EXPECT_FALSE(InGreenBin(short_of_it)) << "landed at " << short_of_it.land_x << ", " << short_of_it.land_y;
-  const double beyond[][3] = {{-1.2, 0, 0}, {1.2, 0, 0}, {0, -1.2, 0}, {0, 2.0, 0}, {0, 0, -2.0}, {0, 0, 0.9}};
+  const double beyond[][3] = {{-1.2, 0, 0}, {1.6, 0, 0}, {0, -1.6, 0}, {0, 1.6, 0}, {0, 0, -1.6}, {0, 0, 1.2}};
   for (const auto& d : beyond) {
     EXPECT_FALSE(PickPlace(d[0], d[1], d[2]).lifted) << d[0] << " " << d[1] << " " << d[2];
+  }
+}
+
+// Opened wide (75°: 2.05 cm half gap, where no neighbour is near) the jaws
+// capture 1.6 cm across, not 0.9, and not 2 cm; along and in height as open.
+TEST(Grasp, OpenedWideTheJawsCaptureFurtherAcross) {
+  for (const double dx : {-1.6, 1.6}) {
+    const Result r = PickPlace(dx, 0, 0, kClosedDeg, false, kWideOpenDeg);
+    EXPECT_TRUE(r.lifted) << dx;
+    EXPECT_TRUE(InGreenBin(r)) << dx << ": landed at " << r.land_x << ", " << r.land_y;
+    EXPECT_FALSE(PickPlace(dx * 1.25, 0, 0, kClosedDeg, false, kWideOpenDeg).lifted) << dx * 1.25;
+  }
+  for (const auto& d : {std::array<double, 3>{0, 1.2, 0}, {0, 0, -1.2}, {0, 0, 0.9}}) {
+    const Result r = PickPlace(d[0], d[1], d[2], kClosedDeg, false, kWideOpenDeg);
+    EXPECT_TRUE(r.lifted && InGreenBin(r)) << d[0] << " " << d[1] << " " << d[2] << ": landed at " << r.land_x << ", " << r.land_y;
+  }
+}
+
+// An object a missed pick stood on its edge, its faces toward the jaws, is
+// 1 cm across them: the closed gripper (0.7 cm half gap) stops 2 mm short of
+// it each side; the retry's closing (0.46 cm half gap) holds it and drops it
+// in the bin, and holds an upright object offset as the first close does.
+TEST(Grasp, AnObjectStoodOnItsEdgeIsHeldOnlyByTheRetrysTighterClose) {
+  EXPECT_FALSE(PickPlace(0, 0, 0, kClosedDeg, true).lifted);
+  const Result r = PickPlace(0, 0, 0, kRetryClosedDeg, true);
+  EXPECT_TRUE(r.lifted);
+  EXPECT_TRUE(InGreenBin(r)) << "landed at " << r.land_x << ", " << r.land_y;
+  for (const auto& d : {std::array<double, 3>{-0.6, 0, 0}, {0.6, 0, 0}, {0, 0.6, 0}, {0, 0, 0.4}}) {
+    const Result upright = PickPlace(d[0], d[1], d[2], kRetryClosedDeg);
+    EXPECT_TRUE(upright.lifted) << d[0] << " " << d[1] << " " << d[2];
+    EXPECT_TRUE(InGreenBin(upright)) << d[0] << " " << d[1] << " " << d[2] << ": landed at " << upright.land_x << ", "
+                                     << upright.land_y;
   }
 }
 
@@ -93,8 +143,11 @@ TEST(Grasp, DISABLED_SweepOfTheCaptureRange) {
   for (const char* axis : {"x", "y", "z"}) {
     for (double d : {-2.0, -1.6, -1.2, -0.9, -0.6, -0.4, -0.2, 0.0, 0.2, 0.4, 0.6, 0.9, 1.2, 1.6, 2.0}) {
       const double dx = axis[0] == 'x' ? d : 0, dy = axis[0] == 'y' ? d : 0, dz = axis[0] == 'z' ? d : 0;
-      const Result r = PickPlace(dx, dy, dz);
-      std::printf("%s %+.1f lifted %d landed (%.2f, %.2f, %.2f)\n", axis, d, r.lifted, r.land_x, r.land_y, r.land_z);
+      for (const double open : {kOpenDeg, kWideOpenDeg}) {
+        const Result r = PickPlace(dx, dy, dz, kClosedDeg, false, open);
+        std::printf("open %.0f %s %+.1f lifted %d landed (%.2f, %.2f, %.2f)\n", open, axis, d, r.lifted, r.land_x, r.land_y,
+                    r.land_z);
+      }
     }
   }
 }

@@ -123,7 +123,7 @@ TEST(ArmModel, GripperHoldsTheCylinderThroughALift) {
 
 TEST(ArmModel, AMissedCylinderStaysOnTheTable) {
   double half_gap_m = 0;
-  const double z_cm = PickAndLift(1.5, &half_gap_m);  // grip point 1.5 cm past the object
+  const double z_cm = PickAndLift(2.2, &half_gap_m);  // grip point 2.2 cm past the object (its rim beyond the pads)
   EXPECT_LT(half_gap_m, 0.003);                       // closed on nothing
   EXPECT_LT(z_cm, 1.0);
 }

@@ -51,7 +51,7 @@ TEST(SimBackend, ClampsTargetsToTheServoTravel) {
   EXPECT_NEAR(applied[1], 30, 1e-9);
   EXPECT_NEAR(applied[2], -160, 1e-9);
   EXPECT_NEAR(applied[3], 40, 1e-9);
-  EXPECT_NEAR(applied[4], 60, 1e-9);
+  EXPECT_NEAR(applied[4], 90, 1e-9);  // the claw's whole travel (sim::NominalServos)
 }
 
 }  // namespace
