@@ -116,6 +116,7 @@ void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global,
   cmd->add_option("--jobs", c.jobs, "Worker processes a campaign (default 1); the results do not depend on it");
   cmd->add_option("--profile", c.profile, "Error-model profile the campaigns run (default paper)");
   cmd->add_option("--area", c.area, "Where the random layouts draw: admitted (default) or paper");
+  cmd->add_option("--per-color", c.per_color, "Objects of each colour in a random layout (default 4: the paper's 12; 1..30)");
   cmd->add_option("--errors-file", c.errors_file, "Error-model file to start from (default models/mearm/errors.yaml)");
   cmd->add_option("--servos", c.servo_file, "Servo model file to start from (default models/mearm/servos.yaml)");
   cmd->add_option("--out", c.out, "Folder for calibration.json, evaluations.csv, profile/ and the campaigns (default calibration_out)");

@@ -93,6 +93,7 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
                     << ", seed " << c.seed << ", profile " << c.profile
                     << (c.arms > 0 ? ", " + std::to_string(c.arms) + " arms drawn around it" : std::string())
                     << ", area " << c.area
+                    << (c.per_color != 4 ? ", " + std::to_string(c.per_color) + " objects of each colour" : std::string())
                     << (c.backend == trial::Backend::kHil ? ", backend hil" : "") << ", " << Workers(c)
                     << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
           return;
@@ -157,6 +158,7 @@ void RegisterMonteCarloCommands(CLI::App& app, const GlobalOptions& global, Comm
   mc->add_option("--area", c.area,
                  "Where the random layouts draw: admitted (default: the whole admitted area, README: the workspace) "
                  "or paper (the box [-11, 17] x [32, 57] cm of earlier campaigns, for comparison)");
+  mc->add_option("--per-color", c.per_color, "Objects of each colour in a random layout (default 4: the paper's 12; 1..30)");
   mc->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
   mc->add_option("--servos", c.servo_file, "Servo model file (default models/mearm/servos.yaml)");
   mc->add_option("--detection", c.detection, "Detection profile: default, paper, or a YAML file (recorded)");

@@ -50,6 +50,7 @@ trial::TrialConfig ResolveConfig(const GlobalOptions& global, const SortArgs& a,
   MEARM_TAKE("--layout", layout);
   MEARM_TAKE("--seed", seed);
   MEARM_TAKE("--area", area);
+  MEARM_TAKE("--per-color", per_color);
   MEARM_TAKE("--servos", servo_file);
   MEARM_TAKE("--servo-profile", servo_profile);
   MEARM_TAKE("--errors", errors);
@@ -249,6 +250,7 @@ void RegisterSortCommands(CLI::App& app, const GlobalOptions& global, CommandBod
   sort->add_option("--layout", t.layout, "A layout JSON instead of a scene");
   sort->add_option("--area", t.area,
                    "--scene random draws from: admitted (default, the whole admitted area) or paper (the old box)");
+  sort->add_option("--per-color", t.per_color, "--scene random: objects of each colour (default 4: the paper's 12; 1..30)");
   sort->add_option("--backend", a->backend,
                    "sim (default): the servo model drives the twin; hil: the firmware ELF in simavr over a pty drives it; "
                    "serial: the Uno on --port, the table seen by --camera");

@@ -74,6 +74,7 @@ void RegisterSweepCommands(CLI::App& app, const GlobalOptions& global, CommandBo
   sw->add_option("--jobs", c.jobs, "Worker processes (default 1); the results do not depend on it");
   sw->add_option("--profile", c.profile, "Error-model profile (default paper)");
   sw->add_option("--area", c.area, "Where the random layouts draw: admitted (default) or paper");
+  sw->add_option("--per-color", c.per_color, "Objects of each colour in a random layout (default 4: the paper's 12; 1..30)");
   sw->add_option("--errors-file", c.errors_file, "Error-model file (default models/mearm/errors.yaml)");
   sw->add_option("--servos", c.servo_file, "Servo model file (default models/mearm/servos.yaml)");
   sw->add_option("--detection", c.detection, "Detection profile every point starts from: default, paper, or a YAML file");

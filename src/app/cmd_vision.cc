@@ -42,6 +42,7 @@ struct RenderArgs {
   std::vector<double> pose_deg;
   std::uint64_t seed = 1;
   std::string area = "admitted";
+  int per_color = 4;
   bool allow_unsortable = false;
 };
 
@@ -93,6 +94,12 @@ ExitCode RunRender(const GlobalOptions& global, const RenderArgs& a) {
   cell.seed = a.seed;
   if (a.area != "admitted" && a.area != "paper") throw UsageError("render: --area '" + a.area + "' must be admitted or paper");
   cell.area = a.area;
+  cell.per_color = a.per_color;
+  try {
+    cell.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("render: ") + e.what());
+  }
   std::unique_ptr<sim::Twin> twin = trial::LoadCell(cell, cfg.model, &scene_name);
   const std::vector<sim::LayoutProblem> problems = sim::FindLayoutProblems(*twin, cfg.model, "overhead");
   if (!problems.empty() && !a.allow_unsortable) {
@@ -284,6 +291,7 @@ void RegisterVisionCommands(CLI::App& app, const GlobalOptions& global, CommandB
   render->add_option("--scene", r->scene, "paper12 (default), random (from --seed), or an MJCF file");
   render->add_option("--seed", r->seed, "Seed of the random layout for --scene random");
   render->add_option("--area", r->area, "--scene random draws from: admitted (default) or paper (the old box)");
+  render->add_option("--per-color", r->per_color, "--scene random: objects of each colour (default 4: the paper's 12; 1..30)");
   render->add_option("--layout", r->layout, "A layout JSON {\"objects\": [{\"color\", \"x_cm\", \"y_cm\"}]}");
   render->add_option("--out", r->out, "Output image (PNG)")->required();
   render->add_option("--ids", r->ids_out, "Also write the segmentation: 16-bit PNG of body id + 1");

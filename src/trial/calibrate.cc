@@ -138,12 +138,14 @@ std::string EvalDir(const std::string& out, int k) {
 Json SettingsJson(const CalibrationConfig& c, const std::vector<FitParam>& params, const std::string& targets) {
   Json p = Json::array();
   for (const FitParam& q : params) p.push_back({{"name", q.name}, {"range", {q.lo, q.hi}}, {"start", q.start}});
-  return {{"targets", fs::weakly_canonical(targets).string()},  {"seeds", c.seeds},
+  Json j = {{"targets", fs::weakly_canonical(targets).string()},  {"seeds", c.seeds},
           {"params", p},                {"trials", c.trials},
           {"stages", c.stages},         {"max_evaluations", c.max_evaluations},
           {"min_step", c.min_step},     {"profile", c.campaign.profile},
           {"area", c.campaign.area},    {"backend", ToString(c.campaign.backend)},
           {"search", "compass search, steps halved from 0.25 of each range; trials doubled each stage"}};
+  if (c.campaign.per_color != 4) j["per_color"] = c.campaign.per_color;  // fits on the paper's 12 read as before
+  return j;
 }
 
 Json CandidateJson(const Candidate& k, const std::vector<FitParam>& params) {

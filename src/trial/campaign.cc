@@ -145,6 +145,7 @@ TrialInputs LoadCampaignInputs(const CampaignConfig& c) {
   TrialConfig t;
   t.scene = "random";
   t.area = c.area;
+  t.per_color = c.per_color;
   t.errors = c.profile;
   t.errors_file = c.errors_file;
   t.arm_config = c.arm_config;
@@ -174,6 +175,7 @@ Json CampaignJson(const CampaignConfig& c) {
   if (c.backend == Backend::kHil) files_read["firmware"] = Fingerprint(ReadFileBytes(FirmwareElf(c.firmware), "montecarlo: --firmware"));
   Json j = {{"seed", c.seed}, {"profile", c.profile}, {"arms", c.arms}, {"area", c.area}, {"backend", ToString(c.backend)}, {"errors_file", errors},
             {"detection", c.detection}, {"arm_config", c.arm_config.empty() ? std::string("built-in") : c.arm_config}, {"fingerprints", files_read}};
+  if (c.per_color != 4) j["per_color"] = c.per_color;  // campaigns of the paper's 12 read as before
   if (c.IsSlice()) j["slice"] = {{"trials", c.trials}, {"first", c.First()}, {"end", c.End()}};
   return j;
 }
@@ -185,28 +187,37 @@ std::string SliceText(const Json& campaign) {
   return s.value("first", Json()).dump() + ":" + s.value("end", Json()).dump() + " of " + s.value("trials", Json()).dump();
 }
 
+// A campaign.json key's value where the file has none: a campaign from
+// before the admitted area drew from the paper's box; one from before
+// backends ran on the twin's servo model; one from before --detection saw
+// with the default profile; one from before --arms ran on the profile's arm;
+// one without per_color drew the paper's 12 (4 of each colour).
+Json CampaignKey(const Json& campaign, const std::string& key) {
+  return campaign.value(key, key == "area"        ? Json("paper")
+                             : key == "backend"   ? Json("sim")
+                             : key == "detection" ? Json("default")
+                             : key == "arms"      ? Json(0)
+                             : key == "per_color" ? Json(4)
+                                                  : Json());
+}
+
 // Refuses a resume whose configuration differs from the one the campaign began with.
 void CheckSameCampaign(const Json& before, const Json& now, const std::string& path) {
-  for (const char* key : {"seed", "profile", "arms", "area", "backend", "detection", "slice"}) {
-    // A campaign from before the admitted area drew from the paper's box;
-    // one from before backends ran on the twin's servo model; one from
-    // before --detection saw with the default profile; one from before
-    // --arms ran on the profile's arm.
-    const Json began = before.value(key, key == std::string("area")        ? Json("paper")
-                                         : key == std::string("backend")   ? Json("sim")
-                                         : key == std::string("detection") ? Json("default")
-                                         : key == std::string("arms")      ? Json(0)
-                                                                           : Json());
-    if (key == std::string("slice")) {
+  for (const std::string key : {"seed", "profile", "arms", "area", "per_color", "backend", "detection", "slice"}) {
+    const Json began = CampaignKey(before, key);
+    if (key == "slice") {
       if (began != now.value(key, Json())) {
         throw TrialError("montecarlo: --resume with --trials-range " + SliceText(now) + ", but " + path +
                          " began with " + SliceText(before) + ": give the same --trials and --trials-range");
       }
       continue;
     }
-    if (began != now[key]) {
-      throw TrialError("montecarlo: --resume with " + std::string(key) + " " + now[key].dump() + ", but " + path +
-                       " began with " + began.dump() + ": give the same --" + key);
+    const Json given = CampaignKey(now, key);
+    if (began != given) {
+      std::string flag = key;
+      std::replace(flag.begin(), flag.end(), '_', '-');
+      throw TrialError("montecarlo: --resume with " + key + " " + given.dump() + ", but " + path + " began with " +
+                       began.dump() + ": give the same --" + flag);
     }
   }
   const Json was = before.value("fingerprints", Json::object());
@@ -425,6 +436,10 @@ void CampaignConfig::Validate() const {
                                 " ranks: give one rank a core (mpirun -n) and no --jobs");
   }
   if (area != "admitted" && area != "paper") throw std::invalid_argument("--area '" + area + "' must be admitted or paper");
+  if (per_color < 1 || per_color > kMaxPerColor) {
+    throw std::invalid_argument("--per-color " + std::to_string(per_color) + " must be 1.." + std::to_string(kMaxPerColor) +
+                                " objects of each colour");
+  }
   if (backend == Backend::kSerial) {
     throw std::invalid_argument("--backend serial: a campaign runs on the twin: sim (the servo model) or hil (the firmware in simavr)");
   }

@@ -41,6 +41,8 @@ struct CampaignConfig {
   /// Where the random layouts draw: "admitted" (the whole admitted area) or
   /// "paper" (the old box, for comparison).
   std::string area = "admitted";
+  /// Objects of each colour in every trial's layout (4: the paper's 12), 1..kMaxPerColor.
+  int per_color = 4;
   std::string errors_file;  ///< "": models/mearm/errors.yaml
   std::string arm_config;   ///< "": the built-in arm
   std::string servo_file;   ///< "": models/mearm/servos.yaml

@@ -20,8 +20,10 @@ std::unique_ptr<sim::Twin> LoadCell(const TrialConfig& c, const kinematics::ArmM
     if (c.scene == "random") {
       *name = "random(seed " + std::to_string(c.seed) + ")";
       if (c.area != "admitted") *name += " in the paper's area";
+      if (c.per_color != 4) *name += ", " + std::to_string(c.per_color) + " of each colour";
       sim::RandomLayoutOptions o;
       o.area = *sim::ParseLayoutArea(c.area);
+      o.per_color = c.per_color;
       return sim::LoadLayoutScene(sim::RandomLayout(c.seed, arm, o), *name);
     }
     *name = c.scene.empty() ? "paper12" : c.scene;

@@ -79,7 +79,7 @@ void CheckOneCampaign(const Slice& a, const Slice& b) {
     throw TrialError("merge: " + b.dir + " is a slice of " + std::to_string(b.trials) + " trials, " + a.dir + " of " +
                      std::to_string(a.trials) + ": slices of different campaigns");
   }
-  for (const char* key : {"seed", "profile", "area", "fingerprints"}) {
+  for (const char* key : {"seed", "profile", "area", "per_color", "fingerprints"}) {
     if (a.campaign.value(key, Json()) != b.campaign.value(key, Json())) {
       throw TrialError("merge: " + b.dir + " has " + key + " " + b.campaign.value(key, Json()).dump() + ", " + a.dir +
                        " has " + key + " " + a.campaign.value(key, Json()).dump() + ": slices of different campaigns");

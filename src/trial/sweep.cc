@@ -274,13 +274,15 @@ Json SweepJson(const SweepConfig& s, const std::vector<Param>& params) {
     p.push_back(s.random_points > 0 ? Json{{"name", q.name}, {"range", {q.lo, q.hi}}}
                                     : Json{{"name", q.name}, {"values", q.values}});
   }
-  return {{"params", p},
-          {"random_points", s.random_points},
-          {"trials", s.campaign.trials},
-          {"seed", s.campaign.seed},
-          {"profile", s.campaign.profile},
-          {"area", s.campaign.area},
-          {"backend", ToString(s.campaign.backend)}};
+  Json j = {{"params", p},
+            {"random_points", s.random_points},
+            {"trials", s.campaign.trials},
+            {"seed", s.campaign.seed},
+            {"profile", s.campaign.profile},
+            {"area", s.campaign.area},
+            {"backend", ToString(s.campaign.backend)}};
+  if (s.campaign.per_color != 4) j["per_color"] = s.campaign.per_color;  // sweeps of the paper's 12 read as before
+  return j;
 }
 
 // The figures of points.csv, each a function of some trials (a bootstrap resample).

@@ -51,6 +51,9 @@ void TrialConfig::Validate() const {
   if (!scene.empty() && !layout.empty()) Refuse("scene and layout: give one, not both");
   if (trial < 0) Refuse("trial: must be 0 or more");
   if (area != "admitted" && area != "paper") Refuse("area: '" + area + "' must be admitted or paper");
+  if (per_color < 1 || per_color > kMaxPerColor) {
+    Refuse("per_color: " + std::to_string(per_color) + " must be 1.." + std::to_string(kMaxPerColor) + " objects of each colour");
+  }
   if (backend == Backend::kSerial) {
     ValidateSerialOptions(*this);
   } else {

@@ -26,6 +26,10 @@ enum class Backend {
 std::string_view ToString(Backend backend);
 const std::array<std::pair<Backend, const char*>, 3>& EnumNames(Backend);
 
+/// The most objects of each colour a random layout draws: 90 in all, about
+/// what the camera's view holds at the layouts' spacing (README: the workspace).
+inline constexpr int kMaxPerColor = 30;
+
 struct TrialConfig {
   // The cell (sim and hil; under serial, a cell for the mirroring twin).
   std::string scene;   ///< "paper12" (the default), "random" (a layout from `seed`) or an MJCF file
@@ -37,6 +41,8 @@ struct TrialConfig {
   /// Where scene "random" draws: "admitted" (the whole admitted area) or
   /// "paper" (the old box [−11, 17] × [32, 57] cm, for comparison).
   std::string area = "admitted";
+  /// Scene "random": objects of each colour (4: the paper's 12), 1..kMaxPerColor.
+  int per_color = 4;
 
   Backend backend = Backend::kSim;
   std::string arm_config;         ///< "": the built-in arm (= models/mearm/arm.yaml)
@@ -74,6 +80,7 @@ struct TrialConfig {
     a->Visit(MEARM_NVP(seed));
     a->Visit(MEARM_NVP(trial));
     a->Visit(MEARM_NVP(area));
+    a->Visit(MEARM_NVP(per_color));
     a->Visit(MEARM_NVP(backend));
     a->Visit(MEARM_NVP(arm_config));
     a->Visit(MEARM_NVP(servo_file));

@@ -44,7 +44,7 @@ std::string ErrorsWithTheShoulder3DegOff(const std::string& dir) {
 }
 
 std::string Calibrate(const std::string& errors, const std::string& out, const std::string& extra = "") {
-  return kMearm + " calibrate-errors --errors-file " + errors + " --seeds 1-2 --trials 1 --stages 1 --max-evaluations 3 "
+  return kMearm + " calibrate-errors --errors-file " + errors + " --seeds 1-2 --trials 1 --per-color 2 --stages 1 --max-evaluations 3 "
          "--param '" + kOffset + "=-4:4' --param " + kDeadband + "=0:4 --out " + out + " " + extra;
 }
 
@@ -86,7 +86,7 @@ TEST(CliCalibrateErrors, AShortSearchLowersItsLossAndWritesAProfileThatLoads) {
   // The profile: both files, the fitted values set, and a campaign runs on it.
   EXPECT_NE(ReadFile(out + "/profile/errors.yaml").find("joint_offset_deg: [0, 1, 0, 0, 0]"), std::string::npos);
   EXPECT_NE(ReadFile(out + "/profile/servos.yaml").find("deadband_deg: 1.65"), std::string::npos);
-  const CommandResult mc = RunCommand(kMearm + " montecarlo --trials 1 --seed 1 --errors-file " + out + "/profile/errors.yaml --servos " +
+  const CommandResult mc = RunCommand(kMearm + " montecarlo --trials 1 --seed 1 --per-color 2 --errors-file " + out + "/profile/errors.yaml --servos " +
                                       out + "/profile/servos.yaml --out " + dir + "/on_profile");
   ASSERT_EQ(mc.exit_code, 0) << mc.err;
   EXPECT_EQ(ReadCsv(dir + "/on_profile/trials.csv").Num(0, "offset_shoulder_deg"), 1.0);

@@ -266,8 +266,8 @@ TEST(CampaignSummary, SameSeedGivesIdenticalFilesWhateverTheJobsAndItsSummaryRec
   const std::string one = ::testing::TempDir() + "/mc_jobs1", two = ::testing::TempDir() + "/mc_jobs2";
   fs::remove_all(one);
   fs::remove_all(two);
-  ASSERT_EQ(Mearm("montecarlo --trials 2 --seed 11 --jobs 1 --out " + one).exit_code, 0);
-  const CommandResult r = Mearm("montecarlo --trials 2 --seed 11 --jobs 2 --json --out " + two);
+  ASSERT_EQ(Mearm("montecarlo --trials 2 --seed 11 --per-color 2 --jobs 1 --out " + one).exit_code, 0);
+  const CommandResult r = Mearm("montecarlo --trials 2 --seed 11 --per-color 2 --jobs 2 --json --out " + two);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ReadFile(one + "/routes.csv"), ReadFile(two + "/routes.csv"));
   const Json s = Json::parse(r.out);
@@ -285,8 +285,8 @@ TEST(CampaignSummary, SameSeedGivesIdenticalFilesWhateverTheJobsAndItsSummaryRec
   EXPECT_LE(progress_lines, 2) << r.err;  // 1 of 2, 2 of 2
   EXPECT_EQ(r.err.find('\r'), std::string::npos);  // no redrawing outside a terminal
   const Recount c = CountRoutes(ReadCsv(two + "/routes.csv"));
-  EXPECT_GE(c.routes, 44);  // 12 picks and 12 places a trial, less anything lost, more for retries
-  EXPECT_EQ(c.first_picks.at("total").first, 24);  // every object's first pick
+  EXPECT_GE(c.routes, 20);  // 6 picks and 6 places a trial, less anything lost, more for retries
+  EXPECT_EQ(c.first_picks.at("total").first, 12);  // every object's first pick
   ExpectSummaryOf(s, c);
 }
 
@@ -308,7 +308,7 @@ TEST(CampaignSummary, EachTrialRunsOnItsArmAndArmsCsvRecordsEveryDraw) {
   };
   // --arms 1: both trials on one arm drawn around the paper's (nonzero uncertainty: the draw is off zero).
   const std::string one = Tmp("mc_arms1"), three = Tmp("mc_arms3");
-  const CommandResult r1 = Mearm("montecarlo --arms 1 --trials 2 --seed 21 --jobs 2 --out " + one);
+  const CommandResult r1 = Mearm("montecarlo --arms 1 --trials 2 --seed 21 --per-color 1 --jobs 2 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   const Csv arms1 = arms_of(one);
   ASSERT_EQ(arms1.rows.size(), 1u);
@@ -318,7 +318,7 @@ TEST(CampaignSummary, EachTrialRunsOnItsArmAndArmsCsvRecordsEveryDraw) {
   EXPECT_EQ(Json::parse(ReadFile(one + "/campaign.json"))["arms"], 1);
   EXPECT_EQ(Json::parse(ReadFile(one + "/summary.json"))["intervals"]["unit"], "trial");
   // --arms 3 --trials 1: three arms, each different, each trial naming its own.
-  const CommandResult r3 = Mearm("montecarlo --arms 3 --trials 1 --seed 21 --jobs 2 --out " + three);
+  const CommandResult r3 = Mearm("montecarlo --arms 3 --trials 1 --seed 21 --per-color 1 --jobs 2 --out " + three);
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
   const Csv arms3 = arms_of(three);
   ASSERT_EQ(arms3.rows.size(), 3u);

@@ -442,6 +442,17 @@ TEST(CliSort, VideoIsAnMp4OfTheTrial) {
 }
 
 
+// --per-color N: a random layout of N objects of each colour (4: the paper's
+// 12), the count named in the scene; outside 1..30 one line, exit 2.
+TEST(CliSort, ARandomLayoutDrawsPerColorObjectsOfEachColour) {
+  const Json t = SortTrial("--scene random --seed 7 --per-color 1", Tmp("sort_per_color"));
+  EXPECT_EQ(t["objects"], 3);
+  EXPECT_EQ(t["scene"], "random(seed 7), 1 of each colour");
+  for (const char* colour : {"red", "green", "blue"}) EXPECT_EQ(t["per_color"][colour]["picked"], 1) << colour;
+  ExpectOneLineError(Mearm("sort --scene random --per-color 0 --out " + Tmp("x")), 2, "per_color: 0 must be 1..30");
+  ExpectOneLineError(Mearm("render --scene random --per-color 31 --out " + Tmp("x.png")), 2, "per_color: 31 must be 1..30");
+}
+
 TEST(CliSort, UnknownBackendIsOneLineAndExitTwo) {
   ExpectOneLineError(Mearm("sort --backend uno --out " + Tmp("x")), 2, "--backend 'uno': sim, hil or serial");
   ExpectOneLineError(Mearm("sort --servo-profile fast --out " + Tmp("x")), 2, "profiles.fast: no such entry (have: nominal, arduino, paper, sourced)");
@@ -456,17 +467,18 @@ namespace {
 CommandResult MonteCarlo(const std::string& args) { return Mearm("montecarlo " + args); }
 
 // trials.csv records each trial's seed; `mearm sort --scene random --seed it
-// --errors paper` replays that trial, errors and all, route for route.
+// --errors paper` replays that trial, errors and all, route for route (with
+// the campaign's --per-color: here 2 of each colour).
 TEST(CliMonteCarlo, SortReplaysACampaignTrialFromItsSeed) {
   const std::string mc = ::testing::TempDir() + "/mc_replay", one = ::testing::TempDir() + "/mc_replay_sort";
   RunCommand("rm -rf " + mc + " " + one);
-  ASSERT_EQ(MonteCarlo("--trials 1 --seed 3 --out " + mc).exit_code, 0);
+  ASSERT_EQ(MonteCarlo("--trials 1 --seed 3 --per-color 2 --out " + mc).exit_code, 0);
   std::istringstream trials(ReadFile(mc + "/trials.csv"));
   std::string header, line;
   std::getline(trials, header);
   std::getline(trials, line);
   const std::string seed = line.substr(line.find(',') + 1, line.find(',', line.find(',') + 1) - line.find(',') - 1);
-  const CommandResult r = Mearm("sort --scene random --seed " + seed + " --errors paper --out " + one);
+  const CommandResult r = Mearm("sort --scene random --seed " + seed + " --per-color 2 --errors paper --out " + one);
   ASSERT_LE(r.exit_code, 1) << r.err;  // 1: an object left unsorted, which the errors may cause
   EXPECT_EQ(ReadFile(one + "/routes.csv"), ReadFile(mc + "/routes.csv"));
   EXPECT_EQ(Json::parse(ReadFile(one + "/trial.json"))["errors"], "paper");
@@ -479,7 +491,7 @@ TEST(CliMonteCarlo, SortReplaysACampaignTrialFromItsSeed) {
 TEST(CliMonteCarlo, AStoppedCampaignResumedEqualsAnUninterruptedOne) {
   const std::string whole = Tmp("mc_whole"), cut = Tmp("mc_cut"), errors = Tmp("mc_errors.yaml");
   RunCommand("rm -rf " + whole + " " + cut + " && cp " + kSource + "/models/mearm/errors.yaml " + errors);
-  const std::string config = "--trials 3 --seed 4 --errors-file " + errors;
+  const std::string config = "--trials 3 --seed 4 --per-color 1 --errors-file " + errors;
   ASSERT_EQ(MonteCarlo(config + " --jobs 2 --out " + whole).exit_code, 0);
   std::filesystem::create_directories(cut + "/.workers");
   std::filesystem::copy_file(whole + "/campaign.json", cut + "/campaign.json.partial");
@@ -489,7 +501,8 @@ TEST(CliMonteCarlo, AStoppedCampaignResumedEqualsAnUninterruptedOne) {
                                              << routes.substr(routes.find("\n2,") + 1, 300) << "\n2,0,red,pick,1.0,2";
   std::ofstream(cut + "/.workers/.trial_000002.csv.tmp-1") << "junk";
   ExpectOneLineError(MonteCarlo(config + " --out " + cut), 2, "--resume");
-  ExpectOneLineError(MonteCarlo("--trials 3 --seed 5 --errors-file " + errors + " --resume --out " + cut), 2, "--seed");
+  ExpectOneLineError(MonteCarlo("--trials 3 --seed 5 --per-color 1 --errors-file " + errors + " --resume --out " + cut), 2, "--seed");
+  ExpectOneLineError(MonteCarlo("--trials 3 --seed 4 --errors-file " + errors + " --resume --out " + cut), 2, "--per-color");
   std::ofstream(errors, std::ios::app) << "# edited in place\n";
   ExpectOneLineError(MonteCarlo(config + " --resume --out " + cut), 2, "errors file's content");
   RunCommand("cp " + kSource + "/models/mearm/errors.yaml " + errors);
@@ -560,6 +573,8 @@ TEST(Cli, EveryNumberOptionRefusesNonFiniteAndOutOfRangeValues) {
 TEST(CliMonteCarlo, BadArgumentsAreOneLineAndExitTwo) {
   ExpectOneLineError(MonteCarlo("--trials 0 --out " + Tmp("mc_bad")), 2, "--trials");
   ExpectOneLineError(MonteCarlo("--jobs 0 --out " + Tmp("mc_bad")), 2, "--jobs");
+  ExpectOneLineError(MonteCarlo("--per-color 0 --out " + Tmp("mc_bad")), 2, "--per-color 0 must be 1..30");
+  ExpectOneLineError(MonteCarlo("--per-color 31 --out " + Tmp("mc_bad")), 2, "--per-color 31 must be 1..30");
   ExpectOneLineError(MonteCarlo("--profile sloppy --out " + Tmp("mc_bad")), 2, "profiles.sloppy");
 }
 

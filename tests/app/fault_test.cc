@@ -102,7 +102,7 @@ int ProcessesWritingTo(const std::string& out) {
 // worker behind.
 TEST(Faults, ACampaignKilledAtRandomMomentsAndResumedEqualsAnUninterruptedOne) {
   const std::string whole = Tmp("mc_whole"), killed = Tmp("mc_killed");
-  const std::string config = "montecarlo --trials 3 --seed 6 --jobs 2";
+  const std::string config = "montecarlo --trials 3 --seed 6 --per-color 1 --jobs 2";
   ASSERT_EQ(RunCommand(kMearm + " " + config + " --out " + whole).exit_code, 0);
   std::mt19937 kill_at(13);  // the kill moments' seed
   for (int kill = 0; kill < 3; ++kill) {
@@ -132,7 +132,7 @@ TEST(Faults, ACampaignKilledAtRandomMomentsAndResumedEqualsAnUninterruptedOne) {
 // resumes).
 TEST(Faults, ACalibrationKilledMidCandidateAndResumedEqualsAnUninterruptedOne) {
   const std::string whole = Tmp("calibrate_whole"), killed = Tmp("calibrate_killed");
-  const std::string calibrate = "calibrate-errors --seeds 1-2 --trials 1 --stages 1 --max-evaluations 2 "
+  const std::string calibrate = "calibrate-errors --seeds 1-2 --trials 1 --per-color 1 --stages 1 --max-evaluations 2 "
                                 "--param servos.profiles.paper.shoulder.deadband_deg=0:4 --jobs 2";
   const CommandResult first = RunCommand(kMearm + " " + calibrate + " --out " + whole);
   ASSERT_EQ(first.exit_code, 0) << first.err;
@@ -156,7 +156,7 @@ TEST(Faults, ACalibrationKilledMidCandidateAndResumedEqualsAnUninterruptedOne) {
 TEST(Faults, ARandomSweepKilledMidPointAndResumedEqualsAnUninterruptedOne) {
   const std::string whole = Tmp("sweep_whole"), killed = Tmp("sweep_killed");
   const std::string sweep_of = "sweep --random 3 --param servos.profiles.paper.shoulder.deadband_deg=0.5:3 "
-                               "--param camera.tilt_deg=-2:2 --trials 2 --jobs 2 --seed ";
+                               "--param camera.tilt_deg=-2:2 --trials 2 --per-color 1 --jobs 2 --seed ";
   const std::string sweep = sweep_of + "10";
   const CommandResult first = RunCommand(kMearm + " " + sweep + " --out " + whole);
   ASSERT_EQ(first.exit_code, 0) << first.err;
@@ -202,11 +202,11 @@ TEST(Faults, ARandomSweepKilledMidPointAndResumedEqualsAnUninterruptedOne) {
 // A sort killed mid-trial keeps every route it ran in routes.csv.partial
 // (whole rows) and leaves the earlier trial's files as they were.
 TEST(Faults, ASortKilledMidTrialKeepsItsRoutesAndTheEarlierResult) {
-  const std::string out = Tmp("sort_killed");
-  ASSERT_EQ(RunCommand(kMearm + " sort --scene paper12 --out " + out).exit_code, 0);
+  const std::string out = Tmp("sort_killed"), sort = "sort --scene random --seed 3 --per-color 2 --out " + out;
+  ASSERT_EQ(RunCommand(kMearm + " " + sort).exit_code, 0);
   const std::string routes = ReadFile(out + "/routes.csv"), trial = ReadFile(out + "/trial.json");
   for (const int signal : {SIGKILL, SIGINT}) {
-    const pid_t pid = StartMearm("sort --scene paper12 --out " + out);
+    const pid_t pid = StartMearm(sort);
     ASSERT_TRUE(WaitFor([&] { return LineCount(out + "/routes.csv.partial") >= 4; }, 120)) << signal;
     KillAndReap(pid, signal);
     EXPECT_EQ(ReadFile(out + "/routes.csv"), routes) << signal;

@@ -98,9 +98,9 @@ TEST(CliSweep, PointsOfOneValueAreOneCampaignAndAValueThatCannotMatterChangesNot
 TEST(CliSweep, TheCameraMountAndTheDetectionProfileSweepFromTheScenesAndTheBuiltIn) {
   const std::string out = Fresh("camera"), plain = Fresh("camera_plain");
   const CommandResult r = RunCommand(kMearm + " sweep --param camera.position_cm[2]=52,60 "
-                                     "--param detection.min_area_px=100,1000000 --trials 1 --seed 5 --jobs 2 --out " + out);
+                                     "--param detection.min_area_px=100,1000000 --trials 1 --seed 5 --per-color 1 --jobs 2 --out " + out);
   ASSERT_EQ(r.exit_code, 1) << r.err;  // two points' reports are incomplete (as montecarlo's: every file written)
-  const CommandResult mc = RunCommand(kMearm + " montecarlo --trials 1 --seed 5 --out " + plain);
+  const CommandResult mc = RunCommand(kMearm + " montecarlo --trials 1 --seed 5 --per-color 1 --out " + plain);
   ASSERT_EQ(mc.exit_code, 0) << mc.err;
   for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) {
     EXPECT_EQ(ReadFile(Point(out, 0) + "/" + f), ReadFile(plain + "/" + f)) << f;

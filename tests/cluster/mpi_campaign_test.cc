@@ -139,7 +139,7 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
 // steps) scores the candidates a single machine scores.
 TEST(MpiCalibration, TwoRanksScoreTheCandidatesOfOneMachine) {
   MEARM_NEEDS_MPI();
-  const std::string calibrate = " calibrate-errors --seeds 3 --trials 2 --stages 1 --max-evaluations 2 "
+  const std::string calibrate = " calibrate-errors --seeds 3 --trials 2 --per-color 1 --stages 1 --max-evaluations 2 "
                                 "--param servos.profiles.paper.shoulder.deadband_deg=0:4";
   const std::string one = Fresh("calibrate_one"), two = Fresh("calibrate_two");
   const CommandResult r1 = RunCommand(kMearm + calibrate + " --jobs 2 --out " + one);
