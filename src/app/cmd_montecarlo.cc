@@ -93,7 +93,7 @@ ExitCode RunMonteCarlo(const GlobalOptions& global, McArgs a) {
                     << ", seed " << c.seed << ", profile " << c.profile
                     << (c.arms > 0 ? ", " + std::to_string(c.arms) + " arms drawn around it" : std::string())
                     << ", area " << c.area
-                    << (c.per_color != 4 ? ", " + std::to_string(c.per_color) + " objects of each colour" : std::string())
+                    << (c.per_color != 4 ? ", " + std::to_string(c.per_color) + " of each colour" : std::string())
                     << (c.backend == trial::Backend::kHil ? ", backend hil" : "") << ", " << Workers(c)
                     << (resumed_from ? ", resuming at trial " + std::to_string(resumed_from) : "") << "\n";
           return;

@@ -95,9 +95,9 @@ TEST(Golden, HilCampaignTrialsAreTheFirmwaresAndSeededAsOnSim) {
 #endif
   const std::string out = Fresh("montecarlo_hil");
   const CommandResult r =
-      RunCommand(kMearm + " montecarlo --backend hil --trials 2 --seed 5 --trials-range 1:2 --out " + out);
+      RunCommand(kMearm + " montecarlo --backend hil --trials 2 --seed 5 --per-color 1 --trials-range 1:2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("1 trials (1..1 of 2), seed 5, profile paper, area admitted, backend hil, 1 job"),
+  EXPECT_NE(r.err.find("1 trials (1..1 of 2), seed 5, profile paper, area admitted, 1 of each colour, backend hil, 1 job"),
             std::string::npos)
       << r.err;
   const std::string golden = kGolden + "/montecarlo_hil_seed5", sim = kGolden + "/montecarlo_seed5";
@@ -128,7 +128,7 @@ TEST(Golden, HilCampaignTrialsAreTheFirmwaresAndSeededAsOnSim) {
 
   // The same folder resumed on the other backend, the real arm, a firmware
   // without hil: one line each, before any trial.
-  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 2 --seed 5 --trials-range 1:2 --resume --out " + out);
+  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 2 --seed 5 --per-color 1 --trials-range 1:2 --resume --out " + out);
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_EQ(other.err, "mearm: montecarlo: --resume with backend \"sim\", but " + out +
                            "/campaign.json began with \"hil\": give the same --backend\n");

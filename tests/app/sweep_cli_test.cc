@@ -51,7 +51,7 @@ std::vector<std::string> Draws(const std::string& dir) {
 TEST(CliSweep, PointsOfOneValueAreOneCampaignAndAValueThatCannotMatterChangesNothing) {
   const std::string out = Fresh("grid");
   const CommandResult r = RunCommand(kMearm + " sweep --param servos.profiles.paper.shoulder.deadband_deg=0.5,3 "
-                                     "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 5 --jobs 2 --out " + out);
+                                     "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 5 --per-color 1 --jobs 2 --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (int k : {1, 3}) {  // the lux of the nominal profile moves nothing
     for (const char* f : {"routes.csv", "trials.csv", "summary.json"}) {

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 const std::string kMearm = std::string(MEARM_BINARY_DIR) + "/bin/mearm";
 const std::string kGolden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/montecarlo_seed5";
-const std::string kCampaign = " montecarlo --trials 6 --seed 5";
+const std::string kCampaign = " montecarlo --trials 6 --seed 5 --per-color 1";
 
 #ifdef MEARM_TEST_MPIEXEC
 // As root in a container: the flags VERIFIED.md names. A process that joins
@@ -62,7 +62,7 @@ TEST(MpiCampaign, ThreeRanksAndOneRankWriteTheFilesOfTwoJobsWithoutMpi) {
   const std::string three = Fresh("three"), one = Fresh("one");
   const CommandResult r3 = RunCommand(kMpirun + " -n 3 " + kMearm + kCampaign + " --out " + three);
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
-  EXPECT_NE(r3.err.find("6 trials, seed 5, profile paper, area admitted, 3 MPI ranks"), std::string::npos) << r3.err;
+  EXPECT_NE(r3.err.find("6 trials, seed 5, profile paper, area admitted, 1 of each colour, 3 MPI ranks"), std::string::npos) << r3.err;
   EXPECT_EQ(Lines(r3.out), 0) << r3.out;  // the other ranks print nothing
   ExpectTheReferenceCampaign(three);
   EXPECT_EQ(Lines(ReadFile(three + "/timing.csv")), 7);  // a wall time for every trial, once
@@ -115,7 +115,7 @@ TEST(MpiSweep, ThreeRanksWriteTheFilesOfTwoJobsWithoutMpi) {
   MEARM_NEEDS_MPI();
   const std::string golden = std::string(MEARM_SOURCE_DIR) + "/tests/support/golden/sweep_2x2";
   const std::string sweep = " sweep --param servos.profiles.paper.shoulder.deadband_deg=0.5,3 "
-                            "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 5";
+                            "--param errors.profiles.nominal.lux[0]=500,900 --trials 1 --seed 5 --per-color 1";
   for (const std::string& ranks : {std::string("3")}) {
     const std::string out = Fresh("sweep_" + ranks);
     const CommandResult r = RunCommand((ranks == "1" ? kMpirunOne : kMpirun) + " -n " + ranks + " " + kMearm + sweep +

@@ -1,6 +1,7 @@
 // A campaign in slices (`montecarlo --trials-range`, a cluster's job array)
 // joined by `mearm merge`: the files of the campaign in one piece (the
-// 6-trial seed-5 reference of golden/montecarlo_seed5, `--jobs 2`), and
+// 6-trial seed-5 reference of golden/montecarlo_seed5, `--per-color 1
+// --jobs 2`), and
 // the slices of no one campaign refused with the trial numbers.
 #include <filesystem>
 #include <fstream>
@@ -22,7 +23,7 @@ std::string Slice(const std::string& range, const std::string& extra = "") {
   std::string dir = ::testing::TempDir() + "/slice_" + range;
   dir[dir.rfind(':')] = '_';
   fs::remove_all(dir);
-  const CommandResult r = RunCommand(kMearm + " montecarlo --trials 6 --seed 5 --trials-range " + range + extra +
+  const CommandResult r = RunCommand(kMearm + " montecarlo --trials 6 --seed 5 --per-color 1 --trials-range " + range + extra +
                                      " --out " + dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return dir;
@@ -75,6 +76,12 @@ TEST(Slices, ThreeMergedAreTheCampaignInOnePieceAndGapsOverlapsAndOthersAreRefus
   ExpectOneLine(Merge(a + " " + b + " " + bad + "_seed", bad),
                 "merge: " + bad + "_seed has seed 4, " + a + " has seed 5: slices of different campaigns");
   fs::remove_all(bad + "_seed");
+  fs::copy(c, bad + "_colours", fs::copy_options::recursive);  // another layout size
+  std::ofstream(bad + "_colours/campaign.json") << json.substr(0, json.find("\"per_color\": 1")) << "\"per_color\": 2"
+                                                << json.substr(json.find("\"per_color\": 1") + 14);
+  ExpectOneLine(Merge(a + " " + b + " " + bad + "_colours", bad),
+                "merge: " + bad + "_colours has per_color 2, " + a + " has per_color 1: slices of different campaigns");
+  fs::remove_all(bad + "_colours");
   fs::copy(c, bad + "_short", fs::copy_options::recursive);
   const std::string trials = ReadFile(c + "/trials.csv");
   std::ofstream(bad + "_short/trials.csv") << trials.substr(0, trials.rfind('\n', trials.size() - 2) + 1);
@@ -83,7 +90,7 @@ TEST(Slices, ThreeMergedAreTheCampaignInOnePieceAndGapsOverlapsAndOthersAreRefus
   EXPECT_NE(short_slice.err.find(bad + "_short holds 1 of its 2 trials whole"), std::string::npos) << short_slice.err;
   fs::remove_all(bad + "_short");
   // Resuming a slice with another range is refused before a trial runs.
-  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 6 --seed 5 --trials-range 2:5 --resume --out " + b);
+  const CommandResult other = RunCommand(kMearm + " montecarlo --trials 6 --seed 5 --per-color 1 --trials-range 2:5 --resume --out " + b);
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_NE(other.err.find("--resume with --trials-range 2:5 of 6, but " + b + "/campaign.json began with 2:4 of 6"),
             std::string::npos)
