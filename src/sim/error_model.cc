@@ -127,6 +127,7 @@ ErrorDraw DrawErrors(const ErrorModel& m, const ArmErrors& arm, std::uint64_t se
   std::mt19937_64 lux_rng(stats::DeriveSeed(seed, 8 * 16));
   d.lux = m.lux[0] == m.lux[1] ? m.lux[0] : std::uniform_real_distribution<double>(m.lux[0], m.lux[1])(lux_rng);
   d.color_seed = stats::DeriveSeed(seed, 9 * 16);
+  d.servo_seed = stats::DeriveSeed(seed, 10 * 16);
   return d;
 }
 

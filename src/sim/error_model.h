@@ -133,6 +133,7 @@ struct ErrorDraw {
   std::uint64_t pixel_noise_seed = 0;
   double lux = 750.0;
   std::uint64_t color_seed = 0;
+  std::uint64_t servo_seed = 0;  ///< where each motion's servos stop within their bands (ServoModel::Seed)
 };
 
 /// An arm drawn around the profile's own (`model.arm` plus a normal draw of

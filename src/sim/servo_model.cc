@@ -1,5 +1,7 @@
 #include "sim/servo_model.h"
 
+#include "stats/seeding.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -15,16 +17,32 @@ void ServoParams::Validate(const std::string& name) const {
   if (!(resolution_deg >= 0)) fail("resolution_deg must be >= 0");
   if (!(deadband_deg >= 0)) fail("deadband_deg must be >= 0");
   if (!(backlash_deg >= 0)) fail("backlash_deg must be >= 0");
+  if (!(stop_std_deg >= 0 && stop_std_deg <= 10)) fail("stop_std_deg must be within 0..10");
 }
 
 ServoModel::ServoModel(const std::array<ServoParams, backend::kServoCount>& params) : params_(params) {
-  for (int i = 0; i < backend::kServoCount; ++i) params_[i].Validate(std::to_string(i + 1));
+  for (int i = 0; i < backend::kServoCount; ++i) {
+    params_[i].Validate(std::to_string(i + 1));
+    half_band_deg_[i] = 0.5 * params_[i].deadband_deg;
+  }
+  Seed(0);
+}
+
+void ServoModel::Seed(std::uint64_t seed) {
+  for (int i = 0; i < backend::kServoCount; ++i) stop_rng_[i].seed(stats::DeriveSeed(seed, static_cast<std::uint64_t>(i)));
+}
+
+double ServoModel::DrawHalfBand(int i) {
+  const ServoParams& p = params_[i];
+  if (p.stop_std_deg == 0.0) return 0.5 * p.deadband_deg;  // no draw: the stream is left alone
+  return 0.5 * p.deadband_deg + std::abs(std::normal_distribution<double>(0.0, p.stop_std_deg)(stop_rng_[i]));
 }
 
 void ServoModel::Reset(const backend::ServoDegrees& deg) {
   for (int i = 0; i < backend::kServoCount; ++i) {
     const double d = std::clamp(deg[i], params_[i].min_deg, params_[i].max_deg);
     target_[i] = horn_[i] = output_[i] = d;
+    moving_[i] = false;
   }
 }
 
@@ -47,7 +65,12 @@ const backend::ServoDegrees& ServoModel::Advance(double dt_s) {
   for (int i = 0; i < backend::kServoCount; ++i) {
     const ServoParams& p = params_[i];
     const double error = target_[i] - horn_[i];
-    if (std::abs(error) > 0.5 * p.deadband_deg) {
+    if (!moving_[i] && std::abs(error) > half_band_deg_[i]) {  // starts: where this motion stops is drawn
+      moving_[i] = true;
+      half_band_deg_[i] = DrawHalfBand(i);
+    }
+    if (moving_[i] && std::abs(error) <= half_band_deg_[i]) moving_[i] = false;
+    if (moving_[i]) {
       const double step = p.max_speed_deg_s * dt_s;
       horn_[i] += std::clamp(error, -step, step);
     }

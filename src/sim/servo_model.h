@@ -6,11 +6,15 @@
 ///
 /// Each control tick: the target is clamped to the travel and quantised to
 /// the resolution (Servo.write sends whole degrees); the horn turns toward it
-/// at up to max_speed and stops once within half the deadband; the output
-/// link follows the horn through the backlash play (it moves only when the
-/// horn pushes it).
+/// at up to max_speed and stops once within half the deadband, and further
+/// short by a draw of |N(0, stop_std_deg)| made each time it starts (where a
+/// loaded servo stops varies from one motion to the next: gear friction, the
+/// motor's coast); the output link follows the horn through the backlash
+/// play (it moves only when the horn pushes it).
 
 #include <array>
+#include <cstdint>
+#include <random>
 #include <string>
 
 #include "backend/arm_backend.h"
@@ -25,6 +29,7 @@ struct ServoParams {
   double resolution_deg = 0.0;               ///< 0: continuous; 1: whole degrees
   double deadband_deg = 0.0;                 ///< full width
   double backlash_deg = 0.0;                 ///< full play
+  double stop_std_deg = 0.0;                 ///< σ of the further shortfall drawn at each start (0: none)
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit(MEARM_NVP(min_deg));
@@ -33,6 +38,7 @@ struct ServoParams {
     a->Visit(MEARM_NVP(resolution_deg));
     a->Visit(MEARM_NVP(deadband_deg));
     a->Visit(MEARM_NVP(backlash_deg));
+    a->Visit(MEARM_NVP(stop_std_deg));
   }
   /// Throws std::invalid_argument naming `name` and the field.
   void Validate(const std::string& name) const;
@@ -52,6 +58,9 @@ class ServoModel {
  public:
   explicit ServoModel(const std::array<ServoParams, backend::kServoCount>& params);
 
+  /// Seeds the stop draws (servo i from stream i of `seed`); the same seed
+  /// and commands give the same stops. Unseeded: seed 0.
+  void Seed(std::uint64_t seed);
   /// Puts every horn and output at `deg` (clamped), at rest.
   void Reset(const backend::ServoDegrees& deg);
   /// A new target for every servo; returns it clamped and quantised.
@@ -65,8 +74,13 @@ class ServoModel {
   const std::array<ServoParams, backend::kServoCount>& params() const { return params_; }
 
  private:
+  double DrawHalfBand(int i);
+
   std::array<ServoParams, backend::kServoCount> params_;
   backend::ServoDegrees target_{}, horn_{}, output_{};
+  std::array<double, backend::kServoCount> half_band_deg_{};  ///< where the current motion stops
+  std::array<bool, backend::kServoCount> moving_{};
+  std::array<std::mt19937_64, backend::kServoCount> stop_rng_;
 };
 
 /// The RDS3135 arm servos and MG996R gripper servos without errors: travel =

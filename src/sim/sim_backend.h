@@ -50,6 +50,8 @@ class SimBackend : public backend::ArmBackend {
   /// plus this (the real arm's calibration offsets; zero by default). The
   /// servo's own readback does not see it.
   void SetMountingOffsets(const backend::ServoDegrees& offset_deg) { offset_deg_ = offset_deg; }
+  /// Seeds where each motion's servos stop within their bands (ServoModel::Seed).
+  void SeedServos(std::uint64_t seed) { servos_.Seed(seed); }
   /// Called after every physics step of Wait (a video recorder, a logger).
   void SetStepHook(std::function<void(const Twin&)> hook) { step_hook_ = std::move(hook); }
 

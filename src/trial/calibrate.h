@@ -49,7 +49,8 @@ namespace mearm::trial {
 /// What the `paper` profile's calibration fits when no --param is given:
 /// the route-level sizes that spread one arm's errors (ERRORS.md), the
 /// deadbands of the base, shoulder and elbow and the shoulder's play, each
-/// over a range twice what the datasheet-to-load reasoning allows.
+/// over a range twice what the datasheet-to-load reasoning allows, and the
+/// spread of where in its band each of the three stops (stop_std_deg, 0:1).
 std::vector<std::string> PaperFitParams();
 
 struct CalibrationConfig {

@@ -132,6 +132,7 @@ TrialResult RunTwinTrial(const TrialInputs& in, TrialObserver* observer, TrialCo
   twin->SetArmPose(sim::HomePose(in.arm.model));
   TwinBackend backend = MakeBackend(in, twin.get());
   backend.twin_servos->SetMountingOffsets(out.errors.joint_offset_deg);
+  backend.twin_servos->SeedServos(out.errors.servo_seed);
   const std::unique_ptr<TwinCamera> camera = MakeCamera(in, out.errors, twin.get());
   ControllerWiring wiring(in, arm, *backend.arm, *camera->frames, camera->pinhole);
   if (observer) observer->OnStart(out.scene, *twin);

@@ -236,6 +236,11 @@ def _many(n, seed, spread):
 def bad_file_variants(name, good_text):
     """(suffix, setup-actions, note): missing, a folder, empty, truncated, binary, a PNG, the wrong kind."""
     half = good_text[: max(1, len(good_text) // 2)]
+    # Cut inside a value (after the last "{" before the middle): a cut in a comment or at a line's
+    # end can leave a whole, valid file (a servos.yaml with its first profiles complete), which no
+    # reader can tell from one written so.
+    if half.rfind("{") > 0:
+        half = half[: half.rfind("{") + 1]
     other = ERRORS if not name.endswith(".json") else ARM
     wrong_kind = ONE_JSON if not name.endswith(".json") else ARM
     return [
@@ -849,21 +854,22 @@ for suffix in ["missing", "dir", "binary"]:
 SERVO_BAD = [
     ("min-above-max", [("base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0,",
                         "base:          {min_deg: 170,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0,")], "min_deg"),
-    ("speed-zero", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder",
-                     "max_speed_deg_s: 0, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder")], "max_speed_deg_s"),
-    ("speed-negative", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder",
-                         "max_speed_deg_s: -400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder")], "max_speed_deg_s"),
-    ("speed-nan", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder",
-                    "max_speed_deg_s: .nan, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder")], "max_speed_deg_s"),
-    ("resolution-negative", [("resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    elbow",
-                              "resolution_deg: -1, deadband_deg: 0, backlash_deg: 0}\n    elbow")], "resolution_deg"),
-    ("deadband-nan", [("deadband_deg: 0, backlash_deg: 0}\n    gripper_pitch", "deadband_deg: .nan, backlash_deg: 0}\n    gripper_pitch")], "deadband_deg"),
-    ("backlash-1e309", [("backlash_deg: 0}\n    gripper:", "backlash_deg: 1e309}\n    gripper:")], "backlash_deg"),
-    ("missing-joint", [("    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n", "")], "gripper"),
-    ("unknown-field", [("backlash_deg: 0}\n    shoulder", "backlash_deg: 0, torque_nm: 3}\n    shoulder")], "torque_nm"),
-    ("unknown-joint", [("  nominal:\n", "  nominal:\n    wrist:         {min_deg: 0, max_deg: 10, max_speed_deg_s: 100, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n")], "wrist"),
-    ("speed-word", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder",
-                     "max_speed_deg_s: fast, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}\n    shoulder")], "max_speed_deg_s"),
+    ("speed-zero", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder",
+                     "max_speed_deg_s: 0, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder")], "max_speed_deg_s"),
+    ("speed-negative", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder",
+                         "max_speed_deg_s: -400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder")], "max_speed_deg_s"),
+    ("speed-nan", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder",
+                    "max_speed_deg_s: .nan, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder")], "max_speed_deg_s"),
+    ("resolution-negative", [("resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    elbow",
+                              "resolution_deg: -1, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    elbow")], "resolution_deg"),
+    ("deadband-nan", [("deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    gripper_pitch", "deadband_deg: .nan, backlash_deg: 0, stop_std_deg: 0}\n    gripper_pitch")], "deadband_deg"),
+    ("backlash-1e309", [("backlash_deg: 0, stop_std_deg: 0}\n    gripper:", "backlash_deg: 1e309, stop_std_deg: 0}\n    gripper:")], "backlash_deg"),
+    ("stop-std-negative", [("backlash_deg: 0, stop_std_deg: 0}\n    elbow", "backlash_deg: 0, stop_std_deg: -1}\n    elbow")], "stop_std_deg"),
+    ("missing-joint", [("    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n", "")], "gripper"),
+    ("unknown-field", [("backlash_deg: 0, stop_std_deg: 0}\n    shoulder", "backlash_deg: 0, stop_std_deg: 0, torque_nm: 3}\n    shoulder")], "torque_nm"),
+    ("unknown-joint", [("  nominal:\n", "  nominal:\n    wrist:         {min_deg: 0, max_deg: 10, max_speed_deg_s: 100, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n")], "wrist"),
+    ("speed-word", [("max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder",
+                     "max_speed_deg_s: fast, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    shoulder")], "max_speed_deg_s"),
 ]
 for label, pairs, field in SERVO_BAD:
     add("servos-" + label, "servos-yaml", SORT1 + ["--servos", "my_servos.yaml", "--servo-profile", "nominal"], "error",

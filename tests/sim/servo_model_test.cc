@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 namespace mearm::sim {
 namespace {
 
@@ -56,10 +60,48 @@ TEST(ServoModel, BacklashLagsOnReversal) {
   EXPECT_NEAR(m.output()[0], 6.0, 1e-9);  // reversed: now it trails from the other side
 }
 
+// Back and forth between 0° and 20°, 400 motions: how far short of its
+// target each stops (to 0.1°, the horn's step).
+std::vector<double> Shortfalls(const ServoParams& p, std::uint64_t seed) {
+  ServoModel m(Servos(p));
+  m.Seed(seed);
+  m.Reset({0, 0, 0, 0, 0});
+  std::vector<double> out;
+  for (int k = 0; k < 400; ++k) {
+    const double target = k % 2 == 0 ? 20.0 : 0.0;
+    m.SetTarget({target, 0, 0, 0, 0});
+    for (int s = 0; s < 400; ++s) m.Advance(1e-4);
+    out.push_back(std::abs(target - m.horn()[0]));
+  }
+  return out;
+}
+
+TEST(ServoModel, WhereALoadedServoStopsIsDrawnAtEachStartFromItsSeed) {
+  const ServoParams fixed{-90, 90, 1000.0, 0, 2.0, 0, 0.0};
+  for (double s : Shortfalls(fixed, 1)) EXPECT_TRUE(s > 0.9 - 1e-9 && s <= 1.0 + 1e-9) << s;  // half the band, always
+  ServoParams spread = fixed;
+  spread.stop_std_deg = 0.5;
+  const std::vector<double> a = Shortfalls(spread, 1);
+  double sum = 0, most = 0;
+  for (double s : a) {
+    EXPECT_GT(s, 0.9 - 1e-9);  // never nearer than half the band
+    sum += s;
+    most = std::max(most, s);
+  }
+  // 1° + |N(0, 0.5°)| has mean 1.399°; stopping at the first 0.1° step inside takes 0.05° off.
+  EXPECT_NEAR(sum / a.size(), 1.349, 0.05);
+  EXPECT_GT(most, 1.9);
+  EXPECT_EQ(Shortfalls(spread, 1), a);  // the same seed: the same stops
+  EXPECT_NE(Shortfalls(spread, 2), a);
+}
+
 TEST(ServoModel, RejectsUnusableParameters) {
   EXPECT_THROW(ServoModel(Servos({10, -10, 100, 0, 0, 0})), std::invalid_argument);
   EXPECT_THROW(ServoModel(Servos({-10, 10, 0, 0, 0, 0})), std::invalid_argument);
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, -1, 0, 0})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, -0.1})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, std::nan("")})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 11})), std::invalid_argument);
 }
 
 }  // namespace

@@ -165,7 +165,7 @@ TEST(ServoConfigFile, ErrorsNameTheProfileServoAndField) {
   EXPECT_NE(error("profiles:\n  p:\n    base: {min_deg: 1}\n", "p").find("profiles.p.base.max_deg: is required"),
             std::string::npos);
   EXPECT_NE(error("profiles: {p: {base: {min_deg: 10, max_deg: 0, max_speed_deg_s: 1, resolution_deg: 0, deadband_deg: 0, "
-                  "backlash_deg: 0}}}\n",
+                  "backlash_deg: 0, stop_std_deg: 0}}}\n",
                   "p")
                 .find("min_deg < max_deg"),
             std::string::npos);

@@ -6,30 +6,30 @@
 profiles:
   # No errors: continuous commands, no deadband, no backlash.
   nominal:
-    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
-    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
-    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
-    gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0}
+    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}
+    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}
+    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}
+    gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}
+    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}
   # An Uno with Arduino's Servo library: Servo.write sends whole degrees
   # (about 10 us per degree); hobby-servo deadband is typically 3-5 us (0.4 deg);
   # gear backlash about 0.5 deg (an assumption until measured). Speeds: MG996R
   # 0.17 s per 60 deg (353 deg/s); no RDS3135 datasheet was found: 0.15 s per
   # 60 deg (400 deg/s) is an assumption to replace with a measurement.
   arduino:
-    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
-    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
-    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
-    gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5}
+    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
+    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
+    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
+    gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
+    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
   # The paper's setup: MATLAB's Arduino support package sets servos with
   # writePosition(s, 0..1), sent as microseconds: about 0.1 deg steps (not
   # Servo.write's whole degrees). Deadband 3 us (0.3 deg), the RDS3135's
   # class; coreless RDS3135 gear play about 0.2 deg (an assumption until
   # measured; calibrated with the rest of the paper profile, see ERRORS.md).
   paper:
-    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
-    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
-    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2}
-    gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
-    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5}
+    base:          {min_deg: 20,  max_deg: 160, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2, stop_std_deg: 0}
+    shoulder:      {min_deg: 30,  max_deg: 150, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2, stop_std_deg: 0}
+    elbow:         {min_deg: -160, max_deg: -20, max_speed_deg_s: 400, resolution_deg: 0.1, deadband_deg: 0.3, backlash_deg: 0.2, stop_std_deg: 0}
+    gripper_pitch: {min_deg: -70, max_deg: 40,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
+    gripper:       {min_deg: 0,   max_deg: 60,  max_speed_deg_s: 353, resolution_deg: 0.1, deadband_deg: 0.4, backlash_deg: 0.5, stop_std_deg: 0}
