@@ -102,6 +102,9 @@ TEST(ServoModel, RejectsUnusableParameters) {
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, -0.1})), std::invalid_argument);
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, std::nan("")})), std::invalid_argument);
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 11})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, INFINITY})), std::invalid_argument);
+  EXPECT_NO_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 10})));  // the range's ends hold
+  EXPECT_NO_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 0})));
 }
 
 }  // namespace
