@@ -10,7 +10,9 @@
 # - the trial: lux (uniform), colour (normal, each object), drawn from the
 #   trial's seed.
 # - the route: the servo profile (resolution, deadband, backlash, met as each
-#   approach leaves them) and pixel noise (every pixel of every frame).
+#   approach leaves them), pixel noise (every pixel of every frame) and the
+#   camera mount's sway (camera_shake_std_deg: each frame the true camera
+#   turns by N(0, sigma) about its own x and y axes; the calibration stays).
 # How `paper` was calibrated against the paper's hardware: models/mearm/ERRORS.md.
 profiles:
   # The ideal twin: continuous servo commands, the DH table and camera exact.
@@ -22,6 +24,7 @@ profiles:
     link_length_std_cm: 0
     camera: {position_std_cm: 0, rotation_std_deg: 0, focal_std_pct: 0, principal_point_std_px: 0}
     pixel_noise_std: 0
+    camera_shake_std_deg: [0, 0]
     lux: [750, 750]
     color: {hue_std_deg: 0, saturation_std: 0, value_std: 0}
   # The paper's hardware (RDS3135 + MG996R servos on an Uno, a Logitech C310,
@@ -36,6 +39,7 @@ profiles:
     link_length_std_cm: 0.05
     camera: {position_std_cm: 0.25, rotation_std_deg: 0.25, focal_std_pct: 0.3, principal_point_std_px: 1}
     pixel_noise_std: 3
+    camera_shake_std_deg: [0, 0]
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}
   # Each size from its source alone, no campaign consulted (README "Twin vs
@@ -52,5 +56,6 @@ profiles:
     link_length_std_cm: 0.05
     camera: {position_std_cm: 0.2, rotation_std_deg: 0.2, focal_std_pct: 0.3, principal_point_std_px: 1}
     pixel_noise_std: 3
+    camera_shake_std_deg: [0, 0]
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}

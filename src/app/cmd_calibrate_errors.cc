@@ -108,8 +108,8 @@ void RegisterCalibrateErrorsCommands(CLI::App& app, const GlobalOptions& global,
                   "NAME=LO:HI, a value to fit and the range to search (repeat; the search starts at the files' "
                   "value). Names as mearm sweep --list-params gives them, e.g. "
                   "servos.profiles.paper.shoulder.deadband_deg=0:4. Default, for --profile paper: its servos' "
-                  "deadbands (base 0:2.4, shoulder 0:4.4, elbow 0:3), the shoulder's backlash (0:2) and where in their bands the "
-                  "three stop from one motion to the next (stop_std_deg 0:1 each)");
+                  "deadbands (base 0:2.4, shoulder 0:4.4, elbow 0:3), the shoulder's backlash (0:2) and the camera mount's "
+                  "sway from frame to frame (camera_shake_std_deg[0] 0:1, [1] 0:1.5)");
   cmd->add_option("--trials", s.trials, "Trials a seed in the first stage (default 12; doubled each stage)");
   cmd->add_option("--stages", s.stages, "Stages of the search (default 2)");
   cmd->add_option("--max-evaluations", s.max_evaluations, "Candidates the search scores at most, all stages (default 50; then the files' values on the last stage's trials, to compare)");

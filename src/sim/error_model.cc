@@ -63,6 +63,14 @@ void ErrorModel::Validate() const {
   NonNegative(camera.focal_std_pct, p + "camera.focal_std_pct");
   NonNegative(camera.principal_point_std_px, p + "camera.principal_point_std_px");
   NonNegative(pixel_noise_std, p + "pixel_noise_std");
+  for (int i = 0; i < 2; ++i) {
+    const std::string field = p + "camera_shake_std_deg[" + std::to_string(i) + "]";
+    NonNegative(camera_shake_std_deg[i], field);
+    if (camera_shake_std_deg[i] > 2.0) {
+      throw std::invalid_argument(field + " must be at most 2 deg (a mount swaying further loses the table), got " +
+                                  Num(camera_shake_std_deg[i]));
+    }
+  }
   NonNegative(color.hue_std_deg, p + "color.hue_std_deg");
   NonNegative(color.saturation_std, p + "color.saturation_std");
   NonNegative(color.value_std, p + "color.value_std");
@@ -124,6 +132,8 @@ ErrorDraw DrawErrors(const ErrorModel& m, const ArmErrors& arm, std::uint64_t se
   d.camera_principal_offset_px = Eigen::Vector2d(arm.camera_principal_offset_px.data());
   d.pixel_noise_std = m.pixel_noise_std;
   d.pixel_noise_seed = stats::DeriveSeed(seed, 7 * 16);
+  d.camera_shake_std_deg = m.camera_shake_std_deg;
+  d.camera_shake_seed = stats::DeriveSeed(seed, 11 * 16);
   std::mt19937_64 lux_rng(stats::DeriveSeed(seed, 8 * 16));
   d.lux = m.lux[0] == m.lux[1] ? m.lux[0] : std::uniform_real_distribution<double>(m.lux[0], m.lux[1])(lux_rng);
   d.color_seed = stats::DeriveSeed(seed, 9 * 16);

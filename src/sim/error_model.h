@@ -13,7 +13,8 @@
 /// - the *trial* (ErrorDraw): the light level, each object's colour, the
 ///   layout (the trial's seed);
 /// - the *route*: servo command resolution, deadband and backlash as each
-///   approach leaves them (a servo profile), pixel noise on every frame.
+///   approach leaves them (a servo profile), pixel noise and the camera
+///   mount's sway on every frame.
 ///
 /// Gravity sag is not drawn: the physics has it (the servos' finite stiffness
 /// in models/mearm/mearm.xml, about 0.2 cm down at the pick height).
@@ -100,6 +101,10 @@ struct ErrorModel {
   CameraErrors camera;
   /// Gaussian noise on every pixel and channel of every frame, 8-bit levels.
   double pixel_noise_std = 0.0;
+  /// The camera mount's sway, every frame: the true camera turns by N(0, σ)
+  /// about its own x axis (σ [0]: the table's y in the picture) and y axis
+  /// ([1]: the table's x), the calibration stays (RenderedCamera::SetShake).
+  std::array<double, 2> camera_shake_std_deg{};
   /// Light level [min, max], uniform per trial; the shipped lights are 750 lux.
   std::array<double, 2> lux{750.0, 750.0};
   ColorErrors color;
@@ -112,6 +117,7 @@ struct ErrorModel {
     a->Visit(MEARM_NVP(link_length_std_cm));
     a->Visit(MEARM_NVP(camera));
     a->Visit(MEARM_NVP(pixel_noise_std));
+    a->Visit(MEARM_NVP(camera_shake_std_deg));
     a->Visit(MEARM_NVP(lux));
     a->Visit(MEARM_NVP(color));
   }
@@ -131,6 +137,8 @@ struct ErrorDraw {
   Eigen::Vector2d camera_principal_offset_px = Eigen::Vector2d::Zero();
   double pixel_noise_std = 0.0;
   std::uint64_t pixel_noise_seed = 0;
+  std::array<double, 2> camera_shake_std_deg{};
+  std::uint64_t camera_shake_seed = 0;  ///< each frame's sway (RenderedCamera::SetShake)
   double lux = 750.0;
   std::uint64_t color_seed = 0;
   std::uint64_t servo_seed = 0;  ///< where each motion's servos stop within their bands (ServoModel::Seed)

@@ -347,8 +347,7 @@ std::vector<double> SearchStage(Search& search, std::vector<double> u, int stage
 std::vector<std::string> PaperFitParams() {
   return {"servos.profiles.paper.base.deadband_deg=0:2.4", "servos.profiles.paper.shoulder.deadband_deg=0:4.4",
           "servos.profiles.paper.elbow.deadband_deg=0:3", "servos.profiles.paper.shoulder.backlash_deg=0:2",
-          "servos.profiles.paper.base.stop_std_deg=0:1", "servos.profiles.paper.shoulder.stop_std_deg=0:1",
-          "servos.profiles.paper.elbow.stop_std_deg=0:1"};
+          "errors.profiles.paper.camera_shake_std_deg[0]=0:1", "errors.profiles.paper.camera_shake_std_deg[1]=0:1.5"};
 }
 
 std::string LossTable(const CalibrationOutcome& o, const std::vector<std::string>& param_names) {

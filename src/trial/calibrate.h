@@ -50,7 +50,8 @@ namespace mearm::trial {
 /// the route-level sizes that spread one arm's errors (ERRORS.md), the
 /// deadbands of the base, shoulder and elbow and the shoulder's play, each
 /// over a range twice what the datasheet-to-load reasoning allows, and the
-/// spread of where in its band each of the three stops (stop_std_deg, 0:1).
+/// camera mount's sway about the camera's x and y axes (camera_shake_std_deg,
+/// 0:1 and 0:1.5), the one route-level source that acts on picks only.
 std::vector<std::string> PaperFitParams();
 
 struct CalibrationConfig {

@@ -80,6 +80,7 @@ struct TwinCamera {
 std::unique_ptr<TwinCamera> MakeCamera(const TrialInputs& in, const sim::ErrorDraw& errors, sim::Twin* twin) {
   auto c = std::make_unique<TwinCamera>(twin);
   c->rendered.SetPixelNoise(errors.pixel_noise_std, errors.pixel_noise_seed);
+  c->rendered.SetShake(errors.camera_shake_std_deg, errors.camera_shake_seed);
   c->pinhole = sim::BelievedCamera(
       in.calibration ? *in.calibration : sim::CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480), errors);
   if (!in.config.record_frames.empty()) {

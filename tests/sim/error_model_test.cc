@@ -206,6 +206,41 @@ TEST(ErrorModel, UnusableParametersAreNamed) {
   m = Paperish();
   m.arm.joint_offset_deg[1] = -10.0;  // the edge itself is an arm
   EXPECT_NO_THROW(m.Validate());
+  // The camera's sway: 0..2 deg on each axis, its ends included.
+  for (const auto& [axis, value] : std::vector<std::pair<int, double>>{
+           {0, -0.1}, {1, std::nan("")}, {1, INFINITY}, {0, 2.01}, {1, 1e300}}) {
+    m = Paperish();
+    m.camera_shake_std_deg[static_cast<std::size_t>(axis)] = value;
+    try {
+      m.Validate();
+      ADD_FAILURE() << axis << " " << value;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("camera_shake_std_deg[" + std::to_string(axis) + "]"), std::string::npos)
+          << e.what();
+    }
+  }
+  m = Paperish();
+  m.camera_shake_std_deg = {0.0, 2.0};
+  EXPECT_NO_THROW(m.Validate());
+}
+
+TEST(ErrorModel, CameraShakeIsARouteSourceWithItsOwnStream) {
+  ErrorModel m = Paperish();
+  const ErrorDraw without = DrawErrors(m, m.arm, 7);
+  m.camera_shake_std_deg = {0.1, 0.6};
+  const ErrorDraw with = DrawErrors(m, m.arm, 7), other = DrawErrors(m, m.arm, 8);
+  EXPECT_EQ(with.camera_shake_std_deg, m.camera_shake_std_deg);
+  // A stream of its own: the other sources' draws stay as they were.
+  EXPECT_EQ(with.pixel_noise_seed, without.pixel_noise_seed);
+  EXPECT_EQ(with.servo_seed, without.servo_seed);
+  EXPECT_EQ(with.color_seed, without.color_seed);
+  EXPECT_EQ(with.lux, without.lux);
+  EXPECT_EQ(with.camera_shake_seed, without.camera_shake_seed);  // derived from the trial's seed alone
+  EXPECT_NE(with.camera_shake_seed, other.camera_shake_seed);
+  EXPECT_NE(with.camera_shake_seed, with.pixel_noise_seed);
+  // Not the arm's: the calibration the pipeline projects with is untouched.
+  const vision::PinholeCamera cam = vision::OverheadCamera({-0.5, 44, 52}, 32.2, 640, 480);
+  EXPECT_TRUE(BelievedCamera(cam, with).X_BC.isApprox(BelievedCamera(cam, without).X_BC, 0.0));
 }
 
 }  // namespace

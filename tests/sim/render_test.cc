@@ -11,6 +11,7 @@
 #include "kinematics/arm_model.h"
 #include "sim/camera.h"
 #include "sim/render/offscreen_renderer.h"
+#include "sim/render/rendered_camera.h"
 #include "sim/scene.h"
 #include "sim/workspace.h"
 #include "sim/sim_backend.h"
@@ -199,6 +200,82 @@ TEST(RenderedScenes, AKeptRenderContextRendersAsAFreshOne) {
     EXPECT_EQ(cv::countNonZero(kept[i].second != fresh[i].second), 0) << "segmentation " << i;
   }
   EXPECT_GT(cv::norm(kept[0].first, kept[1].first, cv::NORM_INF), 0.0);  // the layouts differ
+}
+
+// The camera mount's sway (errors.yaml camera_shake_std_deg): each frame the
+// whole picture moves, every object together, by about the camera's height
+// times the angle, along the axis asked for only; the calibration stays.
+struct FrameShift {
+  double x_cm = 0, y_cm = 0, spread_cm = 0;  // the objects' mean shift, and its spread among them
+};
+
+FrameShift ShiftOf(const cv::Mat& bgr, const std::vector<ObjectState>& truth, const vision::PinholeCamera& camera) {
+  const auto found = vision::Detector(vision::DefaultProfile()).Detect(bgr);
+  EXPECT_EQ(found.size(), truth.size());
+  std::vector<Eigen::Vector2d> shifts;
+  for (const vision::Detection& d : found) {
+    Eigen::Vector2d xy;
+    if (!vision::CylinderCentreOnTable(camera, d.u_px, d.v_px, 1.0, &xy)) continue;
+    const ObjectState* nearest = nullptr;
+    for (const ObjectState& o : truth) {
+      if (!nearest || (xy - o.p_B_cm.head<2>()).norm() < (xy - nearest->p_B_cm.head<2>()).norm()) nearest = &o;
+    }
+    shifts.push_back(xy - nearest->p_B_cm.head<2>());
+  }
+  FrameShift f;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const auto& v : shifts) mean += v / static_cast<double>(shifts.size());
+  for (const auto& v : shifts) f.spread_cm = std::max(f.spread_cm, (v - mean).norm());
+  f.x_cm = mean.x();
+  f.y_cm = mean.y();
+  return f;
+}
+
+double Std(const std::vector<double>& v) {
+  double m = 0, s = 0;
+  for (double x : v) m += x / static_cast<double>(v.size());
+  for (double x : v) s += (x - m) * (x - m) / static_cast<double>(v.size());
+  return std::sqrt(s);
+}
+
+TEST(RenderedScenes, CameraShakeMovesThePictureByItsSizeAlongItsAxisOnly) {
+  const auto twin = Twin::LoadFile(ResolveScenePath("paper12"));
+  twin->SetArmPose(HomePose(kinematics::PaperArm()));
+  const vision::PinholeCamera calibration = CameraFromModel(twin->model(), twin->data(), "overhead", 640, 480);
+  const std::vector<ObjectState> truth = twin->Objects();
+  const int cam = mj_name2id(twin->model(), mjOBJ_CAMERA, "overhead");
+  RenderedCamera still(twin.get());
+  const cv::Mat reference = still.Capture();
+  still.SetShake({0.0, 0.0}, 5);
+  EXPECT_EQ(cv::norm(still.Capture(), reference, cv::NORM_INF), 0.0) << "zero sway must leave the frame alone";
+
+  for (int axis = 0; axis < 2; ++axis) {
+    std::array<double, 2> std_deg{0.0, 0.0};
+    std_deg[axis] = 0.5;
+    RenderedCamera shaken(twin.get()), again(twin.get());
+    shaken.SetShake(std_deg, 11);
+    again.SetShake(std_deg, 11);
+    std::vector<double> along, across;
+    for (int frame = 0; frame < 40; ++frame) {
+      mj_forward(twin->model(), twin->data());
+      const std::vector<mjtNum> before(twin->data()->cam_xmat + 9 * cam, twin->data()->cam_xmat + 9 * cam + 9);
+      const cv::Mat bgr = shaken.Capture();
+      const std::vector<mjtNum> after(twin->data()->cam_xmat + 9 * cam, twin->data()->cam_xmat + 9 * cam + 9);
+      EXPECT_EQ(before, after) << "the camera is put back after each frame";
+      if (frame < 3) EXPECT_EQ(cv::norm(again.Capture(), bgr, cv::NORM_INF), 0.0) << "same seed, same frames";
+      const FrameShift f = ShiftOf(bgr, truth, calibration);
+      EXPECT_LT(f.spread_cm, 0.12) << "every object moves together, frame " << frame;
+      along.push_back(axis == 0 ? f.y_cm : f.x_cm);
+      across.push_back(axis == 0 ? f.x_cm : f.y_cm);
+    }
+    // 0.5 deg at the camera's 51 cm above the objects' tops: 0.45 cm. 40 frames
+    // hold the sample's std within about 11% (1 sigma) of it.
+    std::printf("  sway 0.5 deg about camera %c: table shift std %.3f cm along, %.3f across\n", axis == 0 ? 'x' : 'y',
+                Std(along), Std(across));
+    EXPECT_GT(Std(along), 0.30) << "axis " << axis;
+    EXPECT_LT(Std(along), 0.62) << "axis " << axis;
+    EXPECT_LT(Std(across), 0.03) << "axis " << axis;
+  }
 }
 
 TEST(RenderedScenes, CameraFromTheMjcfIsTheShippedOverheadCamera) {

@@ -59,7 +59,7 @@ TEST(ErrorConfig, BadFieldsAreNamedWithTheFile) {
       "          camera_rotation_deg: [0, 0, 0], camera_focal_pct: 0, camera_principal_offset_px: [0, 0]}\n"
       "    link_length_std_cm: 0\n"
       "    camera: {position_std_cm: 0, rotation_std_deg: 0, focal_std_pct: 0, principal_point_std_px: 0}\n"
-      "    pixel_noise_std: 0\n    lux: [750, 750]\n    color: {hue_std_deg: 0, saturation_std: 0, value_std: 0}\n";
+      "    pixel_noise_std: 0\n    camera_shake_std_deg: [0, 0]\n    lux: [750, 750]\n    color: {hue_std_deg: 0, saturation_std: 0, value_std: 0}\n";
   EXPECT_EQ(ErrorOf(ok), "");
   auto with = [&](const std::string& from, const std::string& to) {
     std::string s = ok;

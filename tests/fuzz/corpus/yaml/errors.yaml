@@ -12,6 +12,7 @@ profiles:
     link_length_std_cm: 0
     camera: {position_std_cm: 0, rotation_std_deg: 0, focal_std_pct: 0, principal_point_std_px: 0}
     pixel_noise_std: 0
+    camera_shake_std_deg: [0, 0]
     lux: [750, 750]
     color: {hue_std_deg: 0, saturation_std: 0, value_std: 0}
   # The paper's hardware (RDS3135 + MG996R servos on an Uno, a Logitech C310,
@@ -22,6 +23,7 @@ profiles:
     link_length_std_cm: 0.05
     camera: {position_std_cm: 0.25, rotation_std_deg: 0.25, focal_std_pct: 0.3, principal_point_std_px: 1}
     pixel_noise_std: 3
+    camera_shake_std_deg: [0, 0]
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}
   # Each size from its source alone, no campaign consulted (README "Twin vs
@@ -36,5 +38,6 @@ profiles:
     link_length_std_cm: 0.05
     camera: {position_std_cm: 0.2, rotation_std_deg: 0.2, focal_std_pct: 0.3, principal_point_std_px: 1}
     pixel_noise_std: 3
+    camera_shake_std_deg: [0, 0]
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}
