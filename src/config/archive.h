@@ -21,6 +21,7 @@
 #include <cmath>
 #include <concepts>
 #include <cstdint>
+#include <cstdio>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -71,7 +72,7 @@ class YamlReadArchive {
     const YAML::Node& node = node_;  // the const operator[] never inserts a key
     const YAML::Node child = node[nv.name];
     if (!child) {
-      if (missing_ == Missing::kError) source_.Fail(node_, Path(nv.name), "is required");
+      if (missing_ == Missing::kError) source_.Fail(node_, Path(nv.name), "is required" + Example(nv));
       return;
     }
     Read(child, Path(nv.name), nv.value);
@@ -85,6 +86,17 @@ class YamlReadArchive {
 
  private:
   std::string Path(const char* name) const { return prefix_.empty() ? name : prefix_ + "." + name; }
+  // What a missing number could be written as: its default, e.g. " (add `stop_std_deg: 0`)".
+  template <typename T>
+  static std::string Example(const NameValue<T>& nv) {
+    if constexpr (std::is_same_v<T, double>) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%g", *nv.value);
+      return std::string(" (add `") + nv.name + ": " + text + "`)";
+    } else {
+      return "";
+    }
+  }
   static std::string Scalar(const YAML::Node& n) { return n.IsScalar() ? n.Scalar() : std::string("<not a value>"); }
 
   void Read(const YAML::Node& n, const std::string& path, double* v) const;

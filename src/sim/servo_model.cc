@@ -13,10 +13,11 @@ void ServoParams::Validate(const std::string& name) const {
     throw std::invalid_argument((name.empty() ? "" : "servo " + name + ": ") + what);
   };
   if (!(std::isfinite(min_deg) && std::isfinite(max_deg) && min_deg < max_deg)) fail("need min_deg < max_deg");
-  if (!(max_speed_deg_s > 0)) fail("max_speed_deg_s must be > 0");
-  if (!(resolution_deg >= 0)) fail("resolution_deg must be >= 0");
-  if (!(deadband_deg >= 0)) fail("deadband_deg must be >= 0");
-  if (!(backlash_deg >= 0)) fail("backlash_deg must be >= 0");
+  // Each within what a hobby servo could be: beyond, a typo (1e300, .inf) and not a servo.
+  if (!(max_speed_deg_s > 0 && max_speed_deg_s <= 10000)) fail("max_speed_deg_s must be within (0, 10000]");
+  if (!(resolution_deg >= 0 && resolution_deg <= 10)) fail("resolution_deg must be within 0..10");
+  if (!(deadband_deg >= 0 && deadband_deg <= 20)) fail("deadband_deg must be within 0..20");
+  if (!(backlash_deg >= 0 && backlash_deg <= 20)) fail("backlash_deg must be within 0..20");
   if (!(stop_std_deg >= 0 && stop_std_deg <= 10)) fail("stop_std_deg must be within 0..10");
 }
 

@@ -61,7 +61,7 @@ TEST(ReadmeFigures, TheHeldOutTargetsTableIsTheCommandsOutput) {
 
 // The calibration the README shows is the kept run of `mearm
 // calibrate-errors` (its loss.md verbatim), and the shipped `paper` servo
-// profile holds the values that run fitted: the profile is its output.
+// and error profiles hold the values that run fitted: the profile is its output.
 TEST(ReadmeFigures, TheCalibrationTableIsTheKeptRunsAndTheShippedProfileItsOutput) {
   const std::string kept = kSource + "/bench/calibration/paper";
   const std::string table = ReadFile(kept + "/loss.md");
@@ -74,10 +74,24 @@ TEST(ReadmeFigures, TheCalibrationTableIsTheKeptRunsAndTheShippedProfileItsOutpu
   const std::string servos = ReadFile(kSource + "/models/mearm/servos.yaml");
   const std::size_t paper = servos.find("\n  paper:\n");
   ASSERT_NE(paper, std::string::npos);
+  const std::string errors = ReadFile(kSource + "/models/mearm/errors.yaml");
+  const std::size_t paper_errors = errors.find("\n  paper:\n");
+  ASSERT_NE(paper_errors, std::string::npos);
   for (const auto& [name, value] : fitted.items()) {
+    // errors.profiles.paper.camera_shake_std_deg[i]: the shipped profile's line holds it as element i
+    const std::string shake = "errors.profiles.paper.camera_shake_std_deg[";
+    if (name.rfind(shake, 0) == 0) {
+      const std::size_t line = errors.find("\n    camera_shake_std_deg: [", paper_errors);
+      ASSERT_NE(line, std::string::npos);
+      const std::string list = errors.substr(errors.find('[', line) + 1, errors.find(']', line) - errors.find('[', line) - 1);
+      const std::size_t comma = list.find(", ");
+      const std::string element = name[shake.size()] == '0' ? list.substr(0, comma) : list.substr(comma + 2);
+      EXPECT_EQ(element, value.get<std::string>()) << name << ": the shipped profile's sway is [" << list << "]";
+      continue;
+    }
     // servos.profiles.paper.JOINT.FIELD: JOINT's line of the shipped profile holds FIELD: VALUE
     const std::string prefix = "servos.profiles.paper.";
-    ASSERT_EQ(name.rfind(prefix, 0), 0u) << name << ": this test reads servo values only";
+    ASSERT_EQ(name.rfind(prefix, 0), 0u) << name << ": this test reads servo values and the camera's sway only";
     const std::string joint = name.substr(prefix.size(), name.find('.', prefix.size()) - prefix.size());
     const std::string field = name.substr(name.rfind('.') + 1);
     const std::size_t line = servos.find("\n    " + joint + ":", paper);

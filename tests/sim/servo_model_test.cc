@@ -103,6 +103,15 @@ TEST(ServoModel, RejectsUnusableParameters) {
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, std::nan("")})), std::invalid_argument);
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 11})), std::invalid_argument);
   EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, INFINITY})), std::invalid_argument);
+  // Every range is bounded: a huge or infinite speed, resolution, band or play is refused, its ends held.
+  EXPECT_THROW(ServoModel(Servos({-10, 10, INFINITY, 0, 0, 0})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 10001, 0, 0, 0})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 10.5, 0, 0})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 1e300, 0})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 20.01, 0})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, INFINITY})), std::invalid_argument);
+  EXPECT_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, std::nan("")})), std::invalid_argument);
+  EXPECT_NO_THROW(ServoModel(Servos({-10, 10, 10000, 10, 20, 20})));
   EXPECT_NO_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 10})));  // the range's ends hold
   EXPECT_NO_THROW(ServoModel(Servos({-10, 10, 100, 0, 0, 0, 0})));
 }

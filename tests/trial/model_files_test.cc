@@ -71,7 +71,8 @@ TEST(ErrorConfig, BadFieldsAreNamedWithTheFile) {
   EXPECT_NE(with("lux: [750, 750]", "lux: [750]").find("lux"), std::string::npos);
   EXPECT_NE(with("link_length_std_cm: 0", "link_length_std_cm: x").find("link_length_std_cm"), std::string::npos);
   EXPECT_NE(with("rotation_std_deg: 0,", "rotation_deg: 0,").find("rotation_deg"), std::string::npos);
-  EXPECT_NE(with("    pixel_noise_std: 0\n", "").find("pixel_noise_std: is required"), std::string::npos);
+  EXPECT_NE(with("    pixel_noise_std: 0\n", "").find("pixel_noise_std: is required (add `pixel_noise_std: 0`)"),
+            std::string::npos);  // a file older than a field is told how to add it
   // The profile's own arm: every value finite and within what a built arm is off by.
   EXPECT_NE(with("joint_offset_deg: [0, 0, 0, 0, 0]", "joint_offset_deg: [0, 30, 0, 0, 0]")
                 .find("arm.joint_offset_deg.shoulder must be a finite number within +-10 deg, got 30"),
