@@ -29,7 +29,8 @@ profiles:
     color: {hue_std_deg: 0, saturation_std: 0, value_std: 0}
   # The paper's hardware (RDS3135 + MG996R servos on an Uno, a Logitech C310,
   # a laser-cut arm), one arm: trimmed (its own offsets zero), its errors'
-  # spread from route to route in its servos (servos.yaml `paper`); the
+  # spread from route to route in its servos (servos.yaml `paper`) and, for
+  # picks, in its camera mount's sway (fitted with the servos' bands); the
   # uncertainty beside for other arms built alike. ERRORS.md: each value's source.
   paper:
     arm: {joint_offset_deg: [0, 0, 0, 0, 0], link_delta_cm: [0, 0, 0, 0, 0], camera_offset_cm: [0, 0, 0],
@@ -39,7 +40,7 @@ profiles:
     link_length_std_cm: 0.05
     camera: {position_std_cm: 0.25, rotation_std_deg: 0.25, focal_std_pct: 0.3, principal_point_std_px: 1}
     pixel_noise_std: 3
-    camera_shake_std_deg: [0, 0]
+    camera_shake_std_deg: [0, 0.6]
     lux: [500, 1000]
     color: {hue_std_deg: 4, saturation_std: 0.05, value_std: 0.05}
   # Each size from its source alone, no campaign consulted (README "Twin vs

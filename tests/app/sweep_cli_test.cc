@@ -154,7 +154,7 @@ TEST(CliSweep, ABadNameOrValueIsOneLineNamingItAndTheValidNames) {
     EXPECT_NE(list.out.find(n), std::string::npos) << n;
   }
   EXPECT_EQ(list.out.find("arm.ik.solver"), std::string::npos);  // a solver's name is not a number
-  EXPECT_EQ(std::count(list.out.begin(), list.out.end(), '\n'), 337);  // the README's count
+  EXPECT_EQ(std::count(list.out.begin(), list.out.end(), '\n'), 343);  // the README's count
   for (const char* n : {"detection.min_area_px\n", "detection.classes[0].s_min\n", "camera.position_cm[2]\n", "camera.tilt_deg\n"}) {
     EXPECT_NE(list.out.find(n), std::string::npos) << n;
   }
