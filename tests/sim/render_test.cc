@@ -262,7 +262,9 @@ TEST(RenderedScenes, CameraShakeMovesThePictureByItsSizeAlongItsAxisOnly) {
       const cv::Mat bgr = shaken.Capture();
       const std::vector<mjtNum> after(twin->data()->cam_xmat + 9 * cam, twin->data()->cam_xmat + 9 * cam + 9);
       EXPECT_EQ(before, after) << "the camera is put back after each frame";
-      if (frame < 3) EXPECT_EQ(cv::norm(again.Capture(), bgr, cv::NORM_INF), 0.0) << "same seed, same frames";
+      if (frame < 3) {
+        EXPECT_EQ(cv::norm(again.Capture(), bgr, cv::NORM_INF), 0.0) << "same seed, same frames";
+      }
       const FrameShift f = ShiftOf(bgr, truth, calibration);
       EXPECT_LT(f.spread_cm, 0.12) << "every object moves together, frame " << frame;
       along.push_back(axis == 0 ? f.y_cm : f.x_cm);
