@@ -865,6 +865,7 @@ SERVO_BAD = [
                               "resolution_deg: -1, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    elbow")], "resolution_deg"),
     ("deadband-nan", [("deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    gripper_pitch", "deadband_deg: .nan, backlash_deg: 0, stop_std_deg: 0}\n    gripper_pitch")], "deadband_deg"),
     ("backlash-1e309", [("backlash_deg: 0, stop_std_deg: 0}\n    gripper:", "backlash_deg: 1e309, stop_std_deg: 0}\n    gripper:")], "backlash_deg"),
+    ("deadband-1e300", [("deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n    gripper_pitch", "deadband_deg: 1e300, backlash_deg: 0, stop_std_deg: 0}\n    gripper_pitch")], "deadband_deg"),
     ("stop-std-negative", [("backlash_deg: 0, stop_std_deg: 0}\n    elbow", "backlash_deg: 0, stop_std_deg: -1}\n    elbow")], "stop_std_deg"),
     ("missing-joint", [("    gripper:       {min_deg: 0,   max_deg: 90,  max_speed_deg_s: 353, resolution_deg: 0, deadband_deg: 0, backlash_deg: 0, stop_std_deg: 0}\n", "")], "gripper"),
     ("unknown-field", [("backlash_deg: 0, stop_std_deg: 0}\n    shoulder", "backlash_deg: 0, stop_std_deg: 0, torque_nm: 3}\n    shoulder")], "torque_nm"),

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "backend/frame_source.h"
+#include "core/units.h"
 #include "sim/render/offscreen_renderer.h"
 #include "sim/twin.h"
 
@@ -48,6 +49,7 @@ class RenderedCamera : public backend::FrameSource {
   void SetShake(std::array<double, 2> std_deg, std::uint64_t seed) {
     shake_std_deg_ = std_deg;
     shake_rng_ = cv::RNG(seed);
+    camera_id_ = mj_name2id(twin_->model(), mjOBJ_CAMERA, camera_.c_str());  // once, not every frame
   }
   OffscreenRenderer& renderer() { return renderer_; }
 
@@ -57,11 +59,10 @@ class RenderedCamera : public backend::FrameSource {
    public:
     explicit Shaken(RenderedCamera* c) : c_(c) {
       if (c->shake_std_deg_[0] <= 0.0 && c->shake_std_deg_[1] <= 0.0) return;
-      cam_ = mj_name2id(c->twin_->model(), mjOBJ_CAMERA, c->camera_.c_str());
-      if (cam_ < 0) return;  // the renderer names the missing camera
-      const double to_rad = 3.14159265358979323846 / 180.0;
-      const double about_x = c->shake_rng_.gaussian(c->shake_std_deg_[0]) * to_rad;  // both drawn, so that one
-      const double about_y = c->shake_rng_.gaussian(c->shake_std_deg_[1]) * to_rad;  // axis leaves the other's alone
+      if (c->camera_id_ < 0) return;  // the renderer names the missing camera
+      cam_ = c->camera_id_;
+      const double about_x = DegToRad(c->shake_rng_.gaussian(c->shake_std_deg_[0]));  // both drawn, so that one
+      const double about_y = DegToRad(c->shake_rng_.gaussian(c->shake_std_deg_[1]));  // axis leaves the other's alone
       Eigen::Map<Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>> R_WC(c->twin_->data()->cam_xmat + 9 * cam_);
       saved_ = R_WC;
       R_WC = saved_ * (Eigen::AngleAxisd(about_x, Eigen::Vector3d::UnitX()) *
@@ -87,6 +88,7 @@ class RenderedCamera : public backend::FrameSource {
   cv::RNG rng_;
   std::array<double, 2> shake_std_deg_{};
   cv::RNG shake_rng_;
+  int camera_id_ = -1;
 };
 
 }  // namespace mearm::sim
